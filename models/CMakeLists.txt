@@ -1,0 +1,46 @@
+# libmdp physics models: lumped RC thermal network + comfort metrics.
+# Depends only on Eigen3 and Boost (header-only Boost.Graph).
+if(NOT TARGET Eigen3::Eigen)
+  find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+endif()
+if(NOT TARGET Boost::headers)
+  find_package(Boost REQUIRED)
+endif()
+
+add_library(mdp_models STATIC
+  src/thermal_network.cpp
+  src/equivalent_temperature.cpp
+)
+add_library(libmdp::models ALIAS mdp_models)
+set_target_properties(mdp_models PROPERTIES
+  POSITION_INDEPENDENT_CODE ON
+  EXPORT_NAME models
+)
+target_compile_features(mdp_models PUBLIC cxx_std_20)
+target_include_directories(mdp_models PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+)
+# Public headers include neither Eigen nor Boost; Eigen stays PUBLIC for users that want it.
+target_link_libraries(mdp_models PUBLIC Eigen3::Eigen PRIVATE Boost::headers)
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  target_compile_options(mdp_models PRIVATE -Wall -Wextra -Wpedantic)
+endif()
+
+include(GNUInstallDirs)
+install(TARGETS mdp_models EXPORT libmdpTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+
+# Optional micro-benchmark (not built by default: `cmake --build . --target bench_thermal`).
+if(NOT DEFINED MDP_BUILD_BENCH OR MDP_BUILD_BENCH)
+  find_package(benchmark QUIET)
+  if(benchmark_FOUND)
+    add_executable(bench_thermal EXCLUDE_FROM_ALL bench/bench_thermal.cpp)
+    target_link_libraries(bench_thermal PRIVATE mdp_models benchmark::benchmark)
+    if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+      target_compile_options(bench_thermal PRIVATE -Wall -Wextra -Wpedantic)
+    endif()
+  endif()
+endif()

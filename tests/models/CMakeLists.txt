@@ -1,0 +1,14 @@
+if(NOT TARGET GTest::gtest_main)
+  find_package(GTest REQUIRED)
+endif()
+include(GoogleTest)
+
+add_executable(test_models
+  test_thermal_network.cpp
+  test_equivalent_temperature.cpp
+)
+target_link_libraries(test_models PRIVATE libmdp::models GTest::gtest_main)
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  target_compile_options(test_models PRIVATE -Wall -Wextra -Wpedantic)
+endif()
+gtest_discover_tests(test_models DISCOVERY_TIMEOUT 60)
