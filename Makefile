@@ -1,0 +1,56 @@
+# The README's two commands: `make demo` and `make test`. Both install what is missing
+# (Debian packages, as root or through sudo), configure in Release and build on all cores.
+BUILD    ?= build
+JOBS     ?= $(shell nproc)
+SAN_BUILD ?= build-sanitize
+FUZZ_BUILD ?= build-fuzz
+FUZZ_SECONDS ?= 180
+DEMO_OUT ?= results/paper
+
+DEB_PACKAGES := cmake make g++ pkg-config libeigen3-dev libnlopt-cxx-dev libboost-dev libboost-graph-dev \
+  libyaml-cpp-dev libgtest-dev libgmock-dev libbenchmark-dev libfuzzylite-dev libcli11-dev libfmt-dev \
+  libspdlog-dev nlohmann-json3-dev gnuplot-nox libopenmpi-dev openmpi-bin clang libclang-rt-14-dev
+
+SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
+
+.PHONY: deps configure build demo test sanitize fuzz bench clean
+
+deps:
+	@missing=$$(for p in $(DEB_PACKAGES); do dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q 'install ok installed' || echo $$p; done); \
+	if [ -n "$$missing" ]; then \
+	  echo "Installing Debian packages:" $$missing; \
+	  $(SUDO) env DEBIAN_FRONTEND=noninteractive apt-get update -qq && \
+	  $(SUDO) env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends $$missing; \
+	fi
+
+configure: deps
+	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release
+
+build: configure
+	cmake --build $(BUILD) -j $(JOBS)
+
+demo: build
+	./$(BUILD)/mdp compare examples/cabin/paper.yaml --out $(DEMO_OUT)
+
+test: build
+	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
+
+sanitize: deps
+	cmake -S . -B $(SAN_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMDP_SANITIZE=ON -DMDP_BUILD_BENCH=OFF
+	cmake --build $(SAN_BUILD) -j $(JOBS)
+	ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+	LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp MDP_SANITIZED=1 \
+	  ctest --test-dir $(SAN_BUILD) --output-on-failure -j $(JOBS)
+
+fuzz: deps
+	CXX=clang++ cmake -S . -B $(FUZZ_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMDP_FUZZ=ON -DMDP_BUILD_TESTS=OFF -DMDP_BUILD_BENCH=OFF
+	cmake --build $(FUZZ_BUILD) -j $(JOBS) --target fuzz_problem
+	mkdir -p $(FUZZ_BUILD)/corpus && cp tests/fuzz/corpus/* $(FUZZ_BUILD)/corpus/
+	cd tests/fuzz && ../../$(FUZZ_BUILD)/tests/fuzz/fuzz_problem -max_total_time=$(FUZZ_SECONDS) -timeout=10 \
+	  -rss_limit_mb=2048 -print_final_stats=1 ../../$(FUZZ_BUILD)/corpus corpus
+
+bench: build
+	./$(BUILD)/mdp bench examples/cabin/paper.yaml
+
+clean:
+	rm -rf $(BUILD) $(SAN_BUILD) $(FUZZ_BUILD)

@@ -1,0 +1,38 @@
+#pragma once
+// Shared pieces of the `mdp` subcommands. Each subcommand lives in its own cmd_*.cpp and is
+// added by an add_*_command function listed in main.cpp.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "mdp/config.hpp"
+#include "mdp/problem.hpp"
+#include "mdp/registry.hpp"
+
+namespace mdp::app {
+
+struct Context {
+  Registry registry;
+};
+
+/// Options every problem-reading subcommand takes.
+struct ProblemOptions {
+  std::string file;
+  std::vector<std::string> sets;
+};
+
+/// Adds PROBLEM.yaml and --set to a subcommand.
+void add_problem_options(CLI::App& cmd, ProblemOptions& o);
+/// Loads the problem, applying --set overrides; checks that every override named a key.
+std::shared_ptr<const Problem> load_problem(Context& ctx, const ProblemOptions& o);
+/// Checks --set overrides were all used (call after building everything that reads config).
+void check_overrides(const Problem& p);
+
+using CommandAdder = void (*)(CLI::App& app, Context& ctx);
+void add_validate_command(CLI::App& app, Context& ctx);
+void add_list_command(CLI::App& app, Context& ctx);
+void add_simulate_command(CLI::App& app, Context& ctx);
+
+}  // namespace mdp::app

@@ -1,0 +1,18 @@
+#include "app.hpp"
+
+namespace mdp::app {
+
+void add_problem_options(CLI::App& cmd, ProblemOptions& o) {
+  cmd.add_option("problem", o.file, "problem file (YAML)")->required();
+  cmd.add_option("--set", o.sets, "override a configuration value: key.path=value (repeatable)");
+}
+
+std::shared_ptr<const Problem> load_problem(Context& ctx, const ProblemOptions& o) {
+  std::vector<Override> ov;
+  for (const auto& s : o.sets) ov.push_back(parse_override(s));
+  return Problem::load(o.file, ctx.registry, std::move(ov));
+}
+
+void check_overrides(const Problem& p) { ConfigNode::check_overrides_used(p.config()); }
+
+}  // namespace mdp::app

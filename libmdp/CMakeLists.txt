@@ -1,0 +1,10 @@
+add_library(mdp_core
+  src/config.cpp src/space.cpp src/registry.cpp src/core_plugins.cpp src/problem.cpp
+  src/evaluate.cpp src/controllers.cpp src/io.cpp src/parallel.cpp src/progress.cpp)
+add_library(libmdp::core ALIAS mdp_core)
+set_target_properties(mdp_core PROPERTIES EXPORT_NAME core OUTPUT_NAME mdp)
+target_include_directories(mdp_core PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(mdp_core PUBLIC yaml-cpp fmt::fmt Threads::Threads PRIVATE Boost::boost ${CMAKE_DL_LIBS})
+install(TARGETS mdp_core EXPORT libmdpTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -1,0 +1,117 @@
+#pragma once
+// The plugin interfaces a YAML problem names by `type:`. Virtual calls sit only at these
+// boundaries; implementations keep their per-step work allocation-free.
+#include <atomic>
+#include <cstddef>
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "mdp/params.hpp"
+#include "mdp/rng.hpp"
+#include "mdp/space.hpp"
+
+namespace mdp {
+
+class Problem;
+struct EvalSummary;
+
+/// The model: x' = T(x, a). Immutable; any randomness comes from the generator passed in.
+class Transition {
+ public:
+  virtual ~Transition() = default;
+  /// Names of the per-step values step() writes into `info` (e.g. heat-pump power "Q_h").
+  virtual std::vector<std::string> info_names() const { return {}; }
+  /// Advances one control step. Must not allocate.
+  virtual void step(std::span<const double> x, std::span<const double> action, std::span<double> x_next,
+                    std::span<double> info, Rng& rng) const = 0;
+  /// Terminal states end the episode (learning does not bootstrap from them).
+  virtual bool is_terminal(std::span<const double> /*x*/) const { return false; }
+};
+
+/// r(x, a, x'), with its named terms (which sum to the reward) and extra per-step values.
+class Reward {
+ public:
+  virtual ~Reward() = default;
+  virtual std::vector<std::string> term_names() const = 0;
+  virtual std::vector<std::string> info_names() const { return {}; }
+  /// Returns the reward; writes the terms and info. `step_info` is the transition's info.
+  virtual double evaluate(std::span<const double> x, std::span<const double> action,
+                          std::span<const double> x_next, std::span<const double> step_info,
+                          std::span<double> terms, std::span<double> info) const = 0;
+  /// The worst reward a single step can give (absorbing out-of-bounds states pay it).
+  virtual double worst() const = 0;
+};
+
+/// What a controller sees of one variable: a function of the state and the last action taken.
+class Sensor {
+ public:
+  virtual ~Sensor() = default;
+  virtual double read(std::span<const double> x, std::span<const double> last_action) const = 0;
+};
+
+/// Draws start states.
+class StartDistribution {
+ public:
+  virtual ~StartDistribution() = default;
+  virtual void sample(Rng& rng, std::span<double> x) const = 0;
+};
+
+/// What a controller receives each step.
+struct Observation {
+  std::span<const double> state;
+  std::span<const double> sensors;      ///< in the problem's sensor order
+  std::span<const double> last_action;  ///< the problem's initial_action at step 0
+  int step = 0;
+};
+
+/// A policy: maps observations to action indices. Stateful controllers keep episode state and
+/// reset it in reset(); clone() gives an independent copy for another thread.
+class Controller {
+ public:
+  virtual ~Controller() = default;
+  virtual std::size_t act(const Observation& obs) = 0;
+  virtual void reset() {}
+  virtual std::unique_ptr<Controller> clone() const = 0;
+  /// Tunable parameters with bounds (empty for learned policies).
+  virtual ParameterSet parameters() const { return {}; }
+  /// Sets parameters by position (as returned by parameters()). Values are clamped to bounds.
+  virtual void set_parameters(std::span<const double> /*values*/) {}
+};
+
+/// Progress and hooks a solver reports through.
+struct SolveHooks {
+  std::function<void(long done, long total, const std::string& status)> progress;
+  std::atomic<bool>* stop = nullptr;  ///< set by Ctrl-C: checkpoint and return
+};
+
+struct SolveOptions {
+  std::uint64_t seed = 1;
+  std::filesystem::path out_dir;  ///< empty: write nothing
+  long eval_every = 0;            ///< 0: solver's default
+  long checkpoint_every = 0;      ///< 0: no checkpoints
+  bool resume = false;
+  int threads = 1;                ///< threads a solver may use internally
+};
+
+struct SolveResult {
+  std::unique_ptr<Controller> policy;
+  bool interrupted = false;
+  long episodes = 0;        ///< episodes (or evaluations) done
+  long env_steps = 0;
+  double seconds = 0.0;
+  std::filesystem::path policy_file;  ///< written policy, loadable as a controller spec
+};
+
+/// A solver: builds a policy for a problem. OMPL-style parameter set with ranges.
+class Solver {
+ public:
+  virtual ~Solver() = default;
+  virtual ParameterSet parameters() const { return {}; }
+  virtual SolveResult solve(const Problem& problem, const SolveOptions& options, const SolveHooks& hooks) = 0;
+};
+
+}  // namespace mdp

@@ -1,0 +1,160 @@
+#pragma once
+// A problem: spaces, model, reward, start distribution, sensors, horizon and scenario sets,
+// loaded from one YAML file. The Problem is immutable after loading; everything that changes
+// during a rollout lives in an Episode (Drake's context), so rollouts run in parallel.
+#include <cstddef>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "mdp/config.hpp"
+#include "mdp/plugin.hpp"
+#include "mdp/registry.hpp"
+#include "mdp/rng.hpp"
+#include "mdp/space.hpp"
+
+namespace mdp {
+
+/// Gymnasium-style step result: time limits truncate, goals terminate.
+struct StepOutcome {
+  double reward = 0.0;
+  bool terminated = false;  ///< reached a terminal state: do not bootstrap
+  bool truncated = false;   ///< hit the horizon: bootstrap
+  bool absorbed = false;    ///< this step left the legal region (or the state already had)
+};
+
+/// Mutable per-rollout state. Allocate once (Problem::make_episode) and reuse: step() allocates nothing.
+struct Episode {
+  std::vector<double> x;            ///< current state
+  std::vector<double> prev;         ///< state at the start of the last step
+  std::vector<double> action;       ///< values of the last action (initial_action before the first)
+  std::vector<double> info;         ///< transition info of the last step
+  std::vector<double> reward_info;  ///< reward info of the last step
+  std::vector<double> terms;        ///< reward terms of the last step (+ out_of_bounds when configured)
+  std::vector<double> sensors;      ///< sensor readings, filled by Problem::observe
+  double reward = 0.0;              ///< reward of the last step
+  std::size_t last_action = 0;
+  int t = 0;
+  bool absorbed = false;
+  bool terminated = false;
+  Rng rng;
+};
+
+/// How a per-step signal is reduced to an episode metric.
+struct MetricSpec {
+  enum class Kind { mean, sum, integral, first_time, final, max, min };
+  std::string name;
+  Kind kind = Kind::mean;
+  std::string signal;
+  double scale = 1.0;
+  std::string unit;
+  // resolved reference into an Episode
+  int source = 0;  ///< 0 state(end of step) 1 action 2 info 3 reward_info 4 term 5 reward
+  std::size_t index = 0;
+};
+
+struct ScenarioSetSpec {
+  std::size_t count = 200;
+  std::uint64_t seed = 1;
+};
+
+class Problem {
+ public:
+  /// Loads a problem file. Throws ConfigError naming FILE:LINE:COL and key on any bad input.
+  static std::shared_ptr<const Problem> load(const std::filesystem::path& file, Registry& registry,
+                                             std::vector<Override> overrides = {});
+  /// Same, from text (tests, fuzzing). `base_dir` resolves relative file names.
+  static std::shared_ptr<const Problem> load_string(const std::string& text, const std::string& display_name,
+                                                    Registry& registry, std::vector<Override> overrides = {},
+                                                    std::filesystem::path base_dir = {});
+
+  const std::string& name() const { return name_; }
+  const std::filesystem::path& source_file() const { return source_file_; }
+  const StateSpace& state_space() const { return state_; }
+  const ActionSet& actions() const { return actions_; }
+  double dt() const { return dt_; }
+  int horizon() const { return horizon_; }
+  double discount() const { return discount_; }
+  const Transition& transition() const { return *transition_; }
+  const Reward& reward() const { return *reward_; }
+  const Registry& registry() const { return *registry_; }
+  std::uint64_t space_hash() const { return space_hash_; }
+
+  std::span<const double> initial_action() const { return initial_action_; }
+  std::size_t initial_action_index() const { return initial_action_index_; }
+  std::vector<std::string> sensor_names() const;
+  std::optional<std::size_t> find_sensor(std::string_view name) const;
+  const std::vector<std::string>& info_names() const { return info_names_; }
+  const std::vector<std::string>& reward_info_names() const { return reward_info_names_; }
+  const std::vector<std::string>& term_names() const { return term_names_; }  ///< incl. out_of_bounds
+  const std::vector<MetricSpec>& metrics() const { return metrics_; }
+  bool has_out_of_bounds() const { return !oob_dims_.empty(); }
+  double out_of_bounds_penalty() const { return oob_penalty_; }
+
+  /// Fixed, seeded scenario sets (start states), the same for every controller and run.
+  const std::vector<std::vector<double>>& test_scenarios() const { return test_; }
+  const std::vector<std::vector<double>>& train_scenarios() const { return train_; }
+  /// Seed of the third stream, for solvers that draw their own start states.
+  std::uint64_t solver_seed() const { return solver_seed_; }
+  void sample_start(Rng& rng, std::span<double> x) const;
+
+  /// Named controllers declared in the problem (e.g. "bang-bang-air").
+  std::vector<std::string> controller_names() const;
+  std::unique_ptr<Controller> make_named_controller(const std::string& name) const;
+  /// The solver section (or `type_override` with an empty section).
+  std::unique_ptr<Solver> make_solver(const std::string& type_override = {}) const;
+  std::string solver_type() const;
+  /// Resolved configuration: every value the problem and its plugins used, defaults included.
+  std::string resolved_yaml() const;
+  const ConfigDocument& config() const { return *doc_; }
+
+  // --- episodes -----------------------------------------------------------------------------
+  Episode make_episode(std::uint64_t seed = 0) const;
+  /// Starts an episode at x0 (checked: finite and within the state space).
+  void reset(Episode& ep, std::span<const double> x0) const;
+  /// Applies action index `a`. Checks the action and catches non-finite states and rewards at the
+  /// step where they appear. Allocation-free.
+  StepOutcome step(Episode& ep, std::size_t a) const;
+  /// Fills ep.sensors and returns the observation for the controller.
+  Observation observe(Episode& ep) const;
+  /// The value of metric `m`'s signal after the last step.
+  double signal(const Episode& ep, const MetricSpec& m) const;
+
+ private:
+  Problem() = default;
+  static std::shared_ptr<const Problem> build(ConfigNode root, Registry& registry);
+  void draw_scenarios(std::vector<std::vector<double>>& out, const ScenarioSetSpec& spec) const;
+  [[noreturn]] void non_finite(const Episode& ep, const char* what, const std::string& name, double v) const;
+
+  std::string name_;
+  std::filesystem::path source_file_;
+  StateSpace state_;
+  ActionSet actions_;
+  double dt_ = 1.0;
+  int horizon_ = 1;
+  double discount_ = 1.0;
+  std::unique_ptr<Transition> transition_;
+  std::unique_ptr<Reward> reward_;
+  std::unique_ptr<StartDistribution> start_;
+  std::vector<std::string> sensor_names_;
+  std::vector<std::unique_ptr<Sensor>> sensors_;
+  std::vector<std::string> info_names_, reward_info_names_, term_names_;
+  std::vector<MetricSpec> metrics_;
+  std::vector<std::size_t> oob_dims_;
+  double oob_penalty_ = 0.0;
+  std::vector<double> initial_action_;
+  std::size_t initial_action_index_ = 0;
+  std::vector<std::vector<double>> test_, train_;
+  std::uint64_t solver_seed_ = 3;
+  std::uint64_t space_hash_ = 0;
+  std::vector<std::pair<std::string, ConfigNode>> controller_nodes_;
+  std::optional<ConfigNode> solver_node_;
+  std::shared_ptr<ConfigDocument> doc_;
+  Registry* registry_ = nullptr;
+};
+
+}  // namespace mdp

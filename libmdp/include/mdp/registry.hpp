@@ -1,0 +1,89 @@
+#pragma once
+// Maps plugin names to factories, by kind. Each module exports an explicit registration
+// function (no static initialisers, which static linking drops); the program calls them all.
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "mdp/config.hpp"
+#include "mdp/plugin.hpp"
+#include "mdp/space.hpp"
+
+namespace mdp {
+
+class Problem;
+
+/// What a model-side plugin may know when it is built.
+struct BuildContext {
+  const StateSpace& state;
+  const ActionSet& actions;
+  double dt;
+  /// The transition's info names (for rewards and sensors that read them); empty for transitions.
+  std::vector<std::string> transition_info;
+};
+
+template <class T>
+using ModelFactory = std::function<std::unique_ptr<T>(const BuildContext&, const ConfigNode&)>;
+template <class T>
+using ProblemFactory = std::function<std::unique_ptr<T>(const Problem&, const ConfigNode&)>;
+using PolicyLoader = std::function<std::unique_ptr<Controller>(const Problem&, const std::filesystem::path&)>;
+
+template <class F>
+struct Entry {
+  std::string description;
+  F factory;
+};
+
+class Registry {
+ public:
+  void add_transition(const std::string& name, std::string description, ModelFactory<Transition> f);
+  void add_reward(const std::string& name, std::string description, ModelFactory<Reward> f);
+  void add_sensor(const std::string& name, std::string description, ModelFactory<Sensor> f);
+  void add_start(const std::string& name, std::string description, ModelFactory<StartDistribution> f);
+  void add_controller(const std::string& name, std::string description, ProblemFactory<Controller> f);
+  void add_solver(const std::string& name, std::string description, ProblemFactory<Solver> f);
+  /// `magic` is the first bytes of the policy file format this loader reads.
+  void add_policy_loader(const std::string& magic, std::string description, PolicyLoader f);
+
+  /// Build by the node's `type:`; unknown names are ConfigErrors listing what is registered.
+  /// Every node is finish()ed, so unknown keys are reported.
+  std::unique_ptr<Transition> make_transition(const BuildContext& ctx, const ConfigNode& node) const;
+  std::unique_ptr<Reward> make_reward(const BuildContext& ctx, const ConfigNode& node) const;
+  std::unique_ptr<Sensor> make_sensor(const BuildContext& ctx, const ConfigNode& node) const;
+  std::unique_ptr<StartDistribution> make_start(const BuildContext& ctx, const ConfigNode& node) const;
+  std::unique_ptr<Controller> make_controller(const Problem& p, const ConfigNode& node) const;
+  /// `type_override` (from --solver) replaces the node's type.
+  std::unique_ptr<Solver> make_solver(const Problem& p, const ConfigNode& node,
+                                      const std::string& type_override = {}) const;
+  std::unique_ptr<Controller> load_policy(const Problem& p, const std::filesystem::path& file) const;
+  bool has_solver(const std::string& name) const { return solvers_.count(name) > 0; }
+
+  /// dlopen()s a plugin library and calls its `extern "C" void mdp_register_plugins(mdp::Registry&)`.
+  void load_library(const std::filesystem::path& file);
+
+  /// Kind -> (name -> description), for `mdp list`.
+  std::map<std::string, std::map<std::string, std::string>> catalogue() const;
+
+ private:
+  std::map<std::string, Entry<ModelFactory<Transition>>> transitions_;
+  std::map<std::string, Entry<ModelFactory<Reward>>> rewards_;
+  std::map<std::string, Entry<ModelFactory<Sensor>>> sensors_;
+  std::map<std::string, Entry<ModelFactory<StartDistribution>>> starts_;
+  std::map<std::string, Entry<ProblemFactory<Controller>>> controllers_;
+  std::map<std::string, Entry<ProblemFactory<Solver>>> solvers_;
+  std::map<std::string, Entry<PolicyLoader>> policy_loaders_;
+  std::vector<std::shared_ptr<void>> libraries_;  ///< keeps dlopen handles alive
+};
+
+/// Registers the core's own plugins (uniform start, state/mean sensors, constant controller).
+void register_core_plugins(Registry& registry);
+
+}  // namespace mdp
+
+/// Signature an external plugin library exports.
+extern "C" {
+using mdp_register_plugins_fn = void (*)(mdp::Registry&);
+}

@@ -1,0 +1,365 @@
+#include "mdp/problem.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "mdp/error.hpp"
+
+namespace mdp {
+namespace {
+
+StateSpace read_state(const ConfigNode& root) {
+  std::vector<Dimension> dims;
+  for (const auto& n : root.list("state")) {
+    Dimension d;
+    d.name = n.string("name");
+    d.min = n.number("min");
+    d.max = n.number("max");
+    d.unit = n.string("unit", "");
+    if (!(d.min < d.max)) n.fail("max", fmt::format("max {} must be greater than min {}", d.max, d.min));
+    for (const auto& e : dims)
+      if (e.name == d.name) n.fail("name", fmt::format("duplicate state variable '{}'", d.name));
+    n.finish();
+    dims.push_back(d);
+  }
+  return StateSpace(std::move(dims));
+}
+
+ActionSet read_actions(const ConfigNode& root) {
+  std::vector<ActionDimension> dims;
+  for (const auto& n : root.list("actions")) {
+    ActionDimension d;
+    d.name = n.string("name");
+    d.unit = n.string("unit", "");
+    const bool has_values = n.has("values"), has_lin = n.has("linspace");
+    if (has_values == has_lin) n.fail("values", "give exactly one of 'values' or 'linspace: [min, max, count]'");
+    if (has_values) {
+      d.values = n.numbers("values");
+    } else {
+      auto l = n.numbers("linspace");
+      if (l.size() != 3 || l[2] < 1 || l[2] != std::floor(l[2]) || l[2] > 1e6 || (l[2] > 1 && !(l[0] < l[1])))
+        n.fail("linspace", "expected [min, max, count] with min < max and a positive integer count");
+      const auto c = static_cast<std::size_t>(l[2]);
+      for (std::size_t i = 0; i < c; ++i)
+        d.values.push_back(c == 1 ? l[0] : l[0] + (l[1] - l[0]) * static_cast<double>(i) / static_cast<double>(c - 1));
+    }
+    if (d.values.empty()) n.fail(has_values ? "values" : "linspace", "an action dimension needs at least one value");
+    for (std::size_t i = 0; i < d.values.size(); ++i)
+      for (std::size_t j = 0; j < i; ++j)
+        if (d.values[i] == d.values[j]) n.fail("values", fmt::format("value {} appears twice", d.values[i]));
+    for (const auto& e : dims)
+      if (e.name == d.name) n.fail("name", fmt::format("duplicate action dimension '{}'", d.name));
+    n.finish();
+    dims.push_back(d);
+  }
+  return ActionSet(std::move(dims));
+}
+
+MetricSpec::Kind metric_kind(const std::string& s) {
+  using K = MetricSpec::Kind;
+  if (s == "mean") return K::mean;
+  if (s == "sum") return K::sum;
+  if (s == "integral") return K::integral;
+  if (s == "first_time") return K::first_time;
+  if (s == "final") return K::final;
+  if (s == "max") return K::max;
+  return K::min;
+}
+
+}  // namespace
+
+std::shared_ptr<const Problem> Problem::load(const std::filesystem::path& file, Registry& registry,
+                                             std::vector<Override> overrides) {
+  auto root = ConfigNode::load_file(file, std::move(overrides));
+  auto p = build(root, registry);
+  const_cast<Problem&>(*p).source_file_ = file;
+  return p;
+}
+
+std::shared_ptr<const Problem> Problem::load_string(const std::string& text, const std::string& display_name,
+                                                    Registry& registry, std::vector<Override> overrides,
+                                                    std::filesystem::path base_dir) {
+  return build(ConfigNode::load_string(text, display_name, std::move(overrides), std::move(base_dir)), registry);
+}
+
+std::shared_ptr<const Problem> Problem::build(ConfigNode root, Registry& registry) {
+  std::shared_ptr<Problem> p(new Problem());
+  p->doc_ = root.shared_document();
+  p->registry_ = &registry;
+  p->name_ = root.string("name");
+  root.string("description", "");
+  for (const auto& lib : root.strings("plugins", {})) {
+    std::filesystem::path f(lib);
+    if (f.is_relative()) f = root.document().base_dir / f;
+    try {
+      registry.load_library(f);
+    } catch (const Error& e) {
+      root.fail("plugins", e.what());
+    }
+  }
+  p->state_ = read_state(root);
+  p->actions_ = read_actions(root);
+  p->dt_ = root.number("dt", 1.0, Range::positive());
+  p->horizon_ = static_cast<int>(root.integer("horizon", Range{1, 1e8}));
+  p->discount_ = root.number("discount", 1.0, Range::unit());
+  p->space_hash_ = mdp::space_hash(p->state_, p->actions_);
+
+  // Initial action: what sensors see as "the last action" before the first step.
+  p->initial_action_.resize(p->actions_.dim_count());
+  auto ia = root.optional_child("initial_action");
+  for (std::size_t d = 0; d < p->actions_.dim_count(); ++d) {
+    const auto& dim = p->actions_.dim(d);
+    p->initial_action_[d] = ia.number(dim.name, dim.values.front());
+  }
+  ia.finish();
+  auto ia_idx = p->actions_.find(p->initial_action_);
+  if (!ia_idx) root.fail("initial_action", "is not in the action set");
+  p->initial_action_index_ = *ia_idx;
+
+  BuildContext mctx{p->state_, p->actions_, p->dt_, {}};
+  p->transition_ = registry.make_transition(mctx, root.child("transition"));
+  p->info_names_ = p->transition_->info_names();
+  BuildContext rctx{p->state_, p->actions_, p->dt_, p->info_names_};
+  p->reward_ = registry.make_reward(rctx, root.child("reward"));
+  p->term_names_ = p->reward_->term_names();
+  p->reward_info_names_ = p->reward_->info_names();
+  p->start_ = registry.make_start(mctx, root.child("start"));
+
+  if (root.has("out_of_bounds")) {
+    auto oob = root.child("out_of_bounds");
+    for (const auto& v : oob.strings("variables")) {
+      auto i = p->state_.find(v);
+      if (!i) oob.fail("variables", fmt::format("'{}' is not a state variable", v));
+      p->oob_dims_.push_back(*i);
+    }
+    if (p->oob_dims_.empty()) oob.fail("variables", "name at least one state variable");
+    const std::string pen = oob.string("penalty", "worst");
+    p->oob_penalty_ = pen == "worst" ? p->reward_->worst() : oob.number("penalty");
+    oob.finish();
+    p->term_names_.push_back("out_of_bounds");
+  }
+
+  auto sensors = root.optional_child("sensors");
+  for (const auto& k : sensors.keys()) {
+    p->sensor_names_.push_back(k);
+    p->sensors_.push_back(registry.make_sensor(rctx, sensors.child(k)));
+  }
+  sensors.finish();
+
+  // Metrics reduce per-step signals: state (end of step), action, info, reward info, terms, reward.
+  auto metrics = root.optional_child("metrics");
+  for (const auto& k : metrics.keys()) {
+    auto m = metrics.child(k);
+    MetricSpec s;
+    s.name = k;
+    s.kind = metric_kind(m.choice("type", {"mean", "sum", "integral", "first_time", "final", "max", "min"}));
+    s.signal = m.string("signal");
+    s.scale = m.number("scale", 1.0);
+    s.unit = m.string("unit", "");
+    auto find_in = [&](const std::vector<std::string>& names, int src) {
+      for (std::size_t i = 0; i < names.size(); ++i)
+        if (names[i] == s.signal) {
+          s.source = src;
+          s.index = i;
+          return true;
+        }
+      return false;
+    };
+    std::vector<std::string> terms;
+    for (const auto& t : p->term_names_) terms.push_back("r_" + t);
+    if (!(s.signal == "reward" ? (s.source = 5, true)
+                               : find_in(p->state_.names(), 0) || find_in(p->actions_.names(), 1) ||
+                                     find_in(p->info_names_, 2) || find_in(p->reward_info_names_, 3) || find_in(terms, 4)))
+      m.fail("signal", fmt::format("unknown signal '{}' (state, action, info, reward info, r_<term> or reward)", s.signal));
+    m.finish();
+    p->metrics_.push_back(s);
+  }
+  metrics.finish();
+
+  auto sc = root.optional_child("scenarios");
+  auto read_set = [&](const char* key, std::uint64_t seed) {
+    auto n = sc.optional_child(key);
+    ScenarioSetSpec s;
+    s.count = static_cast<std::size_t>(n.integer("count", 200, Range{1, 1e7}));
+    s.seed = static_cast<std::uint64_t>(n.integer("seed", static_cast<std::int64_t>(seed), Range{0, 9.0e15}));
+    n.finish();
+    return s;
+  };
+  const auto test = read_set("test", 1001), train = read_set("train", 2002);
+  p->solver_seed_ = static_cast<std::uint64_t>(sc.integer("solver_seed", 3003, Range{0, 9.0e15}));
+  sc.finish();
+  if (test.seed == train.seed) sc.fail("train", "the training and test sets must use different seeds");
+  p->draw_scenarios(p->test_, test);
+  p->draw_scenarios(p->train_, train);
+
+  // Named controllers and the solver are built once here so that `validate` checks them all.
+  auto ctrls = root.optional_child("controllers");
+  for (const auto& k : ctrls.keys()) p->controller_nodes_.emplace_back(k, ctrls.child(k));
+  ctrls.finish();
+  for (const auto& [k, n] : p->controller_nodes_) registry.make_controller(*p, n);
+  if (root.has("solver")) {
+    p->solver_node_ = root.child("solver");
+    registry.make_solver(*p, *p->solver_node_);
+  }
+  root.finish();
+  return p;
+}
+
+void Problem::draw_scenarios(std::vector<std::vector<double>>& out, const ScenarioSetSpec& spec) const {
+  Rng rng(derive_seed(spec.seed, 0));
+  out.assign(spec.count, std::vector<double>(state_.size()));
+  for (auto& x : out) start_->sample(rng, x);
+}
+
+void Problem::sample_start(Rng& rng, std::span<double> x) const { start_->sample(rng, x); }
+
+std::vector<std::string> Problem::sensor_names() const { return sensor_names_; }
+
+std::optional<std::size_t> Problem::find_sensor(std::string_view name) const {
+  for (std::size_t i = 0; i < sensor_names_.size(); ++i)
+    if (sensor_names_[i] == name) return i;
+  return std::nullopt;
+}
+
+std::vector<std::string> Problem::controller_names() const {
+  std::vector<std::string> n;
+  for (const auto& [k, v] : controller_nodes_) n.push_back(k);
+  return n;
+}
+
+std::unique_ptr<Controller> Problem::make_named_controller(const std::string& name) const {
+  for (const auto& [k, n] : controller_nodes_)
+    if (k == name) return registry_->make_controller(*this, n);
+  throw Error(fmt::format("unknown controller '{}' (this problem declares: {}; or use constant:..., policy:FILE)", name,
+                          fmt::join(controller_names(), ", ")));
+}
+
+std::string Problem::solver_type() const {
+  if (!solver_node_) return {};
+  return solver_node_->string("type");
+}
+
+std::unique_ptr<Solver> Problem::make_solver(const std::string& type_override) const {
+  if (!type_override.empty() && (!solver_node_ || type_override != solver_type())) {
+    // Another solver than the file's: it reads its keys from --set solver.* overrides only.
+    ConfigNode empty(YAML::Node(YAML::NodeType::Map), "solver", doc_);
+    return registry_->make_solver(*this, empty, type_override);
+  }
+  if (!solver_node_) throw Error(fmt::format("{}: the problem has no 'solver' section", doc_->file));
+  return registry_->make_solver(*this, *solver_node_);
+}
+
+std::string Problem::resolved_yaml() const { return mdp::resolved_yaml(*doc_); }
+
+Episode Problem::make_episode(std::uint64_t seed) const {
+  Episode ep;
+  ep.x.assign(state_.size(), 0.0);
+  ep.prev.assign(state_.size(), 0.0);
+  ep.action.assign(initial_action_.begin(), initial_action_.end());
+  ep.info.assign(info_names_.size(), 0.0);
+  ep.reward_info.assign(reward_info_names_.size(), 0.0);
+  ep.terms.assign(term_names_.size(), 0.0);
+  ep.sensors.assign(sensors_.size(), 0.0);
+  ep.rng.reseed(seed);
+  return ep;
+}
+
+void Problem::reset(Episode& ep, std::span<const double> x0) const {
+  if (x0.size() != state_.size())
+    throw Error(fmt::format("start state has {} values, the state space has {}", x0.size(), state_.size()));
+  for (std::size_t i = 0; i < x0.size(); ++i) {
+    const auto& d = state_[i];
+    if (!std::isfinite(x0[i])) throw NumericError(fmt::format("start state: {} is {} (not finite)", d.name, x0[i]));
+    if (x0[i] < d.min || x0[i] > d.max)
+      throw Error(fmt::format("start state: {} = {} is outside [{}, {}]", d.name, x0[i], d.min, d.max));
+  }
+  std::copy(x0.begin(), x0.end(), ep.x.begin());
+  std::copy(x0.begin(), x0.end(), ep.prev.begin());
+  std::copy(initial_action_.begin(), initial_action_.end(), ep.action.begin());
+  std::fill(ep.info.begin(), ep.info.end(), 0.0);
+  std::fill(ep.reward_info.begin(), ep.reward_info.end(), 0.0);
+  std::fill(ep.terms.begin(), ep.terms.end(), 0.0);
+  ep.reward = 0.0;
+  ep.last_action = initial_action_index_;
+  ep.t = 0;
+  ep.absorbed = false;
+  ep.terminated = transition_->is_terminal(ep.x);
+}
+
+void Problem::non_finite(const Episode& ep, const char* what, const std::string& name, double v) const {
+  std::string act;
+  for (std::size_t d = 0; d < actions_.dim_count(); ++d)
+    act += fmt::format("{}{}={}", d ? "," : "", actions_.dim(d).name, ep.action[d]);
+  throw NumericError(fmt::format("step {}: {} '{}' became {} (action {}) — non-finite values are never used", ep.t, what,
+                                 name, v, act));
+}
+
+StepOutcome Problem::step(Episode& ep, std::size_t a) const {
+  if (a >= actions_.size()) throw Error(fmt::format("action index {} is outside the action set (size {})", a, actions_.size()));
+  if (ep.terminated) throw Error(fmt::format("step {}: the episode has terminated; reset it first", ep.t));
+  const auto av = actions_.values(a);
+  std::copy(av.begin(), av.end(), ep.action.begin());
+  ep.last_action = a;
+  std::swap(ep.x, ep.prev);  // pointer swap: ep.prev is now the state at the start of this step
+  StepOutcome out;
+  if (ep.absorbed) {
+    std::copy(ep.prev.begin(), ep.prev.end(), ep.x.begin());
+    std::fill(ep.info.begin(), ep.info.end(), 0.0);
+    std::fill(ep.reward_info.begin(), ep.reward_info.end(), 0.0);
+    std::fill(ep.terms.begin(), ep.terms.end(), 0.0);
+    ep.terms.back() = oob_penalty_;
+    out.reward = oob_penalty_;
+    out.absorbed = true;
+  } else {
+    transition_->step(ep.prev, av, ep.x, ep.info, ep.rng);
+    for (std::size_t i = 0; i < ep.x.size(); ++i)
+      if (!std::isfinite(ep.x[i])) non_finite(ep, "state", state_[i].name, ep.x[i]);
+    for (std::size_t i = 0; i < ep.info.size(); ++i)
+      if (!std::isfinite(ep.info[i])) non_finite(ep, "info", info_names_[i], ep.info[i]);
+    bool left = false;
+    for (auto i : oob_dims_)
+      if (ep.x[i] < state_[i].min || ep.x[i] > state_[i].max) left = true;
+    if (left) {
+      ep.absorbed = true;
+      std::fill(ep.info.begin(), ep.info.end(), 0.0);
+      std::fill(ep.reward_info.begin(), ep.reward_info.end(), 0.0);
+      std::fill(ep.terms.begin(), ep.terms.end(), 0.0);
+      ep.terms.back() = oob_penalty_;
+      out.reward = oob_penalty_;
+      out.absorbed = true;
+    } else {
+      const std::size_t nterms = reward_->term_names().size();
+      out.reward = reward_->evaluate(ep.prev, av, ep.x, ep.info, std::span<double>(ep.terms.data(), nterms), ep.reward_info);
+      if (!oob_dims_.empty()) ep.terms.back() = 0.0;
+      if (!std::isfinite(out.reward)) non_finite(ep, "reward", "reward", out.reward);
+      for (std::size_t i = 0; i < ep.reward_info.size(); ++i)
+        if (!std::isfinite(ep.reward_info[i])) non_finite(ep, "reward info", reward_info_names_[i], ep.reward_info[i]);
+    }
+  }
+  ++ep.t;
+  ep.reward = out.reward;
+  out.terminated = !ep.absorbed && transition_->is_terminal(ep.x);
+  ep.terminated = out.terminated;
+  out.truncated = !out.terminated && ep.t >= horizon_;
+  return out;
+}
+
+Observation Problem::observe(Episode& ep) const {
+  for (std::size_t i = 0; i < sensors_.size(); ++i) ep.sensors[i] = sensors_[i]->read(ep.x, ep.action);
+  return Observation{ep.x, ep.sensors, ep.action, ep.t};
+}
+
+double Problem::signal(const Episode& ep, const MetricSpec& m) const {
+  switch (m.source) {
+    case 0: return ep.x[m.index];
+    case 1: return ep.action[m.index];
+    case 2: return ep.info[m.index];
+    case 3: return ep.reward_info[m.index];
+    case 4: return ep.terms[m.index];
+    default: return ep.reward;
+  }
+}
+
+}  // namespace mdp
