@@ -528,20 +528,38 @@ std::size_t ZohStepper::flow_index(std::span<const double> f) const {
 
 namespace {
 
-/// out = M [x; tb; vent; 1] for an n x (n + nb + np + 1) row-major block.
-template <std::size_t N, class Vent>
-inline void apply_fixed(const double* M, std::size_t stride, std::size_t nb, std::size_t np,
-                        const double* x, const double* tb, const Vent& vent, double* out) noexcept {
+constexpr std::size_t kRuntime = ~std::size_t{0};
+
+/// out = M [x; tb; vent; 1] for an N x (N + nb + np + 1) row-major block. NB / NP are the
+/// boundary and port counts when known at compile time, kRuntime otherwise.
+template <std::size_t N, std::size_t NB, std::size_t NP, class Vent>
+inline void apply_fixed(const double* M, std::size_t nb_rt, std::size_t np_rt, const double* x,
+                        const double* tb, const Vent& vent, double* out) noexcept {
+  const std::size_t nb = NB == kRuntime ? nb_rt : NB;
+  const std::size_t np = NP == kRuntime ? np_rt : NP;
+  const std::size_t stride = N + nb + np + 1;
+  // The exogenous part is summed first and the state part as a separate (pairwise) sum,
+  // keeping the x -> x_next dependency chain short for closed-loop stepping.
   double r[N];
   for (std::size_t i = 0; i < N; ++i) {
     const double* row = M + i * stride;
-    double acc = row[stride - 1];
-    for (std::size_t j = 0; j < N; ++j) acc += row[j] * x[j];
+    double ex = row[stride - 1];
     const double* rb = row + N;
-    for (std::size_t j = 0; j < nb; ++j) acc += rb[j] * tb[j];
+    for (std::size_t j = 0; j < nb; ++j) ex += rb[j] * tb[j];
     const double* rv = rb + nb;
-    for (std::size_t p = 0; p < np; ++p) acc += rv[p] * vent(p);
-    r[i] = acc;
+    for (std::size_t p = 0; p < np; ++p) ex += rv[p] * vent(p);
+    double sx;
+    if constexpr (N == 1) {
+      sx = row[0] * x[0];
+    } else if constexpr (N == 2) {
+      sx = row[0] * x[0] + row[1] * x[1];
+    } else if constexpr (N == 3) {
+      sx = (row[0] * x[0] + row[1] * x[1]) + row[2] * x[2];
+    } else {
+      sx = (row[0] * x[0] + row[1] * x[1]) + (row[2] * x[2] + row[3] * x[3]);
+      for (std::size_t j = 4; j < N; ++j) sx += row[j] * x[j];
+    }
+    r[i] = ex + sx;
   }
   for (std::size_t i = 0; i < N; ++i) out[i] = r[i];
 }
@@ -574,12 +592,16 @@ inline void apply_generic(const double* M, std::size_t n, std::size_t stride, st
 template <class Vent>
 inline void apply(const double* M, std::size_t n, std::size_t stride, std::size_t nb, std::size_t np,
                   const double* x, const double* tb, const Vent& vent, double* out) noexcept {
+  // Fully unrolled fast paths for the paper cabin (2 states, 1 boundary, 1 port) and the
+  // two-zone cabin (3 states, 1 boundary, 2 ports).
+  if (n == 2 && nb == 1 && np == 1) return apply_fixed<2, 1, 1>(M, nb, np, x, tb, vent, out);
+  if (n == 3 && nb == 1 && np == 2) return apply_fixed<3, 1, 2>(M, nb, np, x, tb, vent, out);
   switch (n) {
-    case 1: apply_fixed<1>(M, stride, nb, np, x, tb, vent, out); return;
-    case 2: apply_fixed<2>(M, stride, nb, np, x, tb, vent, out); return;
-    case 3: apply_fixed<3>(M, stride, nb, np, x, tb, vent, out); return;
-    case 4: apply_fixed<4>(M, stride, nb, np, x, tb, vent, out); return;
-    default: apply_generic(M, n, stride, nb, np, x, tb, vent, out); return;
+    case 1: return apply_fixed<1, kRuntime, kRuntime>(M, nb, np, x, tb, vent, out);
+    case 2: return apply_fixed<2, kRuntime, kRuntime>(M, nb, np, x, tb, vent, out);
+    case 3: return apply_fixed<3, kRuntime, kRuntime>(M, nb, np, x, tb, vent, out);
+    case 4: return apply_fixed<4, kRuntime, kRuntime>(M, nb, np, x, tb, vent, out);
+    default: return apply_generic(M, n, stride, nb, np, x, tb, vent, out);
   }
 }
 

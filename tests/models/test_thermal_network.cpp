@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -347,27 +348,34 @@ TEST(ThermalNetwork, TwoZoneSteadyStateMatchesHandSolvedSystem) {
   EXPECT_NEAR(net.heat_pump_power(0, xq, u), If * (Tvf - 25.0) - 0.5 * If * (Ta - 25.0), 1e-9);
 }
 
-TEST(ZohStepper, GenericPathMatchesRk4ForLargerNetwork) {
-  // A chain of 6 dynamic nodes (exercises the n > 4 path and aliasing x == x_next).
+TEST(ZohStepper, ChainNetworksOfAllSizesMatchRk4) {
+  // Chains of 1..6 dynamic nodes exercise every kernel (n = 1..4 unrolled, n > 4 generic)
+  // and aliasing x == x_next.
   auto name = [](int i) { return std::string{'n', static_cast<char>('0' + i)}; };
-  ThermalNetworkSpec s;
-  s.add_boundary_node("amb");
-  for (int i = 0; i < 6; ++i) s.add_dynamic_node(name(i), 5000.0 + 1000.0 * i);
-  s.add_conductance("amb", "n0", 20.0);
-  for (int i = 0; i < 5; ++i) s.add_conductance(name(i), name(i + 1), 15.0 + i);
-  s.add_heat_source("n5", 100.0);
-  s.add_port("p", "n3", "amb");
-  const ThermalNetwork net(std::move(s));
-  const ZohStepper zoh(net, 3.0, {{40.0}});
-  const std::array<double, 1> amb{5.0};
-  const std::array<PortInput, 1> port{{{40.0, 30.0, 0.0}}};
-  const Inputs u{amb, port};
-  std::vector<double> xz(6, 20.0), xr(6, 20.0);
-  for (int i = 0; i < 200; ++i) {
-    zoh.step(0, xz.data(), u, xz.data());
-    xr = rk4_integrate(net, xr, u, 3.0, 30);
+  for (int n = 1; n <= 6; ++n) {
+    ThermalNetworkSpec s;
+    s.add_boundary_node("amb");
+    for (int i = 0; i < n; ++i) s.add_dynamic_node(name(i), 5000.0 + 1000.0 * i);
+    s.add_conductance("amb", name(0), 20.0);
+    for (int i = 0; i + 1 < n; ++i) s.add_conductance(name(i), name(i + 1), 15.0 + i);
+    s.add_heat_source(name(n - 1), 100.0);
+    s.add_port("p", name(std::min(3, n - 1)), "amb");
+    const ThermalNetwork net(std::move(s));
+    const ZohStepper zoh(net, 3.0, {{40.0}});
+    const std::array<double, 1> amb{5.0};
+    const std::array<PortInput, 1> port{{{40.0, 30.0, 0.0}}};
+    const Inputs u{amb, port};
+    const auto nn = static_cast<std::size_t>(n);
+    std::vector<double> xz(nn, 20.0), xr(nn, 20.0);
+    for (int i = 0; i < 200; ++i) {
+      zoh.step(0, xz.data(), u, xz.data());
+      xr = rk4_integrate(net, xr, u, 3.0, 30);
+    }
+    for (std::size_t i = 0; i < nn; ++i) EXPECT_NEAR(xz[i], xr[i], 1e-6) << "n=" << n << " i=" << i;
+    const std::vector<double> xs = net.steady_state(u);
+    for (int i = 0; i < 20000; ++i) zoh.step(0, xz.data(), u, xz.data());
+    for (std::size_t i = 0; i < nn; ++i) EXPECT_NEAR(xz[i], xs[i], 1e-8) << "n=" << n << " i=" << i;
   }
-  for (std::size_t i = 0; i < 6; ++i) EXPECT_NEAR(xz[i], xr[i], 1e-6);
 }
 
 // ---------------------------------------------------------------------------------------------
