@@ -228,9 +228,11 @@ class ZohStepper {
 
   /// Exact heat (J) received by each dynamic node over the step (sum of the integrated
   /// conduction, source and port flows), = dt * net_heat_inflow(mean state). Equals
-  /// C_i (x_next_i - x_i). The flows of index k are used. Does not allocate for n <= 64.
+  /// C_i (x_next_i - x_i). The flows of index k are used. Checks u; allocates (not for
+  /// the hot loop).
   void node_heat_over_step(std::size_t k, const double* x, const Inputs& u, double* heat) const;
-  /// Exact heat-pump energy (J, signed) of port p over the step, = dt * Q_h(mean state).
+  /// Exact heat-pump energy (J, signed) of port p over the step, = dt * Q_h(mean state)
+  /// (Q_h is affine in the state). Checks u; allocates.
   [[nodiscard]] double heat_pump_energy_over_step(std::size_t k, std::size_t port, const double* x,
                                                   const Inputs& u) const;
 
