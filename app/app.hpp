@@ -34,5 +34,11 @@ using CommandAdder = void (*)(CLI::App& app, Context& ctx);
 void add_validate_command(CLI::App& app, Context& ctx);
 void add_list_command(CLI::App& app, Context& ctx);
 void add_simulate_command(CLI::App& app, Context& ctx);
+void add_evaluate_command(CLI::App& app, Context& ctx);  // cmd_evaluate.cpp
+void add_train_command(CLI::App& app, Context& ctx);     // cmd_train.cpp
+void add_tune_command(CLI::App& app, Context& ctx);      // cmd_tune.cpp
+void add_compare_command(CLI::App& app, Context& ctx);   // cmd_compare.cpp
+void add_sweep_command(CLI::App& app, Context& ctx);     // cmd_sweep.cpp
+void add_bench_command(CLI::App& app, Context& ctx);     // cmd_bench.cpp
 
 }  // namespace mdp::app

@@ -13,7 +13,10 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   try {
     mdp::register_all_plugins(ctx.registry);
-    for (auto add : {&mdp::app::add_validate_command, &mdp::app::add_list_command, &mdp::app::add_simulate_command})
+    using namespace mdp::app;
+    for (auto add : {&add_validate_command, &add_list_command, &add_simulate_command, &add_evaluate_command,
+                     &add_train_command, &add_tune_command, &add_compare_command, &add_sweep_command,
+                     &add_bench_command})
       add(app, ctx);
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,5 +1,9 @@
-# Test executables by module; each adds its tests to CTest.
-add_subdirectory(core)
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/models/CMakeLists.txt)
-  add_subdirectory(models)
-endif()
+# Every folder under tests/ with a CMakeLists.txt is a test module (fuzz is built separately).
+file(GLOB children RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*)
+list(SORT children)
+foreach(child ${children})
+  if(IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${child} AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${child}/CMakeLists.txt
+     AND NOT child STREQUAL "fuzz")
+    add_subdirectory(${child})
+  endif()
+endforeach()

@@ -1,0 +1,7 @@
+#include "mdp/plugins/rl.hpp"
+
+namespace mdp::rl {
+
+void register_plugins(Registry&) {}
+
+}  // namespace mdp::rl
