@@ -118,10 +118,10 @@ std::shared_ptr<const Problem> Problem::build(ConfigNode root, Registry& registr
   if (!ia_idx) root.fail("initial_action", "is not in the action set");
   p->initial_action_index_ = *ia_idx;
 
-  BuildContext mctx{p->state_, p->actions_, p->dt_, {}};
+  BuildContext mctx{p->state_, p->actions_, p->dt_, {}, nullptr};
   p->transition_ = registry.make_transition(mctx, root.child("transition"));
   p->info_names_ = p->transition_->info_names();
-  BuildContext rctx{p->state_, p->actions_, p->dt_, p->info_names_};
+  BuildContext rctx{p->state_, p->actions_, p->dt_, p->info_names_, p->transition_.get()};
   p->reward_ = registry.make_reward(rctx, root.child("reward"));
   p->term_names_ = p->reward_->term_names();
   p->reward_info_names_ = p->reward_->info_names();

@@ -23,6 +23,9 @@ struct BuildContext {
   double dt;
   /// The transition's info names (for rewards and sensors that read them); empty for transitions.
   std::vector<std::string> transition_info;
+  /// The built transition, for rewards and sensors that derive bounds from the model (e.g. the
+  /// cabin reward's worst case); null while the transition itself is built.
+  const Transition* transition = nullptr;
 };
 
 template <class T>
