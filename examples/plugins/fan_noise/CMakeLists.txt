@@ -1,0 +1,10 @@
+# An out-of-tree reward plugin built against the installed libmdp package:
+#   cmake -S examples/plugins/fan_noise -B build-fan-noise -DCMAKE_PREFIX_PATH=<libmdp prefix>
+#   cmake --build build-fan-noise
+cmake_minimum_required(VERSION 3.25)
+project(mdp_fan_noise LANGUAGES CXX)
+set(CMAKE_CXX_STANDARD 20)
+find_package(libmdp REQUIRED)
+add_library(mdp_fan_noise MODULE fan_noise.cpp)
+target_compile_options(mdp_fan_noise PRIVATE -Wall -Wextra -Wpedantic)
+target_link_libraries(mdp_fan_noise PRIVATE libmdp::core)
