@@ -1,0 +1,181 @@
+// The thermal-network transition. Everything that depends on the action set is resolved at
+// build time; step() is a few loads, one cached ZOH matvec and the mixing balance.
+#include "mdp/cabin/thermal_transition.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+namespace mdp::cabin {
+namespace {
+
+models::ZohStepper make_stepper(const BoundNetwork& b, const ActionSet& actions, double dt) {
+  std::vector<std::vector<double>> flows;
+  for (std::size_t a = 0; a < actions.size(); ++a) {
+    std::vector<double> f;
+    for (const auto& p : b.ports) f.push_back(actions.value(a, p.flow_dim));
+    flows.push_back(std::move(f));
+  }
+  if (b.ports.empty()) flows.push_back({});
+  return models::ZohStepper(models::ThermalNetwork(b.spec), dt, flows);
+}
+
+}  // namespace
+
+ThermalNetworkTransition::ThermalNetworkTransition(const BuildContext& ctx, const ConfigNode& node)
+    : bound_(read_network(node, ctx.state, ctx.actions)), stepper_(make_stepper(bound_, ctx.actions, ctx.dt)) {
+  integrator_ = node.choice("integrator", {"exact", "rk4"}, "exact") == "rk4" ? Integrator::rk4 : Integrator::exact;
+  substeps_ = static_cast<int>(node.integer("rk4_substeps", 10, Range{1, 100000}));
+  dt_ = ctx.dt;
+  air_c_ = bound_.spec.air.fan_conductance(1.0);
+  n_ = bound_.dynamic_state.size();
+  nb_ = bound_.boundary.size();
+  np_ = bound_.ports.size();
+  if (n_ > kMaxDynamic || nb_ > kMaxBoundary || np_ > kMaxPorts)
+    node.fail("nodes", fmt::format("at most {} dynamic nodes, {} boundary nodes and {} ports are supported", kMaxDynamic,
+                                   kMaxBoundary, kMaxPorts));
+  identity_state_ = true;
+  for (std::size_t i = 0; i < n_; ++i) identity_state_ = identity_state_ && bound_.dynamic_state[i] == i;
+
+  // Flow lookup: mixed radix over the distinct flow dimensions (ports may share one).
+  for (const auto& p : bound_.ports) {
+    auto it = std::find(flow_dims_.begin(), flow_dims_.end(), p.flow_dim);
+    if (it == flow_dims_.end()) {
+      flow_dims_.push_back(p.flow_dim);
+      flow_values_.push_back(ctx.actions.dim(p.flow_dim).values);
+      it = flow_dims_.end() - 1;
+    }
+    port_flow_dim_.push_back(static_cast<std::size_t>(it - flow_dims_.begin()));
+  }
+  std::size_t keys = 1;
+  for (const auto& v : flow_values_) {
+    flow_stride_.push_back(keys);
+    keys *= v.size();
+  }
+  key_flow_.assign(keys, 0);
+  key_port_flow_.assign(keys * np_, 0.0);
+  std::vector<double> f(np_);
+  for (std::size_t key = 0; key < keys; ++key) {
+    for (std::size_t p = 0; p < np_; ++p) {
+      const std::size_t d = port_flow_dim_[p];
+      f[p] = flow_values_[d][(key / flow_stride_[d]) % flow_values_[d].size()];
+      key_port_flow_[key * np_ + p] = f[p];
+    }
+    // Every key is reachable: each flow dimension's values all occur in the product set.
+    key_flow_[key] = stepper_.flow_index(f);
+  }
+
+  info_names_.push_back("Q_h");
+  if (np_ > 1)
+    for (const auto& p : bound_.ports) info_names_.push_back("Q_h_" + p.name);
+  state_dims_ = ctx.state.dims();
+  action_dims_ = ctx.actions.dim_count();
+  for (std::size_t a = 0; a < ctx.actions.size(); ++a) {
+    auto v = ctx.actions.values(a);
+    action_table_.insert(action_table_.end(), v.begin(), v.end());
+  }
+}
+
+std::size_t ThermalNetworkTransition::flow_key(std::span<const double> action) const noexcept {
+  std::size_t key = 0;
+  for (std::size_t d = 0; d < flow_dims_.size(); ++d) {
+    const double v = action[flow_dims_[d]];
+    const auto& vals = flow_values_[d];
+    std::size_t c = 0;
+    // Values come from the action table, so they compare equal; an unknown value maps to the last.
+    while (c + 1 < vals.size() && vals[c] != v) ++c;
+    key += c * flow_stride_[d];
+  }
+  return key;
+}
+
+void ThermalNetworkTransition::step(std::span<const double> x, std::span<const double> action,
+                                    std::span<double> x_next, std::span<double> info, Rng&) const {
+  const double* xs = x.data();
+  const std::size_t key = flow_key(action);
+  const double* flow = key_port_flow_.data() + key * np_;
+  double tb[kMaxBoundary], vent[kMaxPorts], ar[kMaxPorts];
+  for (std::size_t j = 0; j < nb_; ++j) tb[j] = bound_.boundary[j].at(xs);
+  // Heat-pump power at the start of the step (mixing-chamber balance, paper eq. hb_x).
+  double q_total = 0.0;
+  for (std::size_t p = 0; p < np_; ++p) {
+    const PortBinding& pb = bound_.ports[p];
+    vent[p] = action[pb.vent_dim];
+    ar[p] = pb.recirc_dim == npos ? pb.fixed_recirculation : action[pb.recirc_dim];
+    const double I = air_c_ * flow[p];
+    const double t_ret = pb.return_air.at(xs);
+    const double q = I * (vent[p] - t_ret) - (1.0 - ar[p]) * I * (pb.fresh_air.at(xs) - t_ret);
+    q_total += q;
+    if (np_ > 1) info[1 + p] = q;
+  }
+  info[0] = q_total;
+
+  if (x_next.data() != xs) std::copy(x.begin(), x.end(), x_next.begin());
+  double xd[kMaxDynamic], xn[kMaxDynamic];
+  const double* x0 = xs;
+  if (!identity_state_) {
+    for (std::size_t i = 0; i < n_; ++i) xd[i] = xs[bound_.dynamic_state[i]];
+    x0 = xd;
+  }
+  if (integrator_ == Integrator::exact) {
+    stepper_.step(key_flow_[key], x0, tb, vent, xn);
+  } else {
+    // RK4 on the graph-evaluated derivative: independent of the ZOH assembly.
+    models::PortInput pin[kMaxPorts];
+    for (std::size_t p = 0; p < np_; ++p) pin[p] = {flow[p], vent[p], ar[p]};
+    const models::Inputs u{std::span<const double>(tb, nb_), std::span<const models::PortInput>(pin, np_)};
+    const auto& net = stepper_.network();
+    double k1[kMaxDynamic], k2[kMaxDynamic], k3[kMaxDynamic], k4[kMaxDynamic], tmp[kMaxDynamic];
+    std::copy(x0, x0 + n_, xn);
+    const double h = dt_ / substeps_;
+    for (int s = 0; s < substeps_; ++s) {
+      net.derivative(xn, u, k1);
+      for (std::size_t i = 0; i < n_; ++i) tmp[i] = xn[i] + 0.5 * h * k1[i];
+      net.derivative(tmp, u, k2);
+      for (std::size_t i = 0; i < n_; ++i) tmp[i] = xn[i] + 0.5 * h * k2[i];
+      net.derivative(tmp, u, k3);
+      for (std::size_t i = 0; i < n_; ++i) tmp[i] = xn[i] + h * k3[i];
+      net.derivative(tmp, u, k4);
+      for (std::size_t i = 0; i < n_; ++i) xn[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+    }
+  }
+  for (std::size_t i = 0; i < n_; ++i) x_next[bound_.dynamic_state[i]] = xn[i];
+}
+
+std::optional<double> ThermalNetworkTransition::max_abs_info(std::string_view info, std::size_t action) const {
+  std::size_t only = npos;  // npos: the total over ports
+  if (info != "Q_h") {
+    bool found = false;
+    for (std::size_t p = 0; p < np_ && np_ > 1; ++p)
+      if (info == "Q_h_" + bound_.ports[p].name) only = p, found = true;
+    if (!found) return std::nullopt;
+  }
+  // Q_h is affine in the state: c0 + sum_i c_i x_i; its extremes over the box are at corners.
+  const double* a = action_table_.data() + action * action_dims_;
+  std::vector<double> c(state_dims_.size(), 0.0);
+  double c0 = 0.0;
+  std::size_t key = flow_key(std::span<const double>(a, action_dims_));
+  for (std::size_t p = 0; p < np_; ++p) {
+    if (only != npos && p != only) continue;
+    const PortBinding& pb = bound_.ports[p];
+    const double I = air_c_ * key_port_flow_[key * np_ + p];
+    const double ar = pb.recirc_dim == npos ? pb.fixed_recirculation : a[pb.recirc_dim];
+    c0 += I * a[pb.vent_dim];
+    auto add = [&](const TemperatureSource& s, double w) {
+      if (s.state == npos) c0 += w * s.fixed;
+      else c[s.state] += w;
+    };
+    add(pb.return_air, -I * ar);
+    add(pb.fresh_air, -I * (1.0 - ar));
+  }
+  double hi = c0, lo = c0;
+  for (std::size_t i = 0; i < c.size(); ++i) {
+    hi += std::max(c[i] * state_dims_[i].min, c[i] * state_dims_[i].max);
+    lo += std::min(c[i] * state_dims_[i].min, c[i] * state_dims_[i].max);
+  }
+  return std::max(std::fabs(hi), std::fabs(lo));
+}
+
+}  // namespace mdp::cabin
