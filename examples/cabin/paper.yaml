@@ -70,3 +70,19 @@ metrics:
 
 # controllers: (hand-coded controllers: added by the controllers engineer)
 # solver: (the learning solver: added by the RL engineer)
+
+# Hand-coded baselines (paper, "Evaluation"): each law with each sensor. Laws, defaults and the
+# recirculation rule are in docs/controllers.md; tune with `mdp tune ... --controller NAME`.
+controllers:
+  bang-bang-air: {type: bang-bang, sensor: air}
+  bang-bang-avg: {type: bang-bang, sensor: avg}
+  bang-bang-et: {type: bang-bang, sensor: et}
+  proportional-air: {type: proportional, sensor: air}
+  proportional-avg: {type: proportional, sensor: avg}
+  proportional-et: {type: proportional, sensor: et}
+  commercial-air: {type: commercial, sensor: air}
+  commercial-avg: {type: commercial, sensor: avg}
+  commercial-et: {type: commercial, sensor: et}
+  fuzzy-air: {type: fuzzy, sensor: air, rules: fuzzy.fll}
+  fuzzy-avg: {type: fuzzy, sensor: avg, rules: fuzzy.fll}
+  fuzzy-et: {type: fuzzy, sensor: et, rules: fuzzy.fll}

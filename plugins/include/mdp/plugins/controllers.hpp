@@ -2,6 +2,6 @@
 #include "mdp/registry.hpp"
 
 namespace mdp::controllers {
-/// Registers this module's plugins.
+/// Registers the hand-coded HVAC controllers: "bang-bang", "proportional", "commercial", "fuzzy".
 void register_plugins(Registry& registry);
 }  // namespace mdp::controllers

@@ -1,0 +1,98 @@
+#include "laws.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace mdp::controllers {
+namespace {
+
+/// Bang-bang and proportional share the vent rule: the extreme vent temperature towards the target
+/// outside the band; inside it, the hold law target + offset + gain (target - T_s).
+class BandController : public HvacController {
+ protected:
+  enum : std::size_t { target, band, fan_high, fan_low, vent_heat, vent_cool, hold_offset, hold_gain, next };
+
+  BandController(const Problem& p, const ConfigNode& node) : HvacController(p, node, {}) {
+    const double t = node.number("target", 24.0);
+    params_.add(node, "target", t, t - 4.0, t + 4.0, "set point of the sensor, degC");
+    params_.add(node, "band", 1.0, 0.05, 5.0, "half-width of the band where the fan is low and the vent holds, K");
+    params_.add(node, "fan_high", io_.flow_max(), io_.flow_min(), io_.flow_max(), "fan flow far from the target");
+    params_.add(node, "fan_low", io_.flow_min(), io_.flow_min(), io_.flow_max(), "fan flow at the target");
+    params_.add(node, "vent_heat", io_.vent_max(), io_.vent_min(), io_.vent_max(), "vent temperature when too cold");
+    params_.add(node, "vent_cool", io_.vent_min(), io_.vent_min(), io_.vent_max(), "vent temperature when too hot");
+    params_.add(node, "hold_offset", 0.0, -15.0, 15.0, "hold vent temperature minus target, K");
+    params_.add(node, "hold_gain", 0.0, 0.0, 20.0, "hold vent temperature per K of error, K/K");
+  }
+
+  /// Error e = target - T_s (positive: too cold) and the vent temperature for it.
+  double vent(double e) const {
+    if (e > params_[band]) return params_[vent_heat];
+    if (e < -params_[band]) return params_[vent_cool];
+    return params_[target] + params_[hold_offset] + params_[hold_gain] * e;
+  }
+};
+
+class BangBang final : public BandController {
+ public:
+  BangBang(const Problem& p, const ConfigNode& node) : BandController(p, node) {}
+  std::size_t act(const Observation& o) override {
+    const double e = params_[target] - io_.sensor(o);
+    const double fan = std::fabs(e) > params_[band] ? params_[fan_high] : params_[fan_low];
+    return io_.action(o, fan, vent(e));
+  }
+  std::unique_ptr<Controller> clone() const override { return std::make_unique<BangBang>(*this); }
+};
+
+/// v = fan_high - (fan_high - fan_low) exp(-|e| / fan_scale): the paper's 100 - 99 exp(-|T_s - 24| / 10).
+class Proportional final : public BandController {
+ public:
+  Proportional(const Problem& p, const ConfigNode& node) : BandController(p, node) {
+    scale_ = params_.add(node, "fan_scale", 10.0, 0.5, 50.0, "e-folding error of the fan curve, K");
+  }
+  std::size_t act(const Observation& o) override {
+    const double e = params_[target] - io_.sensor(o);
+    const double fan = params_[fan_high] - (params_[fan_high] - params_[fan_low]) * std::exp(-std::fabs(e) / params_[scale_]);
+    return io_.action(o, fan, vent(e));
+  }
+  std::unique_ptr<Controller> clone() const override { return std::make_unique<Proportional>(*this); }
+
+ private:
+  std::size_t scale_ = 0;
+};
+
+/// Our stand-in for the paper's unpublished commercial specification: an automatic climate-control
+/// law with a blower dead band and a slower fan curve than the proportional one (so it always blows
+/// less), and a target outlet temperature proportional to the error with ambient compensation.
+class Commercial final : public HvacController {
+ public:
+  enum : std::size_t { target, dead_band, fan_high, fan_low, fan_scale, vent_gain, ambient_gain, vent_max, vent_min };
+  Commercial(const Problem& p, const ConfigNode& node) : HvacController(p, node, {StateRole::ambient}) {
+    const double t = node.number("target", 24.0);
+    params_.add(node, "target", t, t - 4.0, t + 4.0, "set point of the sensor, degC");
+    params_.add(node, "dead_band", 1.0, 0.0, 5.0, "error below which the fan stays at fan_low, K");
+    params_.add(node, "fan_high", io_.flow_max(), io_.flow_min(), io_.flow_max(), "fan flow the curve tends to");
+    params_.add(node, "fan_low", io_.flow_min(), io_.flow_min(), io_.flow_max(), "fan flow inside the dead band");
+    params_.add(node, "fan_scale", 20.0, 0.5, 60.0, "e-folding error of the fan curve beyond the dead band, K");
+    params_.add(node, "vent_gain", 4.0, 0.0, 30.0, "outlet temperature per K of error, K/K");
+    params_.add(node, "ambient_gain", 0.3, 0.0, 3.0, "outlet temperature per K of (target - ambient), K/K");
+    params_.add(node, "vent_max", io_.vent_max(), io_.vent_min(), io_.vent_max(), "highest outlet temperature");
+    params_.add(node, "vent_min", io_.vent_min(), io_.vent_min(), io_.vent_max(), "lowest outlet temperature");
+  }
+  std::size_t act(const Observation& o) override {
+    const double e = params_[target] - io_.sensor(o);
+    const double over = std::max(0.0, std::fabs(e) - params_[dead_band]);
+    const double fan = params_[fan_low] + (params_[fan_high] - params_[fan_low]) * (1.0 - std::exp(-over / params_[fan_scale]));
+    double vent = params_[target] + params_[vent_gain] * e + params_[ambient_gain] * (params_[target] - io_.state(o, StateRole::ambient));
+    vent = std::min(std::max(vent, params_[vent_min]), params_[vent_max]);  // not std::clamp: min may exceed max
+    return io_.action(o, fan, vent);
+  }
+  std::unique_ptr<Controller> clone() const override { return std::make_unique<Commercial>(*this); }
+};
+
+}  // namespace
+
+std::unique_ptr<Controller> make_bang_bang(const Problem& p, const ConfigNode& n) { return std::make_unique<BangBang>(p, n); }
+std::unique_ptr<Controller> make_proportional(const Problem& p, const ConfigNode& n) { return std::make_unique<Proportional>(p, n); }
+std::unique_ptr<Controller> make_commercial(const Problem& p, const ConfigNode& n) { return std::make_unique<Commercial>(p, n); }
+
+}  // namespace mdp::controllers
