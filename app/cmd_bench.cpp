@@ -1,12 +1,145 @@
-// mdp bench: not built yet (its issue replaces this file).
+// mdp bench: steps per second of a problem's inner loops. Each measured loop is a section in
+// bench_sections() (later sections, e.g. learning steps, are added to that list); every section
+// runs single-threaded on preallocated buffers, so the timed loop allocates nothing.
+#include <algorithm>
+#include <chrono>
+#include <ctime>
+#include <functional>
+#include <limits>
+
+#include <fmt/format.h>
+
 #include "app.hpp"
+#include "mdp/problem.hpp"
 
 namespace mdp::app {
+namespace {
 
-void add_bench_command(CLI::App& app, Context&) {
-  auto* cmd = app.add_subcommand("bench", "benchmark simulation and learning speed (not available yet)");
-  cmd->allow_extras();
-  cmd->callback([] { throw Error("mdp bench is not available in this build yet"); });
+struct BenchConfig {
+  const Problem& problem;
+  long steps = 0;
+  std::size_t action = 0;  ///< the fixed action's index
+  std::uint64_t seed = 1;
+};
+
+struct BenchRun {
+  long steps = 0;
+  double seconds = 0.0;       ///< thread CPU time
+  double wall_seconds = 0.0;
+  double checksum = 0.0;  ///< printed so the loop cannot be optimised away
+};
+
+struct BenchSection {
+  std::string name;
+  std::string description;
+  std::function<BenchRun(const BenchConfig&)> run;
+};
+
+/// This thread's CPU time: the one-core figure, unaffected by other processes sharing the machine.
+double cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+using Clock = std::chrono::steady_clock;
+struct Timer {
+  Clock::time_point wall = Clock::now();
+  double cpu = cpu_seconds();
+};
+
+/// Transition::step alone (virtual call, no reward, no checks). Random actions are drawn inside the
+/// loop with the project's Rng (a few ns of the figure).
+BenchRun transition_loop(const BenchConfig& c, bool random) {
+  const Problem& p = c.problem;
+  const Transition& T = p.transition();
+  const auto& A = p.actions();
+  std::vector<double> x = p.test_scenarios().front(), xn(x.size()), info(p.info_names().size());
+  Rng rng(c.seed), step_rng(c.seed + 1);
+  const auto fixed = A.values(c.action);
+  const Timer t0;
+  for (long s = 0; s < c.steps; ++s) {
+    const auto a = random ? A.values(static_cast<std::size_t>(rng.below(A.size()))) : fixed;
+    T.step(x, a, xn, info, step_rng);
+    x.swap(xn);
+  }
+  return {c.steps, cpu_seconds() - t0.cpu, std::chrono::duration<double>(Clock::now() - t0.wall).count(), x[0] + (info.empty() ? 0.0 : info[0])};
+}
+
+/// Problem::step: transition, checks, out-of-bounds, reward; episodes restart over the test set.
+BenchRun problem_loop(const BenchConfig& c, bool random) {
+  const Problem& p = c.problem;
+  const auto& starts = p.test_scenarios();
+  Episode ep = p.make_episode(c.seed);
+  Rng rng(c.seed);
+  std::size_t next = 0;
+  p.reset(ep, starts[next++ % starts.size()]);
+  double sum = 0.0;
+  const Timer t0;
+  for (long s = 0; s < c.steps; ++s) {
+    const std::size_t a = random ? static_cast<std::size_t>(rng.below(p.actions().size())) : c.action;
+    const StepOutcome o = p.step(ep, a);
+    sum += o.reward;
+    if (o.terminated || o.truncated) p.reset(ep, starts[next++ % starts.size()]);
+  }
+  return {c.steps, cpu_seconds() - t0.cpu, std::chrono::duration<double>(Clock::now() - t0.wall).count(), sum};
+}
+
+std::vector<BenchSection> bench_sections() {
+  return {
+      {"transition-fixed", "Transition::step, one fixed action", [](const BenchConfig& c) { return transition_loop(c, false); }},
+      {"transition-random", "Transition::step, uniform random actions", [](const BenchConfig& c) { return transition_loop(c, true); }},
+      {"problem-fixed", "Problem::step (transition + reward + checks), fixed action",
+       [](const BenchConfig& c) { return problem_loop(c, false); }},
+      {"problem-random", "Problem::step, uniform random actions", [](const BenchConfig& c) { return problem_loop(c, true); }},
+  };
+}
+
+}  // namespace
+
+void add_bench_command(CLI::App& app, Context& ctx) {
+  struct Opts {
+    ProblemOptions problem;
+    long steps = 20'000'000;
+    long action = -1;
+    int repeat = 3;
+    std::vector<std::string> only;
+  };
+  auto o = std::make_shared<Opts>();
+  auto* cmd = app.add_subcommand("bench", "steps per second of the problem's inner loops (one core)");
+  add_problem_options(*cmd, o->problem);
+  cmd->add_option("--steps", o->steps, "steps per timed run (default 2e7)")->check(CLI::Range(1L, std::numeric_limits<long>::max()));
+  cmd->add_option("--action", o->action, "fixed action index (default: the problem's initial_action)");
+  cmd->add_option("--repeat", o->repeat, "timed runs per section; the fastest is reported (default 3)")->check(CLI::Range(1, 1000));
+  cmd->add_option("--only", o->only, "run only these sections (repeatable)");
+  cmd->callback([&ctx, o] {
+    auto p = load_problem(ctx, o->problem);
+    check_overrides(*p);
+    if (o->action >= static_cast<long>(p->actions().size()))
+      throw Error(fmt::format("--action {}: the action set has {} actions", o->action, p->actions().size()));
+    const std::size_t action = o->action < 0 ? p->initial_action_index() : static_cast<std::size_t>(o->action);
+    auto sections = bench_sections();
+    for (const auto& name : o->only)
+      if (std::none_of(sections.begin(), sections.end(), [&](const BenchSection& s) { return s.name == name; }))
+        throw Error(fmt::format("--only {}: no such section", name));
+    std::string act;
+    const auto av = p->actions().values(action);
+    for (std::size_t d = 0; d < av.size(); ++d) act += fmt::format("{}{}={}", d ? "," : "", p->actions().dim(d).name, av[d]);
+    fmt::print("problem {}  fixed action {} ({})  {} steps x {} runs, best reported\n", p->name(), action, act, o->steps,
+               o->repeat);
+    fmt::print("{:<20} {:>14} {:>10} {:>14}  {}\n", "section", "steps/s (cpu)", "ns/step", "steps/s (wall)", "checksum");
+    for (const auto& s : sections) {
+      if (!o->only.empty() && std::find(o->only.begin(), o->only.end(), s.name) == o->only.end()) continue;
+      BenchRun best;
+      best.seconds = std::numeric_limits<double>::infinity();
+      for (int r = 0; r < o->repeat; ++r) {
+        const BenchRun run = s.run(BenchConfig{*p, o->steps, action, 1});
+        if (run.seconds < best.seconds) best = run;
+      }
+      const double rate = static_cast<double>(best.steps) / best.seconds;
+      fmt::print("{:<20} {:>14.4g} {:>10.2f} {:>14.4g}  {:.6g}\n", s.name, rate, 1e9 / rate,
+                 static_cast<double>(best.steps) / best.wall_seconds, best.checksum);
+    }
+  });
 }
 
 }  // namespace mdp::app
