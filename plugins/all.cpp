@@ -4,6 +4,7 @@
 #include "mdp/plugins/cabin.hpp"
 #include "mdp/plugins/classic.hpp"
 #include "mdp/plugins/controllers.hpp"
+#include "mdp/plugins/dp.hpp"
 #include "mdp/plugins/rl.hpp"
 
 namespace mdp {
@@ -14,6 +15,7 @@ void register_all_plugins(Registry& registry) {
   cabin::register_plugins(registry);
   rl::register_plugins(registry);
   controllers::register_plugins(registry);
+  dp::register_plugins(registry);
   optim::register_plugins(registry);
 }
 

@@ -1,0 +1,11 @@
+# mdp_dp: the dynamic-programming solver (backward induction on a grid; the `optimal` yardstick).
+add_library(mdp_dp
+  options.cpp
+  layout.cpp
+  slice_solver.cpp
+  policy.cpp
+  policy_file.cpp
+  solver.cpp
+)
+target_include_directories(mdp_dp PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/../include)
+target_link_libraries(mdp_dp PUBLIC mdp_core)
