@@ -1,7 +1,9 @@
 #include "mdp/plugins/rl.hpp"
 
+#include "mdp/plugins/rl/sarsa.hpp"
+
 namespace mdp::rl {
 
-void register_plugins(Registry&) {}
+void register_plugins(Registry& registry) { register_sarsa(registry); }
 
 }  // namespace mdp::rl

@@ -1,0 +1,68 @@
+#pragma once
+// A tile-coded action-value function Q(s, a) = sum over tilings of w[feature], the greedy policy
+// that reads it (separate from the learner), and the policy file format.
+//
+// Policy file (little-endian, as written by this program):
+//   "MDPTQ001"                       8 magic bytes (format and version)
+//   u32 header version (1)
+//   u64 space hash of the problem (mdp::space_hash of its state and action spaces)
+//   string problem name, string solver description (informational)
+//   tile coder configuration (TileCoder::write)
+//   u64 weight count, then that many float64 weights
+//   u32 CRC-32 (IEEE) of every byte before it
+#include <cstddef>
+#include <filesystem>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "mdp/plugin.hpp"
+#include "mdp/plugins/rl/tile_coder.hpp"
+#include "mdp/problem.hpp"
+
+namespace mdp::rl {
+
+inline constexpr char policy_magic[] = "MDPTQ001";
+
+/// Q values of every action at a state whose per-tiling state parts are `sp`: q[a] = sum_t w[f_t(a)],
+/// summed over tilings in order (the order every caller uses, so results are reproducible).
+void action_values(const TileCoder& coder, const std::uint64_t* sp, const double* w, double* q) noexcept;
+/// Lowest index of the largest value (the deterministic greedy rule of policies).
+std::size_t argmax_first(const double* q, std::size_t n) noexcept;
+
+struct QFunction {
+  TileCoder coder;
+  std::vector<double> weights;  ///< coder.size() values
+};
+
+/// The greedy policy of a Q-function: argmax_a Q(x, a), ties to the lowest action index. Reads the
+/// true state (obs.state). Clones share the (immutable) Q-function.
+class GreedyPolicy final : public Controller {
+ public:
+  explicit GreedyPolicy(std::shared_ptr<const QFunction> q);
+  std::size_t act(const Observation& obs) override;
+  std::unique_ptr<Controller> clone() const override { return std::make_unique<GreedyPolicy>(q_); }
+  std::size_t act_state(std::span<const double> x);
+  const QFunction& q() const { return *q_; }
+
+ private:
+  std::shared_ptr<const QFunction> q_;
+  std::vector<std::uint64_t> sp_;
+  std::vector<double> values_;
+};
+
+/// Serialises a Q-function for `problem` (format above).
+std::string policy_bytes(const Problem& problem, const QFunction& q, const std::string& solver_description);
+/// Parses and checks policy bytes: magic, CRC, header, the problem's space hash, the coder against
+/// the problem's spaces, finite weights. Throws Error with `file` and the reason; never crashes.
+QFunction parse_policy(const Problem& problem, std::string_view bytes, const std::string& file);
+void save_policy(const std::filesystem::path& file, const Problem& problem, const QFunction& q,
+                 const std::string& solver_description);
+std::shared_ptr<const QFunction> load_policy_file(const Problem& problem, const std::filesystem::path& file);
+
+/// Appends the CRC-32 of `bytes` to it; checks and strips it (false when absent or wrong).
+void append_crc(std::string& bytes);
+bool check_crc(std::string_view bytes, std::string_view& body);
+
+}  // namespace mdp::rl

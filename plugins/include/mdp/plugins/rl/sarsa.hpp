@@ -1,0 +1,113 @@
+#pragma once
+// Sarsa(lambda) with binary (tile-coded) features, replacing or accumulating traces, in an exact
+// lazy formulation whose work per step is proportional to the features touched, not to the
+// number of live traces.
+//
+// The textbook step (Sutton & Barto 2nd ed., §12.7, binary features) is
+//   delta = R - sum_{F(S,A)} w;  z_i = 1 (or z_i += 1) for i in F(S,A);
+//   delta += gamma * sum_{F(S',A')} w  (not at terminal states);  w += alpha * delta * z;  z *= gamma*lambda.
+// With beta = gamma*lambda and p_t = beta^(t - t0) (t0: the last rebase), every weight is kept as
+//   w_i(t) = u_i + b_i * D,   D = sum_{t0 <= tau < t} delta_tau * p_tau,
+// where b_i = alpha * z_i(t) / p_t is constant between visits. So "w += alpha delta z" is
+// D += delta * p, "z *= beta" is p *= beta, and a visit rewrites (u_i, b_i) so that w_i is unchanged
+// and the trace is 1 (or +1). When p falls below 2^-10 the representation is rebased (u += b D,
+// b *= p, D = 0, p = 1) over the features with a live trace, which bounds the cancellation in
+// u_i = w_i - b_i D to ~10 bits and keeps b from overflowing. At the end of each episode every
+// touched feature is folded back (u += b D, b = 0), so between episodes u is the weight vector.
+// A trace is dropped only when b underflows to exactly 0 (the textbook trace would be 0 as well).
+#include <atomic>
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "mdp/plugin.hpp"
+#include "mdp/plugins/rl/q_function.hpp"
+#include "mdp/plugins/rl/tile_coder.hpp"
+#include "mdp/problem.hpp"
+
+namespace mdp::rl {
+
+struct SarsaSettings {
+  double alpha = 0.1;       ///< step size applied to each weight (already divided by tilings if so configured)
+  double gamma = 1.0;
+  double lambda = 0.9;
+  bool accumulating = false;
+  double max_abs = 1e9;     ///< |Q| or |w| beyond this (or non-finite) is divergence
+  double init = 0.0;        ///< initial weight value
+};
+
+/// Per-phase step counts and (optional) timing, for the benchmark.
+struct LearnerStats {
+  long steps = 0;           ///< environment steps
+  long greedy = 0;          ///< steps that evaluated all actions
+  long rebases = 0;
+};
+
+/// The learning algorithm alone: no files, no schedule, no evaluation. Deterministic.
+class SarsaLearner {
+ public:
+  SarsaLearner(const Problem& problem, TileCoder coder, const SarsaSettings& settings);
+
+  /// One training episode from x0 with exploration rate epsilon. Returns the undiscounted return;
+  /// entering an absorbing state ends the episode with the rest of the horizon's penalties
+  /// (discounted in the update, undiscounted in the return), exactly what the evaluator charges.
+  double run_episode(Episode& ep, std::span<const double> x0, double epsilon, Rng& explore);
+
+  const TileCoder& coder() const { return coder_; }
+  /// Between episodes: the weight vector. Setting it (checkpoint restore) must keep its size.
+  const std::vector<double>& weights() const { return u_; }
+  void set_weights(std::span<const double> w);
+  const SarsaSettings& settings() const { return s_; }
+  const LearnerStats& stats() const { return stats_; }
+  void set_stats(const LearnerStats& s) { stats_ = s; }
+
+  /// Q(x, a) for all a with the current weights (between episodes), for tests.
+  void values(std::span<const double> x, std::span<double> q) const;
+
+ private:
+  double read(const TileCoder::Index* f) const noexcept;
+  void visit(const TileCoder::Index* f) noexcept;
+  std::size_t select(const std::uint64_t* sp, double epsilon, Rng& rng, double& q_out) noexcept;
+  void rebase();
+  void fold();
+  [[noreturn]] void diverged(const char* what, double v) const;
+
+  const Problem& p_;
+  TileCoder coder_;
+  SarsaSettings s_;
+  double beta_;
+  std::vector<double> u_, b_;                  // see the header comment
+  std::vector<TileCoder::Index> touched_;      // features with b != 0, no duplicates
+  double D_ = 0.0, p_t_ = 1.0, alpha_over_p_ = 0.0;
+  std::vector<std::uint64_t> sp_;
+  std::vector<TileCoder::Index> f_, f_next_;
+  std::vector<double> qa_, qb_;
+  LearnerStats stats_;
+};
+
+/// The `sarsa-lambda` solver's configuration (the `solver:` section).
+struct SarsaConfig {
+  std::vector<TilingGroup> tiles;
+  SarsaSettings settings;
+  double alpha_raw = 0.1;         ///< alpha as written
+  bool alpha_per_tiling = false;  ///< effective step = alpha / (number of tilings)
+  long episodes = 1000;
+  double epsilon = 0.1;
+  double epsilon_until = 0.95;    ///< fraction of the episodes run with `epsilon`
+  long epsilon_until_episode = -1;  ///< absolute alternative (>= 0 when given)
+  double epsilon_after = 0.0;
+  long eval_every = 0;            ///< 0: episodes / 50
+  std::string traces = "replacing";
+
+  static SarsaConfig read(const Problem& problem, const ConfigNode& node);
+  /// Episodes [0, switch) use epsilon, the rest epsilon_after.
+  long epsilon_switch() const;
+  double epsilon_at(long episode) const { return episode < epsilon_switch() ? epsilon : epsilon_after; }
+  std::string describe() const;
+};
+
+/// Registers `sarsa-lambda` and the policy loader for MDPTQ001 files.
+void register_sarsa(Registry& registry);
+
+}  // namespace mdp::rl

@@ -1,0 +1,125 @@
+#pragma once
+// Tile coding over the combined state-action space (Sutton & Barto, 2nd ed., §9.5.4).
+//
+// A coder is a list of tiling groups. Each group spans some state variables and action dimensions
+// (by name), each with [min, max] cut into `intervals` tiles, and has `tilings` copies displaced
+// from each other. Tiling k of a group maps a variable with scaled coordinate u = (clamp(v) - min)
+// * intervals / (max - min) in [0, intervals] to the tile floor(u + o_k), o_k = ((k * d) mod n) / n
+// with n tilings and displacement d = 1 for every variable (`uniform`) or d = 1, 3, 5, ... for the
+// group's 1st, 2nd, 3rd, ... variable (`asymmetric`, S&B's recommendation). Tile coordinates thus
+// run 0..intervals (intervals + 1 tiles per variable). Values outside [min, max] are clamped.
+//
+// Layout: each tiling of a dense group is a block of prod(intervals + 1) cells, action dimensions
+// innermost (so the weights of all actions for one state and tiling share a few cache lines), then
+// state variables, both in the group's order with the last one fastest. A group with `hash: N`
+// maps its virtual cell index (tiling * cells + cell) into N cells with a fixed 64-bit mixer.
+//
+// The feature index of tiling t is split as state part + action part; the action part is
+// precomputed per (tiling, action), so greedy selection over all actions computes the state part
+// of each tiling once per step.
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "mdp/config.hpp"
+#include "mdp/io.hpp"
+#include "mdp/rng.hpp"
+#include "mdp/space.hpp"
+
+namespace mdp::rl {
+
+enum class Offsets : std::uint8_t { uniform = 0, asymmetric = 1 };
+
+struct TileVariable {
+  std::string name;
+  bool action = false;     ///< an action dimension (else a state variable)
+  double min = 0.0, max = 1.0;
+  std::uint32_t intervals = 1;
+  friend bool operator==(const TileVariable&, const TileVariable&) = default;
+};
+
+struct TilingGroup {
+  std::string name;
+  std::uint32_t tilings = 1;
+  Offsets offsets = Offsets::asymmetric;
+  std::uint64_t hash = 0;  ///< 0: dense; else the number of cells the group is hashed into
+  std::vector<TileVariable> variables;
+  friend bool operator==(const TilingGroup&, const TilingGroup&) = default;
+};
+
+/// Reads `node`'s list `key` of tiling groups (strict: positions and key names in errors).
+std::vector<TilingGroup> read_tiling_groups(const ConfigNode& node, std::string_view key, const StateSpace& state,
+                                            const ActionSet& actions);
+
+class TileCoder {
+ public:
+  /// Feature index type: 32 bits keep index arrays small; size() is checked to fit.
+  using Index = std::uint32_t;
+  /// The largest number of weights a coder may have (use `hash:` for bigger groups).
+  static constexpr std::uint64_t max_features = std::uint64_t{1} << 30;
+
+  TileCoder() = default;
+  /// Resolves variable names against the spaces; throws Error on anything inconsistent.
+  TileCoder(std::vector<TilingGroup> groups, const StateSpace& state, const ActionSet& actions);
+
+  const std::vector<TilingGroup>& groups() const { return groups_; }
+  std::size_t tilings() const { return n_; }         ///< active features per (state, action)
+  std::size_t size() const { return size_; }         ///< number of weights
+  std::size_t actions() const { return n_actions_; }
+  bool hashed() const { return any_hashed_; }
+
+  /// State part of every tiling's index (n = tilings() values).
+  void state_part(std::span<const double> x, std::uint64_t* sp) const noexcept;
+  /// Feature index of tiling t for action a, given that tiling's state part.
+  Index feature(std::size_t t, std::uint64_t sp_t, std::size_t a) const noexcept {
+    const std::uint64_t v = sp_t + aoff_[t * n_actions_ + a];
+    if (!hash_mod_[t]) return static_cast<Index>(v);
+    return static_cast<Index>(hash_base_[t] + reduce(mix(v ^ hash_salt_[t]), hash_mod_[t]));
+  }
+  /// All tilings' features of (state part, a).
+  void features(const std::uint64_t* sp, std::size_t a, Index* out) const noexcept {
+    for (std::size_t t = 0; t < n_; ++t) out[t] = feature(t, sp[t], a);
+  }
+  /// Action part of tiling t, one value per action (for dense tilings: an offset from the state part).
+  const std::uint64_t* action_offsets(std::size_t t) const noexcept { return aoff_.data() + t * n_actions_; }
+  bool tiling_hashed(std::size_t t) const noexcept { return hash_mod_[t] != 0; }
+
+  /// Configuration as bytes (policy headers) and back (checked against the spaces).
+  void write(BinaryWriter& w) const;
+  static std::vector<TilingGroup> read(BinaryReader& r);
+
+  static std::uint64_t mix(std::uint64_t z) noexcept {
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+    return z ^ (z >> 31);
+  }
+  static std::uint64_t reduce(std::uint64_t h, std::uint64_t n) noexcept {
+    return static_cast<std::uint64_t>((static_cast<mdp::uint128>(h) * n) >> 64);
+  }
+
+ private:
+  struct Dim {               // one state variable of one tiling
+    std::size_t index;       // into the state vector
+    double min, max, scale;  // scale = intervals / (max - min)
+    double offset;           // o_k
+    std::uint32_t top;       // intervals (largest tile coordinate)
+    std::uint64_t stride;
+  };
+  std::vector<TilingGroup> groups_;
+  std::size_t n_ = 0, n_actions_ = 0, size_ = 0;
+  bool any_hashed_ = false;
+  std::vector<Dim> dims_;                   // state dims of all tilings, concatenated
+  std::vector<std::uint32_t> dim_begin_;    // per tiling, into dims_ (n_ + 1 entries)
+  std::vector<std::uint64_t> sbase_;        // per tiling: constant part of the state part
+  std::vector<std::uint64_t> aoff_;         // [t * n_actions + a]
+  std::vector<std::uint64_t> hash_mod_, hash_base_, hash_salt_;  // per tiling; mod 0 = dense
+};
+
+/// Tile coordinate of one variable (exposed for tests): floor(u + offset) clamped to [0, intervals].
+std::uint32_t tile_coordinate(double v, double min, double max, std::uint32_t intervals, double offset) noexcept;
+/// o_k for tiling k of n, variable position i in its group.
+double tiling_offset(Offsets o, std::uint32_t k, std::uint32_t n, std::size_t i) noexcept;
+
+}  // namespace mdp::rl

@@ -1,0 +1,37 @@
+#pragma once
+// Training into an output folder, as `mdp train` does, callable in-process: `mdp compare` and
+// `mdp sweep` run several of these on parallel threads. Trainings share nothing mutable (each has
+// its own solver, generators, weights and folder) and each is deterministic given its seed.
+//
+// Thread safety: building a solver reads the problem's configuration document, which records what
+// was read; train_to_dir serialises that step (and the resolved.yaml snapshot) with a mutex, so
+// several trainings may share one const Problem. Give each training its own `dir`, and pass
+// `threads = 1` when running trainings side by side (the evaluator otherwise uses all cores).
+#include <atomic>
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <string>
+
+#include "mdp/plugin.hpp"
+#include "mdp/problem.hpp"
+
+namespace mdp::rl {
+
+struct TrainOptions {
+  std::string solver;          ///< solver type; empty: the problem's `solver:` section
+  std::uint64_t seed = 1;
+  long eval_every = 0;         ///< 0: solver.eval_every, else episodes / 50
+  long checkpoint_every = 0;   ///< 0: no periodic checkpoints (Ctrl-C still writes one)
+  bool resume = false;         ///< continue from DIR/checkpoint.bin when it exists
+  int threads = 1;             ///< threads for evaluating the learning curve (<= 0: all cores)
+  std::atomic<bool>* stop = nullptr;  ///< when set: checkpoint at the next episode boundary and return
+  std::function<void(long done, long total, const std::string& status)> progress;
+};
+
+/// Writes DIR/resolved.yaml, DIR/learning_curve.csv, DIR/policy.bin (unless stopped) and
+/// DIR/checkpoint.bin (every checkpoint_every episodes and when stopped). Throws mdp::Error on bad
+/// input, mdp::NumericError when learning diverges (no non-finite weights are ever written).
+SolveResult train_to_dir(const Problem& problem, const std::filesystem::path& dir, const TrainOptions& options);
+
+}  // namespace mdp::rl

@@ -1,0 +1,116 @@
+#include "mdp/plugins/rl/q_function.hpp"
+
+#include <cmath>
+#include <cstring>
+
+#include <fmt/format.h>
+
+#include "mdp/error.hpp"
+#include "mdp/io.hpp"
+
+namespace mdp::rl {
+
+void action_values(const TileCoder& coder, const std::uint64_t* sp, const double* w, double* q) noexcept {
+  const std::size_t A = coder.actions(), n = coder.tilings();
+  for (std::size_t a = 0; a < A; ++a) q[a] = 0.0;
+  for (std::size_t t = 0; t < n; ++t) {
+    if (coder.tiling_hashed(t)) {
+      for (std::size_t a = 0; a < A; ++a) q[a] += w[coder.feature(t, sp[t], a)];
+    } else {
+      const double* base = w + sp[t];
+      const std::uint64_t* off = coder.action_offsets(t);
+      for (std::size_t a = 0; a < A; ++a) q[a] += base[off[a]];
+    }
+  }
+}
+
+std::size_t argmax_first(const double* q, std::size_t n) noexcept {
+  std::size_t best = 0;
+  for (std::size_t a = 1; a < n; ++a)
+    if (q[a] > q[best]) best = a;
+  return best;
+}
+
+GreedyPolicy::GreedyPolicy(std::shared_ptr<const QFunction> q)
+    : q_(std::move(q)), sp_(q_->coder.tilings()), values_(q_->coder.actions()) {}
+
+std::size_t GreedyPolicy::act_state(std::span<const double> x) {
+  q_->coder.state_part(x, sp_.data());
+  action_values(q_->coder, sp_.data(), q_->weights.data(), values_.data());
+  return argmax_first(values_.data(), values_.size());
+}
+
+std::size_t GreedyPolicy::act(const Observation& obs) { return act_state(obs.state); }
+
+void append_crc(std::string& bytes) {
+  const std::uint32_t c = crc32(bytes);
+  char b[4];
+  std::memcpy(b, &c, 4);
+  bytes.append(b, 4);
+}
+
+bool check_crc(std::string_view bytes, std::string_view& body) {
+  if (bytes.size() < 4) return false;
+  body = bytes.substr(0, bytes.size() - 4);
+  std::uint32_t c = 0;
+  std::memcpy(&c, bytes.data() + body.size(), 4);
+  return c == crc32(body);
+}
+
+std::string policy_bytes(const Problem& problem, const QFunction& q, const std::string& solver_description) {
+  BinaryWriter w;
+  w.bytes().append(policy_magic, 8);
+  w.put<std::uint32_t>(1);
+  w.put<std::uint64_t>(problem.space_hash());
+  w.put_string(problem.name());
+  w.put_string(solver_description);
+  q.coder.write(w);
+  w.put_array<double>(q.weights);
+  std::string bytes = std::move(w.bytes());
+  append_crc(bytes);
+  return bytes;
+}
+
+QFunction parse_policy(const Problem& problem, std::string_view bytes, const std::string& file) {
+  if (bytes.size() < 8 || bytes.compare(0, 8, std::string_view(policy_magic, 8)) != 0)
+    throw Error(fmt::format("{}: not a tile-coded policy file (bad magic bytes)", file));
+  std::string_view body;
+  if (!check_crc(bytes, body))
+    throw Error(fmt::format("{}: corrupt policy file (checksum mismatch: truncated or modified)", file));
+  BinaryReader r(body.substr(8), file);
+  const auto version = r.get<std::uint32_t>("header version");
+  if (version != 1) r.fail("header version", fmt::format("version {} is not supported (this program reads 1)", version));
+  const auto hash = r.get<std::uint64_t>("space hash");
+  const auto name = r.get_string("problem name", 4096);
+  r.get_string("solver description", 1 << 16);
+  if (hash != problem.space_hash())
+    throw Error(fmt::format("{}: this policy was trained for problem '{}' whose state and action spaces differ from "
+                            "those of '{}' (space hash {:016x}, this problem's {:016x}); refusing to use it",
+                            file, name, problem.name(), hash, problem.space_hash()));
+  auto groups = TileCoder::read(r);
+  QFunction q;
+  try {
+    q.coder = TileCoder(std::move(groups), problem.state_space(), problem.actions());
+  } catch (const Error& e) {
+    throw Error(fmt::format("{}: the policy's tile coder does not fit problem '{}': {}", file, problem.name(), e.what()));
+  }
+  q.weights = r.get_array<double>("weights", TileCoder::max_features);
+  if (q.weights.size() != q.coder.size())
+    r.fail("weights", fmt::format("{} weights, the tile coder needs {}", q.weights.size(), q.coder.size()));
+  if (r.remaining() != 0) r.fail("end", "unexpected bytes after the weights");
+  for (std::size_t i = 0; i < q.weights.size(); ++i)
+    if (!std::isfinite(q.weights[i])) r.fail("weights", fmt::format("weight {} is not finite", i));
+  return q;
+}
+
+void save_policy(const std::filesystem::path& file, const Problem& problem, const QFunction& q,
+                 const std::string& solver_description) {
+  write_atomic(file, policy_bytes(problem, q, solver_description));
+}
+
+std::shared_ptr<const QFunction> load_policy_file(const Problem& problem, const std::filesystem::path& file) {
+  const std::string bytes = read_file(file);
+  return std::make_shared<const QFunction>(parse_policy(problem, bytes, file.string()));
+}
+
+}  // namespace mdp::rl
