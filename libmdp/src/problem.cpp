@@ -27,8 +27,12 @@ StateSpace read_state(const ConfigNode& root) {
   return StateSpace(std::move(dims));
 }
 
+constexpr double kMaxActions = 1e6;        // actions in the enumerated set
+constexpr double kMaxScenarios = 1e6;      // start states in one scenario set (drawn at load)
+
 ActionSet read_actions(const ConfigNode& root) {
   std::vector<ActionDimension> dims;
+  std::size_t count = 1;
   for (const auto& n : root.list("actions")) {
     ActionDimension d;
     d.name = n.string("name");
@@ -46,12 +50,17 @@ ActionSet read_actions(const ConfigNode& root) {
         d.values.push_back(c == 1 ? l[0] : l[0] + (l[1] - l[0]) * static_cast<double>(i) / static_cast<double>(c - 1));
     }
     if (d.values.empty()) n.fail(has_values ? "values" : "linspace", "an action dimension needs at least one value");
-    for (std::size_t i = 0; i < d.values.size(); ++i)
-      for (std::size_t j = 0; j < i; ++j)
-        if (d.values[i] == d.values[j]) n.fail("values", fmt::format("value {} appears twice", d.values[i]));
+    std::vector<double> sorted = d.values;  // sorted copy: duplicates in O(n log n), not O(n^2)
+    std::sort(sorted.begin(), sorted.end());
+    for (std::size_t i = 1; i < sorted.size(); ++i)
+      if (sorted[i] == sorted[i - 1]) n.fail("values", fmt::format("value {} appears twice", sorted[i]));
     for (const auto& e : dims)
       if (e.name == d.name) n.fail("name", fmt::format("duplicate action dimension '{}'", d.name));
     n.finish();
+    // The set is enumerated into a table (count x dimensions doubles): bound it before it is built.
+    if (static_cast<double>(count) * static_cast<double>(d.values.size()) > kMaxActions)
+      root.fail("actions", fmt::format("the action set would have more than {} actions", kMaxActions));
+    count *= d.values.size();
     dims.push_back(d);
   }
   return ActionSet(std::move(dims));
@@ -112,6 +121,10 @@ std::shared_ptr<const Problem> Problem::build(ConfigNode root, Registry& registr
   for (std::size_t d = 0; d < p->actions_.dim_count(); ++d) {
     const auto& dim = p->actions_.dim(d);
     p->initial_action_[d] = ia.number(dim.name, dim.values.front());
+    const double one[1] = {p->initial_action_[d]};
+    if (!ActionSet({dim}).find(one))
+      ia.fail(dim.name, fmt::format("{} is not one of the values of '{}' ({})", p->initial_action_[d], dim.name,
+                                    fmt::join(dim.values, ", ")));
   }
   ia.finish();
   auto ia_idx = p->actions_.find(p->initial_action_);
@@ -137,6 +150,8 @@ std::shared_ptr<const Problem> Problem::build(ConfigNode root, Registry& registr
     if (p->oob_dims_.empty()) oob.fail("variables", "name at least one state variable");
     const std::string pen = oob.string("penalty", "worst");
     p->oob_penalty_ = pen == "worst" ? p->reward_->worst() : oob.number("penalty");
+    if (!std::isfinite(p->oob_penalty_))
+      oob.fail("penalty", fmt::format("the reward's worst step value is {} (not finite); give a number", p->oob_penalty_));
     oob.finish();
     p->term_names_.push_back("out_of_bounds");
   }
@@ -182,7 +197,7 @@ std::shared_ptr<const Problem> Problem::build(ConfigNode root, Registry& registr
   auto read_set = [&](const char* key, std::uint64_t seed) {
     auto n = sc.optional_child(key);
     ScenarioSetSpec s;
-    s.count = static_cast<std::size_t>(n.integer("count", 200, Range{1, 1e7}));
+    s.count = static_cast<std::size_t>(n.integer("count", 200, Range{1, kMaxScenarios}));
     s.seed = static_cast<std::uint64_t>(n.integer("seed", static_cast<std::int64_t>(seed), Range{0, 9.0e15}));
     n.finish();
     return s;
@@ -330,10 +345,12 @@ StepOutcome Problem::step(Episode& ep, std::size_t a) const {
       out.reward = oob_penalty_;
       out.absorbed = true;
     } else {
-      const std::size_t nterms = reward_->term_names().size();
+      const std::size_t nterms = term_names_.size() - (oob_dims_.empty() ? 0 : 1);  // no allocation per step
       out.reward = reward_->evaluate(ep.prev, av, ep.x, ep.info, std::span<double>(ep.terms.data(), nterms), ep.reward_info);
       if (!oob_dims_.empty()) ep.terms.back() = 0.0;
       if (!std::isfinite(out.reward)) non_finite(ep, "reward", "reward", out.reward);
+      for (std::size_t i = 0; i < nterms; ++i)
+        if (!std::isfinite(ep.terms[i])) non_finite(ep, "reward term", term_names_[i], ep.terms[i]);
       for (std::size_t i = 0; i < ep.reward_info.size(); ++i)
         if (!std::isfinite(ep.reward_info[i])) non_finite(ep, "reward info", reward_info_names_[i], ep.reward_info[i]);
     }
@@ -347,7 +364,12 @@ StepOutcome Problem::step(Episode& ep, std::size_t a) const {
 }
 
 Observation Problem::observe(Episode& ep) const {
-  for (std::size_t i = 0; i < sensors_.size(); ++i) ep.sensors[i] = sensors_[i]->read(ep.x, ep.action);
+  for (std::size_t i = 0; i < sensors_.size(); ++i) {
+    ep.sensors[i] = sensors_[i]->read(ep.x, ep.action);
+    if (!std::isfinite(ep.sensors[i]))
+      throw NumericError(fmt::format("step {}: sensor '{}' read {} — non-finite values are never used", ep.t,
+                                     sensor_names_[i], ep.sensors[i]));
+  }
   return Observation{ep.x, ep.sensors, ep.action, ep.t};
 }
 
