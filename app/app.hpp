@@ -1,7 +1,9 @@
 #pragma once
 // Shared pieces of the `mdp` subcommands. Each subcommand lives in its own cmd_*.cpp and is
 // added by an add_*_command function listed in main.cpp.
+#include <atomic>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -15,7 +17,12 @@ namespace mdp::app {
 
 struct Context {
   Registry registry;
+  std::mutex load_mutex;          ///< problem loading may load plugin libraries into the registry
+  std::atomic<bool> stop{false};  ///< set on SIGINT: long runs checkpoint and return
 };
+
+/// Installs a SIGINT/SIGTERM handler that sets ctx.stop (a second Ctrl-C exits at once).
+void install_stop_handler(Context& ctx);
 
 /// Options every problem-reading subcommand takes.
 struct ProblemOptions {

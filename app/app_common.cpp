@@ -16,3 +16,23 @@ std::shared_ptr<const Problem> load_problem(Context& ctx, const ProblemOptions& 
 void check_overrides(const Problem& p) { ConfigNode::check_overrides_used(p.config()); }
 
 }  // namespace mdp::app
+
+#include <csignal>
+#include <cstdlib>
+
+namespace mdp::app {
+namespace {
+std::atomic<bool>* g_stop = nullptr;  // the one place a signal handler can reach; points into main's Context
+extern "C" void on_signal(int) {
+  if (g_stop && !g_stop->exchange(true)) return;
+  std::_Exit(130);
+}
+}  // namespace
+
+void install_stop_handler(Context& ctx) {
+  g_stop = &ctx.stop;
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+}
+
+}  // namespace mdp::app

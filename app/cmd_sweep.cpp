@@ -1,12 +1,49 @@
-// mdp sweep: not built yet (its issue replaces this file).
+// mdp sweep: train and evaluate over a grid of settings and seeds, in parallel, resumable.
+#include <fmt/format.h>
+
 #include "app.hpp"
+#include "mdp/io.hpp"
+#include "sweep.hpp"
 
 namespace mdp::app {
 
-void add_sweep_command(CLI::App& app, Context&) {
-  auto* cmd = app.add_subcommand("sweep", "train and evaluate over a grid of settings (not available yet)");
-  cmd->allow_extras();
-  cmd->callback([] { throw Error("mdp sweep is not available in this build yet"); });
+void add_sweep_command(CLI::App& app, Context& ctx) {
+  struct Opts {
+    SweepSpec spec;
+    std::vector<std::string> grids;
+    std::string out;
+  };
+  auto o = std::make_shared<Opts>();
+  auto* cmd = app.add_subcommand("sweep", "train and evaluate at every point of a grid of settings, for several seeds");
+  cmd->add_option("problem", o->spec.problem_file, "problem file (YAML)")->required();
+  cmd->add_option("--grid", o->grids, "key=v1,v2,... or key=start:stop:step (repeatable: Cartesian product)")->required();
+  cmd->add_option("--seeds", o->spec.seeds, "seeds per point (seeds 1..N)")->check(CLI::Range(1, 1000));
+  cmd->add_option("--seed", o->spec.seed_base, "first seed");
+  cmd->add_option("--solver", o->spec.solver, "solver (default: the problem's)");
+  cmd->add_option("--eval-every", o->spec.eval_every, "learning-curve evaluation interval (episodes)");
+  cmd->add_option("--checkpoint-every", o->spec.checkpoint_every, "checkpoint interval (episodes)");
+  cmd->add_option("--threads", o->spec.threads, "concurrent jobs (default: all cores)");
+  cmd->add_option("--set", o->spec.sets, "override a configuration value for every job: key.path=value");
+  cmd->add_option("--out", o->out, "output folder")->required();
+  cmd->callback([&ctx, o] {
+    install_stop_handler(ctx);
+    o->spec.out = o->out;
+    for (const auto& g : o->grids) o->spec.grid.push_back(parse_grid(g));
+    {
+      // Load every point once up front so that a bad key fails before any training starts.
+      for (const auto& job : make_jobs(o->spec)) {
+        if (job.seed_index != 0) continue;
+        std::vector<Override> ov;
+        for (const auto& s : job.sets) ov.push_back(parse_override(s));
+        auto p = Problem::load(o->spec.problem_file, ctx.registry, std::move(ov));
+        p->make_solver(o->spec.solver);
+        check_overrides(*p);
+      }
+    }
+    auto results = run_sweep(ctx, o->spec);
+    fmt::print("{}", read_file(o->spec.out / "table.md"));
+    fmt::print("wrote {}/sweep.json, sweep.csv, table.md ({} jobs)\n", o->spec.out.string(), results.size());
+  });
 }
 
 }  // namespace mdp::app
