@@ -1,6 +1,8 @@
 // mdp-dp: solves a problem with the dynamic-programming solver and rolls the policy out on the
 // test scenarios: the figures (rollout, grid estimate, time) behind docs/dp.md.
 //   mdp-dp examples/cabin/paper.yaml --dp grid.T_c=101 --dp grid.T_m=101 --dp hold=10 [--scenarios 40]
+#include <sys/resource.h>
+
 #include <chrono>
 #include <cstdio>
 #include <fstream>
@@ -11,6 +13,15 @@
 #include "mdp/parallel.hpp"
 #include "mdp/plugins/all.hpp"
 #include "mdp/plugins/dp.hpp"
+
+namespace {
+// CPU seconds of this process (all threads): on a shared machine wall time says little.
+double cpu_seconds() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + 1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"Dynamic-programming oracle: rollout mean reward and the grid's estimate on the test scenarios"};
@@ -39,7 +50,9 @@ int main(int argc, char** argv) {
     mdp::ConfigNode::check_overrides_used(node.document());
     auto S = problem->test_scenarios();
     if (scenarios > 0 && static_cast<std::size_t>(scenarios) < S.size()) S.resize(static_cast<std::size_t>(scenarios));
+    const double cpu0 = cpu_seconds();
     const auto r = mdp::dp::solve_optimal(*problem, options, S, threads);
+    const double cpu = cpu_seconds() - cpu0;
     const auto& mr = r.rollout.at("mean_reward");
     std::string grid;
     for (const auto& a : options.grid) grid += fmt::format("{}{}={}", grid.empty() ? "" : ",", a.variable, a.points);
@@ -51,14 +64,16 @@ int main(int argc, char** argv) {
     fmt::print("grid estimate        {:.5f} +- {:.5f}\n", r.grid_estimate_mean.mean, r.grid_estimate_mean.ci95);
     for (const auto& f : r.rollout.figure_names)
       if (f != "mean_reward" && f != "return" && f != "steps") fmt::print("  {:<22} {:.5f}\n", f, r.rollout.at(f).mean);
-    fmt::print("seconds              {:.2f}\n", r.seconds);
+    fmt::print("seconds              {:.2f} wall, {:.2f} CPU ({:.3f} CPU per scenario)\n", r.seconds, cpu, cpu / S.size());
     if (!json.empty()) {
+      std::string figs;
+      for (const auto& f : r.rollout.figure_names) figs += fmt::format(", \"{}\": {:.17g}", f, r.rollout.at(f).mean);
       std::ofstream out(json);
       out << fmt::format(
           "{{\"problem\": \"{}\", \"horizon\": {}, \"scenarios\": {}, \"grid\": \"{}\", \"hold\": {}, \"replan\": {}, "
-          "\"rollout_mean_reward\": {:.17g}, \"rollout_ci95\": {:.17g}, \"grid_estimate\": {:.17g}, \"seconds\": {:.6g}}}\n",
-          problem->name(), problem->horizon(), S.size(), grid, options.hold, options.replan, mr.mean, mr.ci95,
-          r.grid_estimate_mean.mean, r.seconds);
+          "\"rollout_ci95\": {:.17g}, \"grid_estimate\": {:.17g}, \"seconds\": {:.6g}, \"cpu_seconds\": {:.6g}{}}}\n",
+          problem->name(), problem->horizon(), S.size(), grid, options.hold, options.replan, mr.ci95,
+          r.grid_estimate_mean.mean, r.seconds, cpu, figs);
     }
   } catch (const mdp::Error& e) {
     std::fprintf(stderr, "mdp-dp: %s\n", e.what());
