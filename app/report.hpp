@@ -1,0 +1,30 @@
+#pragma once
+// KPI tables, JSON and per-scenario CSV from evaluation summaries: shared by `mdp evaluate` and
+// `mdp compare`, so both print and write the same figures the same way.
+#include <span>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "mdp/evaluate.hpp"
+#include "mdp/problem.hpp"
+
+namespace mdp::app {
+
+/// Figures a table shows: mean_reward, then the problem's metrics in file order.
+std::vector<std::string> report_figures(const Problem& p);
+/// Unit of a figure ("" when none).
+std::string figure_unit(const Problem& p, const std::string& figure);
+
+/// One row per controller: mean ± 95 % CI of each report figure.
+std::string report_table(const Problem& p, std::span<const EvalSummary> rows);
+/// {"problem", "problem_file", "scenario_set", "scenarios", "figures": [{name, unit}],
+///  "controllers": [{"name", F, F_ci95, F_std for every figure (mean_reward, return, steps, r_*, metrics)}]}.
+nlohmann::json report_json(const Problem& p, std::span<const EvalSummary> rows, const std::string& scenario_set);
+/// controller,scenario,<every figure>: one row per controller and scenario.
+std::string report_csv(const Problem& p, std::span<const EvalSummary> rows);
+/// Writes JSON (2-space indent) atomically.
+void write_json(const std::string& file, const nlohmann::json& j);
+
+}  // namespace mdp::app

@@ -1,0 +1,62 @@
+#pragma once
+// Derivative-free tuning of a controller's parameters with NLopt: maximise the mean per-step reward
+// over the problem's fixed TRAINING scenarios (never the test set). The defaults are evaluated first
+// and the best point seen is returned, so tuning never does worse than the defaults on the training
+// set. No global state: several tunings may run at once in different threads (NLopt's random
+// generator is thread-local in the Debian build and is seeded in the thread that runs each stage).
+#include <atomic>
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "mdp/params.hpp"
+#include "mdp/plugin.hpp"
+#include "mdp/problem.hpp"
+
+namespace mdp::optim {
+
+struct TuneOptions {
+  std::string global = "GN_DIRECT_L";  ///< NLopt derivative-free global algorithm (GN_*), or "none"
+  std::string local = "LN_SBPLX";      ///< NLopt derivative-free local algorithm (LN_*), or "none"
+  long max_evals = 300;                ///< objective evaluations in all, the defaults' included
+  double max_seconds = 0.0;            ///< wall-clock budget; 0: none (with it, results depend on speed)
+  double global_share = 0.6;           ///< share of max_evals the global stage may use
+  double local_step = 0.1;             ///< local stage's initial step, as a fraction of each range
+  std::uint64_t seed = 1;              ///< NLopt's generator (CRS2, ESCH, ISRES, ... are randomised)
+  int threads = 0;                     ///< threads for the rollouts of one evaluation (0: all cores)
+  long train_scenarios = 0;            ///< use the first N training scenarios (0: all)
+  std::vector<std::string> fixed;      ///< parameters held at their starting values
+  /// Called after every evaluation (from the tuning thread).
+  std::function<void(long evals, long max_evals, double best)> progress;
+  const std::atomic<bool>* stop = nullptr;  ///< when set: stop and return the best so far
+};
+
+struct TuneResult {
+  std::string controller;
+  ParameterSet defaults;       ///< the starting parameters
+  ParameterSet best;           ///< the best parameters seen (effective values, after clamping)
+  double train_before = 0.0;   ///< training objective (mean reward) at the defaults
+  double train_after = 0.0;    ///< at `best`; >= train_before
+  long evals = 0;              ///< objective evaluations done
+  long train_scenarios = 0;    ///< training scenarios each evaluation ran
+  long env_steps = 0;          ///< environment steps simulated
+  double seconds = 0.0;
+  std::string stopped_by;      ///< "evaluations", "time", "converged", "interrupted" or "nothing to tune"
+};
+
+/// Tunes the named controller of `problem`.
+TuneResult tune_controller(const Problem& problem, const std::string& name, const TuneOptions& options);
+/// Tunes a copy of `prototype` (its current parameters are the starting point).
+TuneResult tune_controller(const Problem& problem, const Controller& prototype, const std::string& name,
+                           const TuneOptions& options);
+
+/// Writes `result.best` as a parameter file (NAME@FILE.yaml). The comment holds only figures that
+/// the seed determines (no timings), so the same seed and evaluation budget give the same bytes.
+void write_tuned_file(const std::filesystem::path& file, const TuneResult& result, const TuneOptions& options);
+
+/// Derivative-free NLopt algorithm names accepted above.
+std::vector<std::string> algorithm_names();
+
+}  // namespace mdp::optim

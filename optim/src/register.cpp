@@ -1,7 +1,0 @@
-#include "mdp/optim/register.hpp"
-
-namespace mdp::optim {
-
-void register_plugins(Registry&) {}
-
-}  // namespace mdp::optim
