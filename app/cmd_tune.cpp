@@ -1,12 +1,67 @@
-// mdp tune: not built yet (its issue replaces this file).
+// mdp tune: NLopt tuning of one named controller on the training scenarios; writes NAME@FILE.yaml
+// parameters and shows untuned vs tuned on the test set.
+#include <fmt/format.h>
+
 #include "app.hpp"
+#include "mdp/controllers.hpp"
+#include "mdp/evaluate.hpp"
+#include "mdp/optim/tune.hpp"
+#include "mdp/progress.hpp"
+#include "report.hpp"
 
 namespace mdp::app {
 
-void add_tune_command(CLI::App& app, Context&) {
-  auto* cmd = app.add_subcommand("tune", "tune a hand-coded controller's parameters with NLopt (not available yet)");
-  cmd->allow_extras();
-  cmd->callback([] { throw Error("mdp tune is not available in this build yet"); });
+void add_tune_command(CLI::App& app, Context& ctx) {
+  struct Opts {
+    ProblemOptions problem;
+    std::string controller, out;
+    optim::TuneOptions tune;
+    bool test = true, quiet = false;
+  };
+  auto o = std::make_shared<Opts>();
+  auto* cmd = app.add_subcommand("tune", "tune a named controller's parameters with NLopt on the training scenarios");
+  add_problem_options(*cmd, o->problem);
+  cmd->add_option("--controller", o->controller, "a controller declared under controllers: in the problem")->required();
+  cmd->add_option("--out", o->out, "parameter file to write (use as --controller NAME@FILE.yaml)")->required();
+  cmd->add_option("--algorithm", o->tune.global, "NLopt global stage: GN_DIRECT_L, GN_CRS2_LM, GN_ESCH, GN_ISRES, ... or none")
+      ->capture_default_str();
+  cmd->add_option("--local", o->tune.local, "NLopt local stage from the best point: LN_SBPLX, LN_BOBYQA, LN_NELDERMEAD, ... or none")
+      ->capture_default_str();
+  cmd->add_option("--max-evals", o->tune.max_evals, "objective evaluations in all (the defaults' included)")->capture_default_str();
+  cmd->add_option("--max-seconds", o->tune.max_seconds, "wall-clock budget, 0: none (results then depend on speed)")
+      ->capture_default_str();
+  cmd->add_option("--global-share", o->tune.global_share, "share of the evaluations for the global stage")->capture_default_str();
+  cmd->add_option("--seed", o->tune.seed, "NLopt seed")->capture_default_str();
+  cmd->add_option("--threads", o->tune.threads, "threads per evaluation (0: all cores); results do not depend on it");
+  cmd->add_option("--train-scenarios", o->tune.train_scenarios, "use the first N training scenarios (0: all)");
+  cmd->add_option("--fixed", o->tune.fixed, "parameters held at their defaults (repeatable)");
+  cmd->add_flag("!--no-test", o->test, "skip the untuned-vs-tuned evaluation on the test set");
+  cmd->add_flag("--quiet", o->quiet, "no progress bar");
+  cmd->callback([&ctx, o] {
+    auto p = load_problem(ctx, o->problem);
+    check_overrides(*p);
+    auto c = p->make_named_controller(o->controller);
+    Progress bar("tune " + o->controller, o->tune.max_evals, !o->quiet);
+    auto opts = o->tune;
+    opts.progress = [&](long done, long, double best) { bar.update(done, fmt::format("best {:.6g}", best)); };
+    const auto r = optim::tune_controller(*p, *c, o->controller, opts);
+    bar.finish(r.stopped_by);
+    optim::write_tuned_file(o->out, r, opts);
+    fmt::print("{}: {} evaluations in {:.1f} s (stopped by {}), {} training scenarios\n", o->controller, r.evals, r.seconds,
+               r.stopped_by, r.train_scenarios);
+    fmt::print("training mean reward {:.6g} -> {:.6g}\n", r.train_before, r.train_after);
+    for (std::size_t i = 0; i < r.best.size(); ++i)
+      fmt::print("  {:<18} {:>10.4g} -> {:<10.4g} [{}, {}]\n", r.best[i].name, r.defaults[i].value, r.best[i].value,
+                 r.best[i].min, r.best[i].max);
+    fmt::print("wrote {}\n", o->out);
+    if (o->test) {
+      std::vector<EvalSummary> rows;
+      rows.push_back(evaluate(*p, *c, o->controller, p->test_scenarios(), o->tune.threads));
+      c->set_parameters(r.best.values());
+      rows.push_back(evaluate(*p, *c, o->controller + "@tuned", p->test_scenarios(), o->tune.threads));
+      fmt::print("test set ({} scenarios; mean ± 95 % CI):\n{}", p->test_scenarios().size(), report_table(*p, rows));
+    }
+  });
 }
 
 }  // namespace mdp::app
