@@ -22,6 +22,22 @@ models::ZohStepper make_stepper(const BoundNetwork& b, const ActionSet& actions,
   return models::ZohStepper(models::ThermalNetwork(b.spec), dt, flows);
 }
 
+/// out = M [x; tb; vent; 1] for compile-time sizes (the paper's and the two-zone cabin).
+template <std::size_t N, std::size_t NB, std::size_t NP>
+inline void zoh_kernel(const double* M, const double* x, const double* tb, const double* vent, double* out) noexcept {
+  constexpr std::size_t S = N + NB + NP + 1;
+  double r[N];
+  for (std::size_t i = 0; i < N; ++i) {
+    const double* row = M + i * S;
+    double acc = row[S - 1];
+    for (std::size_t j = 0; j < NB; ++j) acc += row[N + j] * tb[j];
+    for (std::size_t p = 0; p < NP; ++p) acc += row[N + NB + p] * vent[p];
+    for (std::size_t j = 0; j < N; ++j) acc += row[j] * x[j];
+    r[i] = acc;
+  }
+  for (std::size_t i = 0; i < N; ++i) out[i] = r[i];
+}
+
 }  // namespace
 
 ThermalNetworkTransition::ThermalNetworkTransition(const BuildContext& ctx, const ConfigNode& node)
@@ -36,6 +52,9 @@ ThermalNetworkTransition::ThermalNetworkTransition(const BuildContext& ctx, cons
   if (n_ > kMaxDynamic || nb_ > kMaxBoundary || np_ > kMaxPorts)
     node.fail("nodes", fmt::format("at most {} dynamic nodes, {} boundary nodes and {} ports are supported", kMaxDynamic,
                                    kMaxBoundary, kMaxPorts));
+  // Inlined fixed-size ZOH kernels for the two bundled cabins; the stepper's own step otherwise.
+  if (n_ == 2 && nb_ == 1 && np_ == 1) kernel_ = 1;
+  if (n_ == 3 && nb_ == 1 && np_ == 2) kernel_ = 2;
   identity_state_ = true;
   for (std::size_t i = 0; i < n_; ++i) identity_state_ = identity_state_ && bound_.dynamic_state[i] == i;
 
@@ -120,7 +139,10 @@ void ThermalNetworkTransition::step(std::span<const double> x, std::span<const d
     x0 = xd;
   }
   if (integrator_ == Integrator::exact) {
-    stepper_.step(key_flow_[key], x0, tb, vent, xn);
+    const std::size_t k = key_flow_[key];
+    if (kernel_ == 1) zoh_kernel<2, 1, 1>(stepper_.step_coefficients(k), x0, tb, vent, xn);
+    else if (kernel_ == 2) zoh_kernel<3, 1, 2>(stepper_.step_coefficients(k), x0, tb, vent, xn);
+    else stepper_.step(k, x0, tb, vent, xn);
   } else {
     // RK4 on the graph-evaluated derivative: independent of the ZOH assembly.
     models::PortInput pin[kMaxPorts];

@@ -209,6 +209,10 @@ class ZohStepper {
   [[nodiscard]] const ThermalNetwork& network() const noexcept { return network_; }
   [[nodiscard]] double dt() const noexcept { return dt_; }
   [[nodiscard]] std::size_t flow_count() const noexcept { return flow_count_; }
+  /// The step block of flow index k: n rows of [Ad | Gd Bb | Gd Bv | Gd q], row-major with
+  /// coefficient_stride() columns, for callers that inline a fixed-size matvec.
+  [[nodiscard]] const double* step_coefficients(std::size_t k) const noexcept { return step_coef_.data() + k * n_ * stride_; }
+  [[nodiscard]] std::size_t coefficient_stride() const noexcept { return stride_; }
   [[nodiscard]] std::span<const double> flows(std::size_t k) const;
   [[nodiscard]] std::optional<std::size_t> find_flow_index(std::span<const double> flows) const;
   [[nodiscard]] std::size_t flow_index(std::span<const double> flows) const;  ///< throws

@@ -43,7 +43,8 @@ class ThermalNetworkTransition final : public Transition, public InfoBound {
   double dt_ = 1.0;
   double air_c_ = 1.206;  ///< rho c_p / 1000: W/K per l/s
   std::size_t n_ = 0, nb_ = 0, np_ = 0;
-  bool identity_state_ = false;  ///< dynamic node i is state variable i
+  bool identity_state_ = false;
+  int kernel_ = 0;  ///< 0: ZohStepper::step, 1: inlined 2/1/1 kernel, 2: inlined 3/1/2 kernel  ///< dynamic node i is state variable i
   // Flow lookup: the distinct flow dimensions, their values, mixed-radix strides.
   std::vector<std::size_t> flow_dims_;
   std::vector<std::vector<double>> flow_values_;
