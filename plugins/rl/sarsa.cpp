@@ -94,29 +94,26 @@ std::size_t SarsaLearner::select(const std::uint64_t* sp, double epsilon, Rng& r
       }
     }
   }
-  // Greedy with uniformly random tie-breaking (ties are common while weights are still 0).
+  // Greedy with uniformly random tie-breaking among the actions within rounding noise of the best
+  // (ties are common while weights are still 0; the lazy representation's rounding must not decide).
   double best = qa[0] + D_ * qb[0];
-  std::size_t arg = 0, ties = 1;
-  for (std::size_t a = 1; a < A; ++a) {
-    const double q = qa[a] + D_ * qb[a];
-    if (q > best) {
-      best = q;
-      arg = a;
-      ties = 1;
-    } else if (q == best) {
-      ++ties;
+  for (std::size_t a = 1; a < A; ++a) best = std::max(best, qa[a] + D_ * qb[a]);
+  const double floor = best - tie_tolerance * (1.0 + std::fabs(best));
+  std::size_t arg = A, ties = 0;
+  for (std::size_t a = 0; a < A; ++a)
+    if (qa[a] + D_ * qb[a] >= floor) {
+      if (ties++ == 0) arg = a;
     }
-  }
   if (ties > 1) {
     auto k = rng.below(ties);
     for (std::size_t a = arg; a < A; ++a)
-      if (qa[a] + D_ * qb[a] == best && k-- == 0) {
+      if (qa[a] + D_ * qb[a] >= floor && k-- == 0) {
         arg = a;
         break;
       }
   }
   coder_.features(sp, arg, f_next_.data());
-  q_out = best;
+  q_out = qa[arg] + D_ * qb[arg];
   return arg;
 }
 

@@ -28,6 +28,10 @@
 
 namespace mdp::rl {
 
+/// Greedy selection during learning treats actions within tie_tolerance * (1 + |best|) of the best
+/// value as tied and picks one uniformly at random.
+inline constexpr double tie_tolerance = 1e-10;
+
 struct SarsaSettings {
   double alpha = 0.1;       ///< step size applied to each weight (already divided by tilings if so configured)
   double gamma = 1.0;

@@ -1,0 +1,5 @@
+file(GLOB RL_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_executable(test_rl ${RL_TEST_SOURCES})
+target_link_libraries(test_rl PRIVATE mdp_plugins_all GTest::gtest_main)
+target_compile_definitions(test_rl PRIVATE MDP_SOURCE_DIR="${PROJECT_SOURCE_DIR}" MDP_BINARY="$<TARGET_FILE:mdp>")
+gtest_discover_tests(test_rl DISCOVERY_TIMEOUT 60)
