@@ -1,5 +1,7 @@
 #include "app.hpp"
 
+#include <algorithm>
+
 namespace mdp::app {
 
 void add_problem_options(CLI::App& cmd, ProblemOptions& o) {
@@ -11,6 +13,12 @@ std::shared_ptr<const Problem> load_problem(Context& ctx, const ProblemOptions& 
   std::vector<Override> ov;
   for (const auto& s : o.sets) ov.push_back(parse_override(s));
   return Problem::load(o.file, ctx.registry, std::move(ov));
+}
+
+void put_set(std::vector<std::string>& sets, const std::string& assignment) {
+  const auto key = assignment.substr(0, assignment.find('=') + 1);
+  std::erase_if(sets, [&key](const std::string& s) { return s.rfind(key, 0) == 0; });
+  sets.push_back(assignment);
 }
 
 void check_overrides(const Problem& p) { ConfigNode::check_overrides_used(p.config()); }

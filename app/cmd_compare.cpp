@@ -1,12 +1,39 @@
-// mdp compare: not built yet (its issue replaces this file).
+// mdp compare: the paper's experiment end to end. Trains RL (several seeds in parallel), tunes
+// every hand-coded controller on the training scenarios, optionally solves the DP oracle, evaluates
+// everything on the test scenarios, and writes the results table, JSON, per-scenario CSV and plots.
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include <fmt/format.h>
+
 #include "app.hpp"
+#include "compare.hpp"
+#include "mdp/controllers.hpp"
+#include "mdp/io.hpp"
 
 namespace mdp::app {
 
-void add_compare_command(CLI::App& app, Context&) {
-  auto* cmd = app.add_subcommand("compare", "the paper's experiment: train, tune, evaluate, tables and plots (not available yet)");
-  cmd->allow_extras();
-  cmd->callback([] { throw Error("mdp compare is not available in this build yet"); });
+void add_compare_command(CLI::App& app, Context& ctx) {
+  auto o = std::make_shared<CompareOptions>();
+  auto* cmd = app.add_subcommand("compare", "the paper's experiment: train RL, tune the baselines, evaluate, tables and plots");
+  cmd->add_option("problem", o->problem_file, "problem file (YAML)")->required();
+  cmd->add_option("--out", o->out, "output folder")->required();
+  cmd->add_flag("--front", o->front, "also train RL for log10 w = 3 ... 4.5 and plot the energy-comfort front");
+  cmd->add_flag("--quick", o->quick, "small budgets, every step and output kept (a first look; tests)");
+  cmd->add_option("--seeds", o->seeds, "RL seeds (default 3)")->check(CLI::Range(1, 100));
+  cmd->add_option("--threads", o->threads, "worker threads (default: all cores)");
+  cmd->add_option("--tune-evals", o->tune_evals, "evaluations per controller when tuning (default 120; quick 12)");
+  cmd->add_flag("!--no-tune", o->tune, "skip tuning the hand-coded controllers");
+  cmd->add_flag("!--no-alpha", o->alpha, "skip the learning-rate sensitivity runs");
+  cmd->add_flag("!--no-optimal", o->optimal, "skip the dynamic-programming oracle row");
+  cmd->add_option("--set", o->sets, "override a configuration value: key.path=value (repeatable)");
+  cmd->callback([&ctx, o] {
+    install_stop_handler(ctx);
+    run_compare(ctx, *o);
+  });
 }
 
 }  // namespace mdp::app

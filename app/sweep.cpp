@@ -91,7 +91,7 @@ std::vector<Job> make_jobs(const SweepSpec& spec) {
     for (const auto& [k, v] : p) {
       label += (label.empty() ? "" : ",") + k + "=" + v;
       settings[k] = v;
-      sets.push_back(k + "=" + v);
+      put_set(sets, k + "=" + v);
     }
     if (label.empty()) label = "default";
     for (int s = 0; s < spec.seeds; ++s) {

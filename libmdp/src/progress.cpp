@@ -22,7 +22,7 @@ void Progress::update(long done, const std::string& status) {
   if (!status.empty()) status_ = status;
   const auto now = std::chrono::steady_clock::now();
   const double since = std::chrono::duration<double>(now - last_).count();
-  if (since < (tty_ ? 0.2 : 10.0) && done < total_) return;
+  if (since < (tty_ ? 0.2 : 10.0)) return;
   last_ = now;
   draw(done, false);
 }
