@@ -71,6 +71,8 @@ class Registry {
   std::map<std::string, std::map<std::string, std::string>> catalogue() const;
 
  private:
+  // Declared first so it is destroyed last: factories may hold code from these libraries.
+  std::vector<std::shared_ptr<void>> libraries_;  ///< keeps dlopen handles alive
   std::map<std::string, Entry<ModelFactory<Transition>>> transitions_;
   std::map<std::string, Entry<ModelFactory<Reward>>> rewards_;
   std::map<std::string, Entry<ModelFactory<Sensor>>> sensors_;
@@ -78,7 +80,6 @@ class Registry {
   std::map<std::string, Entry<ProblemFactory<Controller>>> controllers_;
   std::map<std::string, Entry<ProblemFactory<Solver>>> solvers_;
   std::map<std::string, Entry<PolicyLoader>> policy_loaders_;
-  std::vector<std::shared_ptr<void>> libraries_;  ///< keeps dlopen handles alive
 };
 
 /// Registers the core's own plugins (uniform start, state/mean sensors, constant controller).
