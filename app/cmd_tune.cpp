@@ -16,14 +16,15 @@ void add_tune_command(CLI::App& app, Context& ctx) {
     ProblemOptions problem;
     std::string controller, out;
     optim::TuneOptions tune;
-    bool test = true, quiet = false;
+    bool test = true, quiet = false, list = false;
   };
   auto o = std::make_shared<Opts>();
   auto* cmd = app.add_subcommand("tune", "tune a named controller's parameters with NLopt on the training scenarios");
   add_problem_options(*cmd, o->problem);
   cmd->add_option("--controller", o->controller, "a controller declared under controllers: in the problem")->required();
-  cmd->add_option("--out", o->out, "parameter file to write (use as --controller NAME@FILE.yaml)")->required();
-  cmd->add_option("--algorithm", o->tune.global, "NLopt global stage: GN_DIRECT_L, GN_CRS2_LM, GN_ESCH, GN_ISRES, ... or none")
+  cmd->add_option("--out", o->out, "parameter file to write (use as --controller NAME@FILE.yaml); required unless --parameters");
+  cmd->add_flag("--parameters", o->list, "print the controller's parameters (default, bounds) and exit");
+  cmd->add_option("--algorithm", o->tune.global, "NLopt global stage: GN_CRS2_LM, GN_DIRECT_L, GN_ESCH, GN_ISRES, ... or none")
       ->capture_default_str();
   cmd->add_option("--local", o->tune.local, "NLopt local stage from the best point: LN_SBPLX, LN_BOBYQA, LN_NELDERMEAD, ... or none")
       ->capture_default_str();
@@ -41,6 +42,12 @@ void add_tune_command(CLI::App& app, Context& ctx) {
     auto p = load_problem(ctx, o->problem);
     check_overrides(*p);
     auto c = p->make_named_controller(o->controller);
+    if (o->list) {
+      for (const auto& q : c->parameters())
+        fmt::print("{:<18} {:>8.4g}  [{}, {}]  {}\n", q.name, q.value, q.min, q.max, q.description);
+      return;
+    }
+    if (o->out.empty()) throw Error("mdp tune: --out FILE.yaml is required");
     Progress bar("tune " + o->controller, o->tune.max_evals, !o->quiet);
     auto opts = o->tune;
     opts.progress = [&](long done, long, double best) { bar.update(done, fmt::format("best {:.6g}", best)); };
