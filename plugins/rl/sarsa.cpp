@@ -17,8 +17,21 @@ constexpr double rebase_below = 1.0 / 1024.0;
 SarsaLearner::SarsaLearner(const Problem& problem, TileCoder coder, const SarsaSettings& settings)
     : p_(problem), coder_(std::move(coder)), s_(settings), beta_(settings.gamma * settings.lambda),
       u_(coder_.size(), settings.init), b_(coder_.size(), 0.0), sp_(coder_.tilings()), f_(coder_.tilings()),
-      f_next_(coder_.tilings()), qa_(coder_.actions()), qb_(coder_.actions()) {
+      f_next_(coder_.tilings()), qa_(coder_.actions()), qb_(coder_.actions()), cached_sp_(coder_.tilings()),
+      cu_(coder_.tilings() * coder_.actions()), cb_(coder_.tilings() * coder_.actions()) {
   if (coder_.actions() != problem.actions().size()) throw Error("tile coder and problem disagree on the action count");
+  if (coder_.actions() > 65535) throw Error("sarsa-lambda: at most 65535 actions");
+  const std::size_t A = coder_.actions();
+  for (std::size_t t = 0; t < coder_.tilings(); ++t) {
+    const std::uint64_t* off = coder_.action_offsets(t);
+    for (std::size_t a = 0; a < A; ++a) {
+      same_begin_.push_back(static_cast<std::uint32_t>(same_.size()));
+      for (std::size_t b = 0; b < A; ++b)
+        if (off[b] == off[a]) same_.push_back(static_cast<std::uint16_t>(b));
+    }
+  }
+  same_begin_.push_back(static_cast<std::uint32_t>(same_.size()));
+  invalidate();
   if (!(s_.alpha > 0) || !std::isfinite(s_.alpha)) throw Error("sarsa: alpha must be positive");
   // Features with a live trace are distinct, so at most size(); and at most tilings per step.
   const auto per_episode = static_cast<std::uint64_t>(problem.horizon() + 1) * coder_.tilings();
@@ -28,7 +41,10 @@ SarsaLearner::SarsaLearner(const Problem& problem, TileCoder coder, const SarsaS
 void SarsaLearner::set_weights(std::span<const double> w) {
   if (w.size() != u_.size()) throw Error("sarsa: weight vector of the wrong size");
   std::copy(w.begin(), w.end(), u_.begin());
+  invalidate();
 }
+
+void SarsaLearner::invalidate() noexcept { std::fill(cached_sp_.begin(), cached_sp_.end(), ~std::uint64_t{0}); }
 
 void SarsaLearner::values(std::span<const double> x, std::span<double> q) const {
   std::vector<std::uint64_t> sp(coder_.tilings());
@@ -52,16 +68,25 @@ double SarsaLearner::read(const TileCoder::Index* f) const noexcept {
   return su + D_ * sb;
 }
 
-void SarsaLearner::visit(const TileCoder::Index* f) noexcept {
+void SarsaLearner::visit(const TileCoder::Index* f, std::size_t a) noexcept {
   const double c = alpha_over_p_;  // alpha * (trace 1) / p
+  const std::size_t A = coder_.actions();
   for (std::size_t t = 0; t < coder_.tilings(); ++t) {
     const auto i = f[t];
     const double bi = b_[i];
     const double w = u_[i] + bi * D_;
     if (bi == 0.0) touched_.push_back(i);
     const double nb = s_.accumulating ? bi + c : c;
+    const double nu = w - nb * D_;
     b_[i] = nb;
-    u_[i] = w - nb * D_;
+    u_[i] = nu;
+    if (cached_sp_[t] == sp_[t] && !coder_.tiling_hashed(t)) {  // the cell is in the cached block
+      const std::size_t k = t * A + a;
+      for (std::uint32_t j = same_begin_[k]; j < same_begin_[k + 1]; ++j) {
+        cu_[t * A + same_[j]] = nu;
+        cb_[t * A + same_[j]] = nb;
+      }
+    }
   }
 }
 
@@ -76,22 +101,34 @@ std::size_t SarsaLearner::select(const std::uint64_t* sp, double epsilon, Rng& r
   ++stats_.greedy;
   double* qa = qa_.data();
   double* qb = qb_.data();
-  for (std::size_t a = 0; a < A; ++a) qa[a] = qb[a] = 0.0;
   for (std::size_t t = 0; t < n; ++t) {
+    double* cu = cu_.data() + t * A;
+    double* cb = cb_.data() + t * A;
     if (coder_.tiling_hashed(t)) {
       for (std::size_t a = 0; a < A; ++a) {
         const auto i = coder_.feature(t, sp[t], a);
-        qa[a] += u_[i];
-        qb[a] += b_[i];
+        cu[a] = u_[i];
+        cb[a] = b_[i];
       }
-    } else {
+    } else if (cached_sp_[t] != sp[t]) {
+      cached_sp_[t] = sp[t];
       const double* ub = u_.data() + sp[t];
       const double* bb = b_.data() + sp[t];
       const std::uint64_t* off = coder_.action_offsets(t);
       for (std::size_t a = 0; a < A; ++a) {
-        qa[a] += ub[off[a]];
-        qb[a] += bb[off[a]];
+        cu[a] = ub[off[a]];
+        cb[a] = bb[off[a]];
       }
+    }
+  }
+  // Sums over tilings in tiling order (as action_values does): contiguous, vectorised.
+  for (std::size_t a = 0; a < A; ++a) qa[a] = qb[a] = 0.0;
+  for (std::size_t t = 0; t < n; ++t) {
+    const double* cu = cu_.data() + t * A;
+    const double* cb = cb_.data() + t * A;
+    for (std::size_t a = 0; a < A; ++a) {
+      qa[a] += cu[a];
+      qb[a] += cb[a];
     }
   }
   // Greedy with uniformly random tie-breaking among the actions within rounding noise of the best
@@ -130,6 +167,7 @@ void SarsaLearner::rebase() {
   touched_.resize(keep);
   D_ = 0.0;
   p_t_ = 1.0;
+  invalidate();
 }
 
 void SarsaLearner::fold() {
@@ -141,6 +179,7 @@ void SarsaLearner::fold() {
   touched_.clear();
   D_ = 0.0;
   p_t_ = 1.0;
+  invalidate();
 }
 
 double SarsaLearner::run_episode(Episode& ep, std::span<const double> x0, double epsilon, Rng& explore) {
@@ -157,7 +196,7 @@ double SarsaLearner::run_episode(Episode& ep, std::span<const double> x0, double
   std::swap(f_, f_next_);
   for (;;) {
     const double q = read(f_.data());
-    visit(f_.data());
+    visit(f_.data(), a);
     const StepOutcome out = p_.step(ep, a);
     ++stats_.steps;
     ret += out.reward;

@@ -111,37 +111,30 @@ Checkpoint parse_checkpoint(std::string_view bytes, const std::string& file, std
 
 // --- the solver -----------------------------------------------------------------------------------
 
+SarsaLambdaSolver::SarsaLambdaSolver(const Problem& p, const ConfigNode& n)
+    : cfg_(SarsaConfig::read(p, n)), fingerprint_(fnv1a(resolved_yaml(p.config()))) {
+  TileCoder check(cfg_.tiles, p.state_space(), p.actions());  // fail at load time, not at train time
+}
+
+ParameterSet SarsaLambdaSolver::parameters() const {
+  ParameterSet s;
+  s.add({"alpha", cfg_.alpha_raw, 0.0, 10.0, false, "step size (see alpha_per_tiling)"});
+  s.add({"lambda", cfg_.settings.lambda, 0.0, 1.0, false, "trace decay"});
+  s.add({"gamma", cfg_.settings.gamma, 0.0, 1.0, false, "discount"});
+  s.add({"epsilon", cfg_.epsilon, 0.0, 1.0, false, "exploration rate until the switch"});
+  s.add({"episodes", static_cast<double>(cfg_.episodes), 1.0, 1e12, true, "training episodes"});
+  return s;
+}
+
 namespace {
-
-class SarsaLambdaSolver final : public Solver {
- public:
-  SarsaLambdaSolver(const Problem& p, const ConfigNode& n)
-      : cfg_(SarsaConfig::read(p, n)), fingerprint_(fnv1a(resolved_yaml(p.config()))) {
-    TileCoder check(cfg_.tiles, p.state_space(), p.actions());  // fail at load time, not at train time
-  }
-
-  ParameterSet parameters() const override {
-    ParameterSet s;
-    s.add({"alpha", cfg_.alpha_raw, 0.0, 10.0, false, "step size (see alpha_per_tiling)"});
-    s.add({"lambda", cfg_.settings.lambda, 0.0, 1.0, false, "trace decay"});
-    s.add({"gamma", cfg_.settings.gamma, 0.0, 1.0, false, "discount"});
-    s.add({"epsilon", cfg_.epsilon, 0.0, 1.0, false, "exploration rate until the switch"});
-    s.add({"episodes", static_cast<double>(cfg_.episodes), 1.0, 1e12, true, "training episodes"});
-    return s;
-  }
-
-  SolveResult solve(const Problem& p, const SolveOptions& o, const SolveHooks& hooks) override;
-
- private:
-  SarsaConfig cfg_;
-  std::uint64_t fingerprint_;
-};
 
 std::string curve_header(const Problem& p) {
   std::string h = "episode,epsilon,train_return";
   for (const auto& f : figure_names(p)) h += fmt::format(",{}_mean,{}_ci95", f, f);
   return h + "\n";
 }
+
+}  // namespace
 
 SolveResult SarsaLambdaSolver::solve(const Problem& p, const SolveOptions& o, const SolveHooks& hooks) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -239,8 +232,6 @@ SolveResult SarsaLambdaSolver::solve(const Problem& p, const SolveOptions& o, co
   (void)first;
   return result;
 }
-
-}  // namespace
 
 void register_sarsa(Registry& r) {
   r.add_solver("sarsa-lambda",

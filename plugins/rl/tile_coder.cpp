@@ -124,7 +124,6 @@ TileCoder::TileCoder(std::vector<TilingGroup> groups, const StateSpace& state, c
     : groups_(std::move(groups)), n_actions_(actions.size()) {
   if (groups_.empty()) throw Error("a tile coder needs at least one tiling group");
   std::uint64_t base = 0;
-  dim_begin_.push_back(0);
   for (std::size_t gi = 0; gi < groups_.size(); ++gi) {
     const auto& g = groups_[gi];
     if (g.tilings < 1 || g.tilings > 4096) throw Error(fmt::format("tiling group '{}': bad tiling count", g.name));
@@ -153,20 +152,21 @@ TileCoder::TileCoder(std::vector<TilingGroup> groups, const StateSpace& state, c
     if (!hashed && cells * g.tilings > max_features)
       throw Error(fmt::format("tiling group '{}' is too large to store densely", g.name));
     if (hashed && (g.hash < 2 || g.hash > max_features)) throw Error(fmt::format("tiling group '{}': bad hash size", g.name));
+    Group G{n_, g.tilings, {}, {}};
+    for (std::size_t i = 0; i < g.variables.size(); ++i) {
+      const auto& v = g.variables[i];
+      if (v.action) continue;
+      G.vars.push_back(StateVar{index[i], v.min, v.max, static_cast<double>(v.intervals) / (v.max - v.min), v.intervals,
+                                stride[i]});
+      for (std::uint32_t k = 0; k < g.tilings; ++k) G.offsets.push_back(tiling_offset(g.offsets, k, g.tilings, i));
+    }
+    g_.push_back(std::move(G));
     for (std::uint32_t k = 0; k < g.tilings; ++k) {
-      const std::size_t t = n_++;
+      ++n_;
       sbase_.push_back(hashed ? k * cells : base + k * cells);
       hash_mod_.push_back(hashed ? g.hash : 0);
       hash_base_.push_back(hashed ? base : 0);
       hash_salt_.push_back(hashed ? derive_seed(0x7469'6c65ULL, gi) : 0);
-      for (std::size_t i = 0; i < g.variables.size(); ++i) {
-        const auto& v = g.variables[i];
-        if (v.action) continue;
-        const double scale = static_cast<double>(v.intervals) / (v.max - v.min);
-        dims_.push_back(Dim{index[i], v.min, v.max, scale, tiling_offset(g.offsets, k, g.tilings, i), v.intervals,
-                            stride[i]});
-      }
-      dim_begin_.push_back(static_cast<std::uint32_t>(dims_.size()));
       for (std::size_t a = 0; a < n_actions_; ++a) {
         std::uint64_t off = 0;
         for (std::size_t i = 0; i < g.variables.size(); ++i) {
@@ -178,7 +178,6 @@ TileCoder::TileCoder(std::vector<TilingGroup> groups, const StateSpace& state, c
         }
         aoff_.push_back(off);
       }
-      (void)t;
     }
     base += hashed ? g.hash : cells * g.tilings;
     if (hashed) any_hashed_ = true;
@@ -188,15 +187,17 @@ TileCoder::TileCoder(std::vector<TilingGroup> groups, const StateSpace& state, c
 }
 
 void TileCoder::state_part(std::span<const double> x, std::uint64_t* sp) const noexcept {
-  for (std::size_t t = 0; t < n_; ++t) {
-    std::uint64_t s = sbase_[t];
-    for (std::uint32_t j = dim_begin_[t]; j < dim_begin_[t + 1]; ++j) {
-      const Dim& d = dims_[j];
-      const double u = (std::clamp(x[d.index], d.min, d.max) - d.min) * d.scale;
-      const auto c = std::min(static_cast<std::uint32_t>(u + d.offset), d.top);
-      s += c * d.stride;
+  for (const Group& g : g_) {
+    std::uint64_t* out = sp + g.first;
+    for (std::size_t k = 0; k < g.count; ++k) out[k] = sbase_[g.first + k];
+    for (std::size_t j = 0; j < g.vars.size(); ++j) {
+      const StateVar& v = g.vars[j];
+      // Scaled once per group; per tiling only the offset, floor and clamp to the top tile.
+      const double u = (std::clamp(x[v.index], v.min, v.max) - v.min) * v.scale;
+      const double* off = g.offsets.data() + j * g.count;
+      for (std::size_t k = 0; k < g.count; ++k)
+        out[k] += std::min(static_cast<std::uint32_t>(u + off[k]), v.top) * v.stride;
     }
-    sp[t] = s;
   }
 }
 

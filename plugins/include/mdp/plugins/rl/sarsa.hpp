@@ -71,7 +71,8 @@ class SarsaLearner {
 
  private:
   double read(const TileCoder::Index* f) const noexcept;
-  void visit(const TileCoder::Index* f) noexcept;
+  void visit(const TileCoder::Index* f, std::size_t a) noexcept;
+  void invalidate() noexcept;
   std::size_t select(const std::uint64_t* sp, double epsilon, Rng& rng, double& q_out) noexcept;
   void rebase();
   void fold();
@@ -87,6 +88,15 @@ class SarsaLearner {
   std::vector<std::uint64_t> sp_;
   std::vector<TileCoder::Index> f_, f_next_;
   std::vector<double> qa_, qb_;
+  // Greedy selection reads, per tiling, the (u, b) pairs of all actions' cells around the current
+  // state. They are cached per tiling ([t * actions + a]) and regathered only when that tiling's
+  // state part changes; a visit updates the cached copies of the cell it writes (actions sharing a
+  // cell are listed in same_). Summation order is unchanged, so values are identical to a fresh
+  // gather. Hashed tilings are always gathered.
+  std::vector<std::uint64_t> cached_sp_;
+  std::vector<double> cu_, cb_;
+  std::vector<std::uint32_t> same_begin_;
+  std::vector<std::uint16_t> same_;
   LearnerStats stats_;
 };
 
@@ -109,6 +119,19 @@ struct SarsaConfig {
   long epsilon_switch() const;
   double epsilon_at(long episode) const { return episode < epsilon_switch() ? epsilon : epsilon_after; }
   std::string describe() const;
+};
+
+/// The `sarsa-lambda` solver (public so tools such as the benchmark can read its configuration).
+class SarsaLambdaSolver final : public Solver {
+ public:
+  SarsaLambdaSolver(const Problem& p, const ConfigNode& n);
+  ParameterSet parameters() const override;
+  SolveResult solve(const Problem& p, const SolveOptions& o, const SolveHooks& hooks) override;
+  const SarsaConfig& config() const { return cfg_; }
+
+ private:
+  SarsaConfig cfg_;
+  std::uint64_t fingerprint_;
 };
 
 /// Registers `sarsa-lambda` and the policy loader for MDPTQ001 files.

@@ -100,18 +100,21 @@ class TileCoder {
   }
 
  private:
-  struct Dim {               // one state variable of one tiling
-    std::size_t index;       // into the state vector
-    double min, max, scale;  // scale = intervals / (max - min)
-    double offset;           // o_k
-    std::uint32_t top;       // intervals (largest tile coordinate)
+  struct StateVar {           // one state variable of one group
+    std::size_t index;        // into the state vector
+    double min, max, scale;   // scale = intervals / (max - min)
+    std::uint32_t top;        // intervals (largest tile coordinate)
     std::uint64_t stride;
+  };
+  struct Group {
+    std::size_t first, count;                // its tilings: [first, first + count)
+    std::vector<StateVar> vars;
+    std::vector<double> offsets;             // [var * count + k]
   };
   std::vector<TilingGroup> groups_;
   std::size_t n_ = 0, n_actions_ = 0, size_ = 0;
   bool any_hashed_ = false;
-  std::vector<Dim> dims_;                   // state dims of all tilings, concatenated
-  std::vector<std::uint32_t> dim_begin_;    // per tiling, into dims_ (n_ + 1 entries)
+  std::vector<Group> g_;
   std::vector<std::uint64_t> sbase_;        // per tiling: constant part of the state part
   std::vector<std::uint64_t> aoff_;         // [t * n_actions + a]
   std::vector<std::uint64_t> hash_mod_, hash_base_, hash_salt_;  // per tiling; mod 0 = dense
