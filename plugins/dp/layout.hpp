@@ -48,8 +48,10 @@ class Layout {
   void grid_point(std::size_t g, std::span<double> x) const;
   /// The cell holding x (gridded entries; clamped to the grid) and the fractions within it.
   std::uint32_t locate(std::span<const double> x, double* frac) const;
-  /// Multilinear interpolation of V (one stage's grid values) in cell `base` at `frac`.
-  double interpolate(const double* V, std::uint32_t base, const double* frac) const {
+  /// Multilinear interpolation of V (one stage's grid values) in cell `base` at `frac`
+  /// (double from locate(), or the float copies the transition tables keep).
+  template <class F>
+  double interpolate(const double* V, std::uint32_t base, const F* frac) const {
     if (axis_dim_.size() == 2) {  // the common case, unrolled
       const double f0 = frac[0], f1 = frac[1];
       const double* v = V + base;
@@ -59,7 +61,7 @@ class Layout {
     double sum = 0.0;
     for (std::size_t c = 0; c < corner_offset_.size(); ++c) {
       double w = 1.0;
-      for (std::size_t i = 0; i < axis_dim_.size(); ++i) w *= (c >> i & 1u) ? frac[i] : 1.0 - frac[i];
+      for (std::size_t i = 0; i < axis_dim_.size(); ++i) w *= (c >> i & 1u) ? double(frac[i]) : 1.0 - double(frac[i]);
       sum += w * V[base + corner_offset_[c]];
     }
     return sum;

@@ -18,7 +18,7 @@ constexpr double kMaxBytes = 12.0 * (1ull << 30);  // refuse tables beyond this 
 void check_memory(const Layout& L, std::size_t slices, int workers) {
   const double G = static_cast<double>(L.grid_size()), A = static_cast<double>(L.problem().actions().size());
   const double values = static_cast<double>(slices) * L.stages() * G * 8.0;
-  const double tables = workers * 2.0 * G * A * (4.0 + 8.0 + 8.0 * static_cast<double>(L.axes()));
+  const double tables = workers * 2.0 * G * A * (4.0 + 8.0 + 4.0 * static_cast<double>(L.axes()));
   if (values + tables > kMaxBytes)
     throw Error(fmt::format(
         "dynamic-programming: the value tables ({:.1f} GiB for {} slice(s) x {} stages x {} grid points) and transition "

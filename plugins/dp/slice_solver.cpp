@@ -61,7 +61,9 @@ void SliceSolver::tabulate(Table& table, int length, std::span<const double> con
                   "dynamic-programming: state variable '{}' changed from {} to {} over {} steps; only variables that "
                   "stay constant over an episode may be left out of solver.grid",
                   p.state_space()[cdims[c]].name, constants[c], ep.x[cdims[c]], j));
-          table.base[ga] = L.locate(ep.x, &table.frac[ga * d]);
+          double f[kMaxAxes];
+          table.base[ga] = L.locate(ep.x, f);
+          for (std::size_t i = 0; i < d; ++i) table.frac[ga * d + i] = static_cast<float>(f[i]);
         }
       }
     }

@@ -30,7 +30,10 @@ class SliceSolver {
   struct Table {
     int length = 0;
     std::vector<std::uint32_t> base;  ///< per (g, a): cell, kAbsorbed or kTerminal
-    std::vector<double> frac;         ///< per (g, a): axes() fractions
+    /// per (g, a): axes() fractions within the cell. float: its rounding moves the successor by
+    /// < 1e-7 of a cell, far below the interpolation error, and the backward pass, which streams
+    /// these tables once per stage, runs ~30 % faster.
+    std::vector<float> frac;
     std::vector<double> reward;       ///< per (g, a): (discounted) reward summed over the stage
   };
   void tabulate(Table& table, int length, std::span<const double> constants, int threads);
