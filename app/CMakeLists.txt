@@ -4,3 +4,25 @@ target_link_libraries(mdp PRIVATE mdp_plugins_all CLI11::CLI11 nlohmann_json::nl
 # The program lives at build/mdp, as the docs say.
 set_target_properties(mdp PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR} ENABLE_EXPORTS ON)
 install(TARGETS mdp RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# MPI scale-out of `mdp sweep` (docs/mpi.md): on where the MPI C library is found, off otherwise.
+# FindMPI's C component needs the C language; only this target uses it.
+option(MDP_MPI "Distribute mdp sweep over MPI ranks (needs an MPI C library, e.g. libopenmpi-dev)" ON)
+set(MDP_WITH_MPI OFF)
+if(MDP_MPI)
+  include(CheckLanguage)
+  check_language(C)
+  if(CMAKE_C_COMPILER)
+    enable_language(C)
+    find_package(MPI COMPONENTS C)
+  endif()
+  if(MPI_C_FOUND)
+    set(MDP_WITH_MPI ON)
+    target_link_libraries(mdp PRIVATE MPI::MPI_C)
+    target_compile_definitions(mdp PRIVATE MDP_HAVE_MPI=1)
+  else()
+    message(STATUS "MDP_MPI: no MPI C library found; mdp sweep runs in one process")
+  endif()
+endif()
+# tests/mpi reads this.
+set(MDP_WITH_MPI ${MDP_WITH_MPI} CACHE INTERNAL "mdp is built with MPI")

@@ -3,6 +3,7 @@
 
 #include "app.hpp"
 #include "mdp/io.hpp"
+#include "mpi_runner.hpp"
 #include "sweep.hpp"
 
 namespace mdp::app {
@@ -41,8 +42,9 @@ void add_sweep_command(CLI::App& app, Context& ctx) {
       }
     }
     auto results = run_sweep(ctx, o->spec);
+    if (mpi::rank() != 0) return;  // rank 0 gathered the results and wrote the outputs
     fmt::print("{}", read_file(o->spec.out / "table.md"));
-    fmt::print("wrote {}/sweep.json, sweep.csv, table.md ({} jobs)\n", o->spec.out.string(), results.size());
+    fmt::print("wrote {}/sweep.json, sweep.csv, table.md, timing.json ({} jobs)\n", o->spec.out.string(), results.size());
   });
 }
 

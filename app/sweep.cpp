@@ -9,6 +9,7 @@
 #include "mdp/io.hpp"
 #include "mdp/parallel.hpp"
 #include "mdp/progress.hpp"
+#include "mpi_runner.hpp"
 
 namespace mdp::app {
 namespace {
@@ -207,11 +208,17 @@ void write_sweep_outputs(const SweepSpec& spec, const std::vector<JobResult>& re
     nlohmann::json runs = nlohmann::json::array();
     for (const auto& r : results)
       if (r.point_label == p.label)
-        runs.push_back({{"seed", r.seed}, {"figures", r.figures}, {"train_seconds", r.train_seconds}});
+        runs.push_back({{"seed", r.seed}, {"figures", r.figures}});
     pj["runs"] = runs;
     j["points"].push_back(pj);
   }
   write_atomic(spec.out / "sweep.json", j.dump(2) + "\n");
+  // Timings vary from run to run (and with the number of MPI ranks): kept out of sweep.json so
+  // that the outputs above are the same bytes whoever ran the jobs.
+  nlohmann::json timing = nlohmann::json::array();
+  for (const auto& r : results)
+    timing.push_back({{"point", r.point_label}, {"seed", r.seed}, {"train_seconds", r.train_seconds}});
+  write_atomic(spec.out / "timing.json", nlohmann::json{{"runs", timing}}.dump(2) + "\n");
   // CSV and Markdown: one row per point, every figure's mean and ci95.
   if (points.empty()) return;
   std::vector<std::string> names;
@@ -245,6 +252,11 @@ void write_sweep_outputs(const SweepSpec& spec, const std::vector<JobResult>& re
 
 std::vector<JobResult> run_sweep(Context& ctx, const SweepSpec& spec) {
   auto jobs = make_jobs(spec);
+  if (mpi::distributed()) {  // under mpirun -np N > 1: jobs over the ranks, outputs from rank 0
+    auto results = mpi::run_jobs(ctx, spec, jobs);
+    if (mpi::rank() == 0) write_sweep_outputs(spec, results);
+    return results;
+  }
   std::vector<JobResult> results(jobs.size());
   std::vector<std::atomic<long>> done(jobs.size()), total(jobs.size());
   Progress bar("sweep", 1000, spec.progress);

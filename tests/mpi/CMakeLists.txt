@@ -1,0 +1,8 @@
+# mpirun with 1, 2 and 3 ranks gives the same sweep outputs, byte for byte, as a run without it.
+# A shell test: exit 77 (skipped) where mpirun is missing or cannot start, or under sanitizers.
+if(MDP_WITH_MPI)
+  add_test(NAME mpi.sweep_ranks
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep_ranks.sh $<TARGET_FILE:mdp> ${PROJECT_SOURCE_DIR}
+            ${CMAKE_CURRENT_BINARY_DIR}/out "${MPIEXEC_EXECUTABLE}")
+  set_tests_properties(mpi.sweep_ranks PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+endif()
