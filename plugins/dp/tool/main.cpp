@@ -61,7 +61,10 @@ int main(int argc, char** argv) {
     fmt::print("grid {}  hold {}  replan {}  constants {}\n", grid, options.hold, options.replan,
                options.constants == mdp::dp::DpOptions::Constants::grid ? "grid" : "episode");
     fmt::print("rollout mean_reward  {:.5f} +- {:.5f}\n", mr.mean, mr.ci95);
-    fmt::print("grid estimate        {:.5f} +- {:.5f}\n", r.grid_estimate_mean.mean, r.grid_estimate_mean.ci95);
+    fmt::print("grid estimate        {:.5f} +- {:.5f}  (V_0 / horizon)\n", r.grid_estimate_mean.mean, r.grid_estimate_mean.ci95);
+    const auto gv = mdp::aggregate(r.grid_value);
+    fmt::print("rollout return       {:.4f}   grid V_0 {:.4f}   steps {:.2f}\n", r.rollout.at("return").mean, gv.mean,
+               r.rollout.at("steps").mean);
     for (const auto& f : r.rollout.figure_names)
       if (f != "mean_reward" && f != "return" && f != "steps") fmt::print("  {:<22} {:.5f}\n", f, r.rollout.at(f).mean);
     fmt::print("seconds              {:.2f} wall, {:.2f} CPU ({:.3f} CPU per scenario)\n", r.seconds, cpu, cpu / S.size());
@@ -71,9 +74,9 @@ int main(int argc, char** argv) {
       std::ofstream out(json);
       out << fmt::format(
           "{{\"problem\": \"{}\", \"horizon\": {}, \"scenarios\": {}, \"grid\": \"{}\", \"hold\": {}, \"replan\": {}, "
-          "\"rollout_ci95\": {:.17g}, \"grid_estimate\": {:.17g}, \"seconds\": {:.6g}, \"cpu_seconds\": {:.6g}{}}}\n",
+          "\"rollout_ci95\": {:.17g}, \"grid_estimate\": {:.17g}, \"grid_value\": {:.17g}, \"seconds\": {:.6g}, \"cpu_seconds\": {:.6g}{}}}\n",
           problem->name(), problem->horizon(), S.size(), grid, options.hold, options.replan, mr.ci95,
-          r.grid_estimate_mean.mean, r.seconds, cpu, figs);
+          r.grid_estimate_mean.mean, gv.mean, r.seconds, cpu, figs);
     }
   } catch (const mdp::Error& e) {
     std::fprintf(stderr, "mdp-dp: %s\n", e.what());
