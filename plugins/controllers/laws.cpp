@@ -47,7 +47,7 @@ class BangBang final : public BandController {
 class Proportional final : public BandController {
  public:
   Proportional(const Problem& p, const ConfigNode& node) : BandController(p, node) {
-    scale_ = params_.add(node, "fan_scale", 10.0, 0.5, 50.0, "e-folding error of the fan curve, K");
+    scale_ = params_.add(node, "fan_scale", 10.0, 0.1, 50.0, "e-folding error of the fan curve, K");
   }
   std::size_t act(const Observation& o) override {
     const double e = params_[target] - io_.sensor(o);
@@ -72,7 +72,7 @@ class Commercial final : public HvacController {
     params_.add(node, "dead_band", 1.0, 0.0, 5.0, "error below which the fan stays at fan_low, K");
     params_.add(node, "fan_high", io_.flow_max(), io_.flow_min(), io_.flow_max(), "fan flow the curve tends to");
     params_.add(node, "fan_low", io_.flow_min(), io_.flow_min(), io_.flow_max(), "fan flow inside the dead band");
-    params_.add(node, "fan_scale", 20.0, 0.5, 60.0, "e-folding error of the fan curve beyond the dead band, K");
+    params_.add(node, "fan_scale", 20.0, 0.1, 60.0, "e-folding error of the fan curve beyond the dead band, K");
     params_.add(node, "vent_gain", 4.0, 0.0, 30.0, "outlet temperature per K of error, K/K");
     params_.add(node, "ambient_gain", 0.3, 0.0, 3.0, "outlet temperature per K of (target - ambient), K/K");
     params_.add(node, "vent_max", io_.vent_max(), io_.vent_min(), io_.vent_max(), "highest outlet temperature");

@@ -20,7 +20,7 @@ namespace mdp::optim {
 struct TuneOptions {
   std::string global = "GN_CRS2_LM";   ///< NLopt derivative-free global algorithm (GN_*), or "none"
   std::string local = "LN_SBPLX";      ///< NLopt derivative-free local algorithm (LN_*), or "none"
-  long max_evals = 300;                ///< objective evaluations in all, the defaults' included
+  long max_evals = 600;                ///< objective evaluations in all, the defaults' included
   double max_seconds = 0.0;            ///< wall-clock budget; 0: none (with it, results depend on speed)
   double global_share = 0.6;           ///< share of max_evals the global stage may use
   double local_step = 0.1;             ///< local stage's initial step, as a fraction of each range
