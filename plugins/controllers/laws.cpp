@@ -15,7 +15,7 @@ class BandController : public HvacController {
   BandController(const Problem& p, const ConfigNode& node) : HvacController(p, node, {}) {
     const double t = node.number("target", 24.0);
     params_.add(node, "target", t, t - 4.0, t + 4.0, "set point of the sensor, degC");
-    params_.add(node, "band", 1.0, 0.05, 5.0, "half-width of the band where the fan is low and the vent holds, K");
+    params_.add(node, "band", 1.0, 0.05, 5.0, "half-width of the band around the target where the vent holds (bang-bang: and the fan is low), K");
     params_.add(node, "fan_high", io_.flow_max(), io_.flow_min(), io_.flow_max(), "fan flow far from the target");
     params_.add(node, "fan_low", io_.flow_min(), io_.flow_min(), io_.flow_max(), "fan flow at the target");
     params_.add(node, "vent_heat", io_.vent_max(), io_.vent_min(), io_.vent_max(), "vent temperature when too cold");
