@@ -86,3 +86,40 @@ controllers:
   fuzzy-air: {type: fuzzy, sensor: air, rules: fuzzy.fll}
   fuzzy-avg: {type: fuzzy, sensor: avg, rules: fuzzy.fll}
   fuzzy-et: {type: fuzzy, sensor: et, rules: fuzzy.fll}
+
+# The paper's learner (sections "Tile coding" and "Meta parameters"): Sarsa(lambda), replacing
+# traces, gamma 0.99, lambda 0.98, alpha 0.01 applied to every weight (alpha_per_tiling: false,
+# see docs/rl.md for why this reading), epsilon 0.16 for the first 95 % of 200,000 episodes of
+# 500 steps, then 0; weights start at 0. 30 tilings over the combined state and action: 10 over
+# (T_c, T_m, T_amb, T_i, v_i, A_r) and 20 over (T_c, T_i, v_i, A_r), the paper's intervals.
+solver:
+  type: sarsa-lambda
+  episodes: 200000
+  alpha: 0.01
+  alpha_per_tiling: false
+  gamma: 0.99
+  lambda: 0.98
+  epsilon: 0.16
+  epsilon_until: 0.95
+  epsilon_after: 0
+  traces: replacing
+  eval_every: 4000
+  tiles:
+    - name: all
+      tilings: 10
+      offsets: asymmetric
+      variables:
+        T_c: {min: 0, max: 50, intervals: 26}
+        T_m: {min: 10, max: 40, intervals: 7}
+        T_amb: {min: 0, max: 40, intervals: 7}
+        T_i: {min: 0, max: 60, intervals: 3}
+        v_i: {min: 1, max: 100, intervals: 3}
+        A_r: {min: 0, max: 1, intervals: 3}
+    - name: cabin-and-vent
+      tilings: 20
+      offsets: asymmetric
+      variables:
+        T_c: {min: 0, max: 50, intervals: 26}
+        T_i: {min: 0, max: 60, intervals: 3}
+        v_i: {min: 1, max: 100, intervals: 3}
+        A_r: {min: 0, max: 1, intervals: 3}

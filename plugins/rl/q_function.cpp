@@ -1,5 +1,7 @@
 #include "mdp/plugins/rl/q_function.hpp"
 
+#include "block_sum.hpp"
+
 #include <cmath>
 #include <cstring>
 
@@ -32,12 +34,27 @@ std::size_t argmax_first(const double* q, std::size_t n) noexcept {
 }
 
 GreedyPolicy::GreedyPolicy(std::shared_ptr<const QFunction> q)
-    : q_(std::move(q)), sp_(q_->coder.tilings()), values_(q_->coder.actions()) {}
+    : q_(std::move(q)), sp_(q_->coder.tilings()), cached_sp_(q_->coder.tilings(), ~std::uint64_t{0}),
+      stride_((q_->coder.actions() + 7) / 8 * 8), block_(q_->coder.tilings() * stride_, 0.0), values_(stride_, 0.0) {}
 
 std::size_t GreedyPolicy::act_state(std::span<const double> x) {
-  q_->coder.state_part(x, sp_.data());
-  action_values(q_->coder, sp_.data(), q_->weights.data(), values_.data());
-  return argmax_first(values_.data(), values_.size());
+  const TileCoder& c = q_->coder;
+  const double* w = q_->weights.data();
+  const std::size_t A = c.actions();
+  c.state_part(x, sp_.data());
+  for (std::size_t t = 0; t < c.tilings(); ++t) {
+    double* blk = block_.data() + t * stride_;
+    if (c.tiling_hashed(t)) {
+      for (std::size_t a = 0; a < A; ++a) blk[a] = w[c.feature(t, sp_[t], a)];
+    } else if (cached_sp_[t] != sp_[t]) {
+      cached_sp_[t] = sp_[t];
+      const double* base = w + sp_[t];
+      const std::uint64_t* off = c.action_offsets(t);
+      for (std::size_t a = 0; a < A; ++a) blk[a] = base[off[a]];
+    }
+  }
+  detail::block_sums(block_.data(), c.tilings(), stride_, values_.data());
+  return argmax_first(values_.data(), A);
 }
 
 std::size_t GreedyPolicy::act(const Observation& obs) { return act_state(obs.state); }

@@ -6,6 +6,7 @@
 
 #include <fmt/format.h>
 
+#include "block_sum.hpp"
 #include "mdp/error.hpp"
 
 namespace mdp::rl {
@@ -17,8 +18,8 @@ constexpr double rebase_below = 1.0 / 1024.0;
 SarsaLearner::SarsaLearner(const Problem& problem, TileCoder coder, const SarsaSettings& settings)
     : p_(problem), coder_(std::move(coder)), s_(settings), beta_(settings.gamma * settings.lambda),
       u_(coder_.size(), settings.init), b_(coder_.size(), 0.0), sp_(coder_.tilings()), f_(coder_.tilings()),
-      f_next_(coder_.tilings()), qa_(coder_.actions()), qb_(coder_.actions()), cached_sp_(coder_.tilings()),
-      cu_(coder_.tilings() * coder_.actions()), cb_(coder_.tilings() * coder_.actions()) {
+      f_next_(coder_.tilings()), qa_((coder_.actions() + 7) / 8 * 8), qb_((coder_.actions() + 7) / 8 * 8), cached_sp_(coder_.tilings()),
+      stride_((coder_.actions() + 7) / 8 * 8), cu_(coder_.tilings() * stride_, 0.0), cb_(coder_.tilings() * stride_, 0.0) {
   if (coder_.actions() != problem.actions().size()) throw Error("tile coder and problem disagree on the action count");
   if (coder_.actions() > 65535) throw Error("sarsa-lambda: at most 65535 actions");
   const std::size_t A = coder_.actions();
@@ -83,8 +84,8 @@ void SarsaLearner::visit(const TileCoder::Index* f, std::size_t a) noexcept {
     if (cached_sp_[t] == sp_[t] && !coder_.tiling_hashed(t)) {  // the cell is in the cached block
       const std::size_t k = t * A + a;
       for (std::uint32_t j = same_begin_[k]; j < same_begin_[k + 1]; ++j) {
-        cu_[t * A + same_[j]] = nu;
-        cb_[t * A + same_[j]] = nb;
+        cu_[t * stride_ + same_[j]] = nu;
+        cb_[t * stride_ + same_[j]] = nb;
       }
     }
   }
@@ -101,9 +102,10 @@ std::size_t SarsaLearner::select(const std::uint64_t* sp, double epsilon, Rng& r
   ++stats_.greedy;
   double* qa = qa_.data();
   double* qb = qb_.data();
+  const std::size_t S = stride_;
   for (std::size_t t = 0; t < n; ++t) {
-    double* cu = cu_.data() + t * A;
-    double* cb = cb_.data() + t * A;
+    double* cu = cu_.data() + t * S;
+    double* cb = cb_.data() + t * S;
     if (coder_.tiling_hashed(t)) {
       for (std::size_t a = 0; a < A; ++a) {
         const auto i = coder_.feature(t, sp[t], a);
@@ -111,6 +113,7 @@ std::size_t SarsaLearner::select(const std::uint64_t* sp, double epsilon, Rng& r
         cb[a] = b_[i];
       }
     } else if (cached_sp_[t] != sp[t]) {
+      ++stats_.regathers;
       cached_sp_[t] = sp[t];
       const double* ub = u_.data() + sp[t];
       const double* bb = b_.data() + sp[t];
@@ -121,36 +124,29 @@ std::size_t SarsaLearner::select(const std::uint64_t* sp, double epsilon, Rng& r
       }
     }
   }
-  // Sums over tilings in tiling order (as action_values does): contiguous, vectorised.
-  for (std::size_t a = 0; a < A; ++a) qa[a] = qb[a] = 0.0;
-  for (std::size_t t = 0; t < n; ++t) {
-    const double* cu = cu_.data() + t * A;
-    const double* cb = cb_.data() + t * A;
-    for (std::size_t a = 0; a < A; ++a) {
-      qa[a] += cu[a];
-      qb[a] += cb[a];
-    }
-  }
+  // Sums over tilings in tiling order (as action_values does), vectorised across actions.
+  detail::block_sums(cu_.data(), cb_.data(), n, S, qa, qb);
   // Greedy with uniformly random tie-breaking among the actions within rounding noise of the best
   // (ties are common while weights are still 0; the lazy representation's rounding must not decide).
-  double best = qa[0] + D_ * qb[0];
-  for (std::size_t a = 1; a < A; ++a) best = std::max(best, qa[a] + D_ * qb[a]);
+  for (std::size_t a = 0; a < A; ++a) qa[a] += D_ * qb[a];  // qa now holds Q(s, a)
+  double best = qa[0];
+  for (std::size_t a = 1; a < A; ++a) best = std::max(best, qa[a]);
   const double floor = best - tie_tolerance * (1.0 + std::fabs(best));
   std::size_t arg = A, ties = 0;
   for (std::size_t a = 0; a < A; ++a)
-    if (qa[a] + D_ * qb[a] >= floor) {
+    if (qa[a] >= floor) {
       if (ties++ == 0) arg = a;
     }
   if (ties > 1) {
     auto k = rng.below(ties);
     for (std::size_t a = arg; a < A; ++a)
-      if (qa[a] + D_ * qb[a] >= floor && k-- == 0) {
+      if (qa[a] >= floor && k-- == 0) {
         arg = a;
         break;
       }
   }
   coder_.features(sp, arg, f_next_.data());
-  q_out = qa[arg] + D_ * qb[arg];
+  q_out = qa[arg];
   return arg;
 }
 
@@ -165,9 +161,14 @@ void SarsaLearner::rebase() {
     if (b_[i] != 0.0) touched_[keep++] = i;
   }
   touched_.resize(keep);
+  // The cached blocks hold copies of (u, b): apply the same operations, so they stay bit-identical
+  // (cells without a trace have b = 0 and are unchanged).
+  for (std::size_t k = 0; k < cu_.size(); ++k) {
+    cu_[k] += cb_[k] * D_;
+    cb_[k] *= p;
+  }
   D_ = 0.0;
   p_t_ = 1.0;
-  invalidate();
 }
 
 void SarsaLearner::fold() {

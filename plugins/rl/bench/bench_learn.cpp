@@ -29,16 +29,18 @@ int main(int argc, char** argv) {
   using namespace mdp;
   try {
     if (argc < 2) {
-      std::fprintf(stderr, "usage: %s PROBLEM.yaml [--episodes N] [--epsilon E] [--set k=v ...]\n", argv[0]);
+      std::fprintf(stderr, "usage: %s PROBLEM.yaml [--episodes N] [--epsilon E] [--learn-only] [--set k=v ...]\n", argv[0]);
       return 2;
     }
     long episodes = 2000;
     double epsilon = -1;
+    bool parts = true;
     std::vector<Override> ov;
     for (int i = 2; i < argc; ++i) {
       const std::string a = argv[i];
       if (a == "--episodes" && i + 1 < argc) episodes = std::atol(argv[++i]);
       else if (a == "--epsilon" && i + 1 < argc) epsilon = std::atof(argv[++i]);
+      else if (a == "--learn-only") parts = false;
       else if (a == "--set" && i + 1 < argc) ov.push_back(parse_override(argv[++i]));
       else throw Error("unknown argument " + a);
     }
@@ -70,11 +72,13 @@ int main(int argc, char** argv) {
     const auto& st = learner.stats();
     const double rate = static_cast<double>(st.steps) / learn_s;
     fmt::print("learning: {} episodes, {} steps in {:.3f} s cpu: {:.4g} steps/s, {:.1f} ns/step "
-               "({:.1f} % greedy steps, {:.2f} rebases/episode); mean return {:.2f}\n",
+               "({:.1f} % greedy steps, {:.2f} rebases/episode, {:.2f} tiling blocks gathered per greedy step); mean return {:.2f}\n",
                episodes, st.steps, learn_s, rate, 1e9 / rate, 100.0 * static_cast<double>(st.greedy) / static_cast<double>(st.steps),
-               static_cast<double>(st.rebases) / static_cast<double>(episodes), ret / static_cast<double>(episodes));
+               static_cast<double>(st.rebases) / static_cast<double>(episodes),
+               static_cast<double>(st.regathers) / static_cast<double>(st.greedy), ret / static_cast<double>(episodes));
     fmt::print("  projected 200,000 x {} steps: {:.1f} s\n", p->horizon(), 2e5 * p->horizon() / rate);
 
+    if (!parts) return 0;
     // 2. parts alone over the visited states (repeated to ~2e6 calls)
     const long reps = std::max<long>(1, 2'000'000 / static_cast<long>(visited.size()));
     std::vector<std::uint64_t> sp(coder.tilings());

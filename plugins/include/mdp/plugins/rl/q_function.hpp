@@ -37,7 +37,9 @@ struct QFunction {
 };
 
 /// The greedy policy of a Q-function: argmax_a Q(x, a), ties to the lowest action index. Reads the
-/// true state (obs.state). Clones share the (immutable) Q-function.
+/// true state (obs.state). Clones share the (immutable) Q-function. Each instance caches, per
+/// tiling, the weights of all actions around the last state and regathers a tiling's block only
+/// when its state part changes; values are identical to action_values().
 class GreedyPolicy final : public Controller {
  public:
   explicit GreedyPolicy(std::shared_ptr<const QFunction> q);
@@ -48,8 +50,9 @@ class GreedyPolicy final : public Controller {
 
  private:
   std::shared_ptr<const QFunction> q_;
-  std::vector<std::uint64_t> sp_;
-  std::vector<double> values_;
+  std::vector<std::uint64_t> sp_, cached_sp_;
+  std::size_t stride_;
+  std::vector<double> block_, values_;
 };
 
 /// Serialises a Q-function for `problem` (format above).

@@ -46,6 +46,7 @@ struct LearnerStats {
   long steps = 0;           ///< environment steps
   long greedy = 0;          ///< steps that evaluated all actions
   long rebases = 0;
+  long regathers = 0;       ///< tilings whose cached block was gathered again (not checkpointed)
 };
 
 /// The learning algorithm alone: no files, no schedule, no evaluation. Deterministic.
@@ -89,11 +90,12 @@ class SarsaLearner {
   std::vector<TileCoder::Index> f_, f_next_;
   std::vector<double> qa_, qb_;
   // Greedy selection reads, per tiling, the (u, b) pairs of all actions' cells around the current
-  // state. They are cached per tiling ([t * actions + a]) and regathered only when that tiling's
+  // state. They are cached per tiling and regathered only when that tiling's
   // state part changes; a visit updates the cached copies of the cell it writes (actions sharing a
-  // cell are listed in same_). Summation order is unchanged, so values are identical to a fresh
+  // cell are listed in same_) [t * stride_ + a]. Summation order is unchanged, so values are identical to a fresh
   // gather. Hashed tilings are always gathered.
   std::vector<std::uint64_t> cached_sp_;
+  std::size_t stride_;          // row length of cu_/cb_: actions rounded up to 8 (padding stays 0)
   std::vector<double> cu_, cb_;
   std::vector<std::uint32_t> same_begin_;
   std::vector<std::uint16_t> same_;
