@@ -167,6 +167,7 @@ void run_compare(Context& ctx, const CompareOptions& o) {
                       t.seed = static_cast<std::uint64_t>(k + 1);
                       t.resume = true;
                       t.checkpoint_every = o.quick ? 0 : 10000;
+                      if (o.quick) t.eval_every = 300;
                       t.threads = 1;
                       t.stop = &ctx.stop;
                       t.progress = [progress](long d, long n, const std::string&) { progress(d, n); };
@@ -445,19 +446,20 @@ void run_compare(Context& ctx, const CompareOptions& o) {
   }
   // 3. learning-rate sensitivity: mean test reward over episodes [E/2, E] of short runs against α.
   if (o.alpha) {
-    const long E = o.quick ? 400 : 2000, every = o.quick ? 40 : 100;
+    const long E = o.quick ? 400 : 2000, every = o.quick ? 100 : 100;
     SweepSpec s;
     s.problem_file = o.problem_file;
     s.sets = o.sets;
     put_set(s.sets, fmt::format("solver.episodes={}", E));
     s.grid.push_back(parse_grid("solver.alpha=0.001,0.002,0.005,0.01,0.02,0.05,0.1"));
-    s.seeds = o.seeds;
+    s.seeds = o.quick ? 2 : o.seeds;
     s.eval_every = every;
     s.threads = threads;
     s.out = o.out / "alpha";
     auto res = run_sweep(ctx, s);
     std::map<std::string, std::vector<double>> per_alpha;
     for (const auto& r : res) {
+      if (r.diverged) continue;
       auto c = read_curve(r.dir / "learning_curve.csv");
       const int col = c.col("mean_reward_mean");
       std::vector<double> v;
@@ -468,6 +470,10 @@ void run_compare(Context& ctx, const CompareOptions& o) {
     std::string dat = "# alpha mean ci95\n";
     nlohmann::json aj = nlohmann::json::array();
     for (const auto& a : s.grid.front().values) {
+      if (per_alpha[a].empty()) {  // every seed diverged at this rate
+        aj.push_back({{"alpha", std::stod(a)}, {"diverged", true}});
+        continue;
+      }
       const auto g = aggregate(per_alpha[a]);
       dat += fmt::format("{} {} {}\n", a, g.mean, g.ci95);
       aj.push_back({{"alpha", std::stod(a)}, {"mean_reward", g.mean}, {"ci95", g.ci95}, {"seeds", per_alpha[a].size()}});
@@ -478,7 +484,7 @@ void run_compare(Context& ctx, const CompareOptions& o) {
                 fmt::format("set title 'Learning-rate sensitivity: mean test reward over episodes {}–{} ({} seeds, 95 % CI)'\n"
                             "set logscale x\nset xlabel 'learning rate α'\nset ylabel 'mean reward per step'\nset key off\n"
                             "plot 'alpha.dat' using 1:2:3 with yerrorlines lw 2 pt 7 lc rgb '#08519c'\n",
-                            E / 2, E, o.seeds));
+                            E / 2, E, s.seeds));
   }
   // 4. energy-comfort front: RL for log10 w = 3 ... 4.5, controllers as labelled points.
   if (o.front && has_cabin_state) {
@@ -495,7 +501,8 @@ void run_compare(Context& ctx, const CompareOptions& o) {
     struct Pt { double power, comfort; std::string label; };
     std::vector<Pt> rl;
     for (const auto& p : pts)
-      rl.push_back({p.figures.at("mean_hvac_power_kw").mean, 100 * p.figures.at("comfort_fraction").mean,
+      if (p.figures.count("comfort_fraction") && p.figures.count("mean_hvac_power_kw"))
+        rl.push_back({p.figures.at("mean_hvac_power_kw").mean, 100 * p.figures.at("comfort_fraction").mean,
                     fmt::format("10^{{{:.1f}}}", std::log10(std::stod(p.settings.at("reward.energy_weight"))))});
     std::sort(rl.begin(), rl.end(), [](const Pt& a, const Pt& b) { return a.power < b.power; });
     std::string dat = "# RL: power_kw comfort_pct label\n";

@@ -129,6 +129,7 @@ JobResult run_job(Context& ctx, const SweepSpec& spec, const Job& job, int solve
     auto j = nlohmann::json::parse(read_file(done), nullptr, false);
     if (!j.is_discarded() && j.contains("figures")) {
       r.figures = j["figures"];
+      r.diverged = j.value("diverged", false);
       r.train_seconds = j.value("train_seconds", 0.0);
       r.env_steps = j.value("env_steps", 0L);
       return r;
@@ -155,7 +156,18 @@ JobResult run_job(Context& ctx, const SweepSpec& spec, const Job& job, int solve
   SolveHooks hooks;
   hooks.stop = &ctx.stop;
   if (progress) hooks.progress = [&progress](long d, long t, const std::string&) { progress(d, t); };
-  auto res = solver->solve(*problem, opt, hooks);
+  SolveResult res;
+  try {
+    res = solver->solve(*problem, opt, hooks);
+  } catch (const NumericError& e) {
+    // A diverging setting is a result of the sweep (e.g. too large a learning rate), not a crash.
+    r.diverged = true;
+    nlohmann::json j{{"point", job.point_label}, {"settings", job.settings}, {"seed", job.seed},
+                     {"diverged", true}, {"error", e.what()}, {"figures", nlohmann::json::object()}};
+    write_atomic(done, j.dump(2) + "\n");
+    r.figures = nlohmann::json::object();
+    return r;
+  }
   if (res.interrupted) throw Error(fmt::format("{}: interrupted; rerun the same command to resume", job.dir.string()));
   const auto eval = evaluate(*problem, *res.policy, job.point_label, problem->test_scenarios(), solver_threads);
   r.figures = figures_json(eval);
@@ -181,7 +193,9 @@ std::vector<PointSummary> summarise(const std::vector<JobResult>& results) {
   for (auto& p : out) {
     std::vector<const JobResult*> rs;
     for (const auto& r : results)
-      if (r.point_label == p.label) rs.push_back(&r);
+      if (r.point_label == p.label && !r.diverged) rs.push_back(&r);
+    p.diverged = p.seeds - static_cast<int>(rs.size());
+    if (rs.empty()) continue;
     for (const auto& [name, v] : rs.front()->figures.items()) {
       std::vector<double> xs;
       for (const auto* r : rs) xs.push_back(r->figures[name]["mean"].get<double>());
@@ -203,12 +217,12 @@ void write_sweep_outputs(const SweepSpec& spec, const std::vector<JobResult>& re
   j["grid"] = axes;
   j["points"] = nlohmann::json::array();
   for (const auto& p : points) {
-    nlohmann::json pj{{"label", p.label}, {"settings", p.settings}, {"seeds", p.seeds}};
+    nlohmann::json pj{{"label", p.label}, {"settings", p.settings}, {"seeds", p.seeds}, {"diverged", p.diverged}};
     for (const auto& [n, a] : p.figures) pj["figures"][n] = {{"mean", a.mean}, {"ci95", a.ci95}};
     nlohmann::json runs = nlohmann::json::array();
     for (const auto& r : results)
       if (r.point_label == p.label)
-        runs.push_back({{"seed", r.seed}, {"figures", r.figures}});
+        runs.push_back({{"seed", r.seed}, {"figures", r.figures}, {"diverged", r.diverged}});
     pj["runs"] = runs;
     j["points"].push_back(pj);
   }
@@ -222,10 +236,12 @@ void write_sweep_outputs(const SweepSpec& spec, const std::vector<JobResult>& re
   // CSV and Markdown: one row per point, every figure's mean and ci95.
   if (points.empty()) return;
   std::vector<std::string> names;
-  for (const auto& [n, a] : points.front().figures) names.push_back(n);
+  for (const auto& p : points)
+    if (names.empty())
+      for (const auto& [n, a] : p.figures) names.push_back(n);
   std::string csv = "point";
   for (const auto& a : spec.grid) csv += "," + a.key;
-  csv += ",seeds";
+  csv += ",seeds,diverged";
   for (const auto& n : names) csv += "," + n + "," + n + "_ci95";
   csv += "\n";
   std::string md = "| point | seeds |";
@@ -236,9 +252,14 @@ void write_sweep_outputs(const SweepSpec& spec, const std::vector<JobResult>& re
   for (const auto& p : points) {
     csv += "\"" + p.label + "\"";
     for (const auto& a : spec.grid) csv += "," + p.settings.at(a.key);
-    csv += fmt::format(",{}", p.seeds);
-    md += fmt::format("| {} | {} |", p.label, p.seeds);
+    csv += fmt::format(",{},{}", p.seeds, p.diverged);
+    md += fmt::format("| {} | {}{} |", p.label, p.seeds, p.diverged ? fmt::format(" ({} diverged)", p.diverged) : "");
     for (const auto& n : names) {
+      if (!p.figures.count(n)) {
+        csv += ",,";
+        md += " diverged |";
+        continue;
+      }
       const auto& a = p.figures.at(n);
       csv += fmt::format(",{},{}", a.mean, a.ci95);
       md += fmt::format(" {:.4g} ± {:.2g} |", a.mean, a.ci95);

@@ -48,6 +48,7 @@ struct JobResult {
   nlohmann::json figures;  ///< {name: {"mean":..,"ci95":..}}
   double train_seconds = 0;
   long env_steps = 0;
+  bool diverged = false;  ///< the solver stopped with a NumericError (recorded, not fatal)
 };
 
 struct Job {
@@ -73,8 +74,9 @@ void write_sweep_outputs(const SweepSpec& spec, const std::vector<JobResult>& re
 struct PointSummary {
   std::string label;
   std::map<std::string, std::string> settings;
-  std::map<std::string, Aggregate> figures;
+  std::map<std::string, Aggregate> figures;  ///< over the seeds that did not diverge
   int seeds = 0;
+  int diverged = 0;
 };
 std::vector<PointSummary> summarise(const std::vector<JobResult>& results);
 
