@@ -438,8 +438,8 @@ void run_compare(Context& ctx, const CompareOptions& o) {
                                x0[*S.find("T_amb")])),
           lo, hi);
       for (std::size_t k = 0; k < trs.size(); ++k)
-        body += fmt::format("{}'{}.dat' using 1:{} with lines lw {} title {}", k ? ", " : "", label, k + 2, k == 0 ? 2.5 : 1.5,
-                            gp_quote(trs[k].name));
+        body += fmt::format("{}'{}.dat' using 1:{} with lines lw {} title {} noenhanced", k ? ", " : "", label, k + 2,
+                            k == 0 ? 2.5 : 1.5, gp_quote(trs[k].name));
       body += "\n";
       render_plot(plots, label, body);
     }
@@ -482,7 +482,7 @@ void run_compare(Context& ctx, const CompareOptions& o) {
     write_json((o.out / "alpha.json").string(), aj);
     render_plot(plots, "alpha",
                 fmt::format("set title 'Learning-rate sensitivity: mean test reward over episodes {}–{} ({} seeds, 95 % CI)'\n"
-                            "set logscale x\nset xlabel 'learning rate α'\nset ylabel 'mean reward per step'\nset key off\n"
+                            "set logscale x\nset offsets graph 0.05, graph 0.05, 0, 0\nset xlabel 'learning rate α'\nset ylabel 'mean reward per step'\nset key off\n"
                             "plot 'alpha.dat' using 1:2:3 with yerrorlines lw 2 pt 7 lc rgb '#08519c'\n",
                             E / 2, E, s.seeds));
   }
@@ -527,7 +527,7 @@ void run_compare(Context& ctx, const CompareOptions& o) {
                 "'' index 0 using 1:2:3 with labels offset 0,1 font ',8' notitle, "
                 "'' index 1 using 1:2 with lines lw 2 lc rgb 'black' title 'Pareto front (RL)', "
                 "'' index 2 using 1:2 with points pt 5 ps 1 lc rgb '#cb181d' title 'hand-coded (untuned, @tuned)', "
-                "'' index 2 using 1:2:3 with labels offset 0,-1 font ',7' tc rgb '#cb181d' notitle\n",
+                "'' index 2 using 1:2:3 with labels offset 0,-1 font ',7' tc rgb '#cb181d' noenhanced notitle\n",
                 1100, 750);
   }
 
