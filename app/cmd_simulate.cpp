@@ -15,7 +15,8 @@ namespace {
 
 std::vector<double> parse_start(const Problem& p, const std::string& spec) {
   const auto& S = p.state_space();
-  std::vector<double> x(S.size(), std::nan(""));
+  std::vector<double> x(S.size(), 0.0);
+  std::vector<bool> given(S.size(), false);  // not a NaN sentinel: "nan" typed by the user is an error of its own
   std::stringstream ss(spec);
   std::string item;
   while (std::getline(ss, item, ',')) {
@@ -27,13 +28,14 @@ std::vector<double> parse_start(const Problem& p, const std::string& spec) {
     try {
       std::size_t used = 0;
       x[*i] = std::stod(item.substr(eq + 1), &used);
+      given[*i] = true;
       if (used != item.size() - eq - 1) throw std::invalid_argument("trailing");
     } catch (const std::exception&) {
       throw Error(fmt::format("--start {}: '{}' is not a number", spec, item.substr(eq + 1)));
     }
   }
   for (std::size_t i = 0; i < x.size(); ++i)
-    if (std::isnan(x[i])) throw Error(fmt::format("--start {}: no value for '{}'", spec, S[i].name));
+    if (!given[i]) throw Error(fmt::format("--start {}: no value for '{}'", spec, S[i].name));
   return x;
 }
 
@@ -50,10 +52,10 @@ void add_simulate_command(CLI::App& app, Context& ctx) {
   auto* cmd = app.add_subcommand("simulate", "run one episode and write one CSV row per step");
   add_problem_options(*cmd, o->problem);
   cmd->add_option("--controller", o->controller, "constant:NAME=VALUE,..., policy:FILE, NAME or NAME@FILE.yaml")->required();
-  auto* sc = cmd->add_option("--scenario", o->scenario, "index into the test scenario set");
+  auto* sc = cmd->add_option("--scenario", o->scenario, "index into the test scenario set")->check(CLI::NonNegativeNumber);
   auto* st = cmd->add_option("--start", o->start, "start state NAME=VALUE,...");
   sc->excludes(st);
-  cmd->add_option("--steps", o->steps, "steps to run (default: the horizon)");
+  cmd->add_option("--steps", o->steps, "steps to run (default: the horizon)")->check(CLI::NonNegativeNumber);
   cmd->add_option("--csv", o->csv, "output file (default: standard output)");
   cmd->callback([&ctx, o] {
     auto p = load_problem(ctx, o->problem);

@@ -1,5 +1,6 @@
 #include "mdp/config.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -33,8 +34,25 @@ bool is_index(const std::string& s) {
   return !s.empty() && s.find_first_not_of("0123456789") == std::string::npos;
 }
 
-// yaml-cpp silently keeps duplicate keys; reject them, anywhere in the document.
-void check_duplicates(const YAML::Node& node, const std::string& file, const std::string& path) {
+// yaml-cpp silently keeps duplicate keys; reject them, anywhere in the document. The walk is also
+// where nesting depth and size are bounded: an alias may point at its own ancestor (a cycle) or
+// repeat a large subtree many times, and both must be errors, not a stack overflow or a hang.
+struct WalkBudget {
+  std::size_t nodes = 0;
+};
+
+// `file` is the document's display name, or an override's "--set a=b" (then marks are not shown).
+void check_duplicates(const YAML::Node& node, const std::string& file, const std::string& path, int depth,
+                      WalkBudget& budget) {
+  const bool marks = file.rfind("--set ", 0) != 0;
+  auto position = [&](const std::string& f, const YAML::Mark& m) { return marks ? mdp::position(f, m) : f; };
+  if (++budget.nodes > ConfigLimits::max_nodes)
+    throw ConfigError(fmt::format("{}: the document has more than {} nodes (counting each use of an alias)",
+                                  position(file, node.Mark()), ConfigLimits::max_nodes));
+  if (depth > ConfigLimits::max_depth)
+    throw ConfigError(fmt::format("{}: {}: nested more than {} levels deep (or an alias refers to its own ancestor)",
+                                  position(file, node.Mark()), path.empty() ? "<document>" : path,
+                                  ConfigLimits::max_depth));
   if (node.IsMap()) {
     std::set<std::string> seen;
     for (auto it = node.begin(); it != node.end(); ++it) {
@@ -44,12 +62,119 @@ void check_duplicates(const YAML::Node& node, const std::string& file, const std
         throw ConfigError(fmt::format("{}: {}: keys must be plain names", position(file, it->first.Mark()), full));
       if (!seen.insert(key).second)
         throw ConfigError(fmt::format("{}: {}: duplicate key '{}'", position(file, it->first.Mark()), full, key));
-      check_duplicates(it->second, file, full);
+      check_duplicates(it->second, file, full, depth + 1, budget);
     }
   } else if (node.IsSequence()) {
     for (std::size_t i = 0; i < node.size(); ++i)
-      check_duplicates(node[i], file, path + "." + std::to_string(i));
+      check_duplicates(node[i], file, path + "." + std::to_string(i), depth + 1, budget);
   }
+}
+
+// yaml-cpp's parser recurses once per nesting level, so deeply nested text overflows the stack
+// before any node exists. This scan bounds flow nesting ([ and {) and block indentation (which
+// bounds block nesting) conservatively, skipping comments and quoted scalars.
+void check_text(const std::string& text, const std::string& file) {
+  if (text.size() > ConfigLimits::max_bytes)
+    throw ConfigError(fmt::format("{}: the document is {} bytes, more than the limit of {} bytes", file, text.size(),
+                                  ConfigLimits::max_bytes));
+  const int max_indent = 4 * ConfigLimits::max_depth;
+  int line = 1, col = 1, flow = 0;
+  char quote = 0;           // ' or " while inside a quoted scalar
+  bool comment = false;
+  bool line_start = true;   // still in the indentation/indicators at the start of a line
+  char prev = '\n';
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    const char next = i + 1 < text.size() ? text[i + 1] : '\n';
+    // Quotes and brackets only open something at the start of a token; inside a plain scalar
+    // ("x[1", "don't") they are text.
+    const bool after_space = prev == '\n' || prev == ' ' || prev == '\t';
+    const bool token_start = after_space || (flow > 0 && (prev == '[' || prev == '{' || prev == ',' || prev == ':'));
+    if (c == '\n') {
+      ++line;
+      col = 1;
+      comment = false;
+      line_start = quote == 0;
+      prev = c;
+      continue;
+    }
+    if (comment) {
+    } else if (quote == '"') {
+      if (c == '\\') {
+        ++i;  // skip the escaped character
+        ++col;
+      } else if (c == '"') {
+        quote = 0;
+      }
+    } else if (quote == '\'') {
+      if (c == '\'') {
+        if (next == '\'') {
+          ++i;
+          ++col;
+        } else {
+          quote = 0;
+        }
+      }
+    } else {
+      if (line_start) {
+        const bool indicator = (c == '-' || c == '?' || c == ':') && (next == ' ' || next == '\t' || next == '\n');
+        if (c != ' ' && c != '\t' && !indicator) line_start = false;
+        if (col > max_indent)
+          throw ConfigError(fmt::format("{}:{}:{}: indented more than {} columns (nesting too deep)", file, line, col,
+                                        max_indent));
+      }
+      if (c == '#' && (prev == ' ' || prev == '\t' || prev == '\n')) {
+        comment = true;
+      } else if ((c == '"' || c == '\'') && token_start) {
+        quote = c;
+      } else if ((c == '[' || c == '{') && (flow > 0 || after_space)) {
+        if (++flow > ConfigLimits::max_depth)
+          throw ConfigError(fmt::format("{}:{}:{}: nested more than {} levels deep", file, line, col,
+                                        ConfigLimits::max_depth));
+      } else if ((c == ']' || c == '}') && flow > 0) {
+        --flow;
+      }
+    }
+    prev = c;
+    ++col;
+  }
+}
+
+std::size_t edit_distance(std::string_view a, std::string_view b) {
+  std::vector<std::size_t> d(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) d[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diag = d[0];
+    d[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = d[j];
+      d[j] = std::min({d[j] + 1, d[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diag = up;
+    }
+  }
+  return d[b.size()];
+}
+
+// " (did you mean 'x'?)" for the closest candidate within a third of the name's length, else "".
+template <class Names>
+std::string closest(std::string_view name, const Names& candidates) {
+  std::string best;
+  std::size_t best_d = std::max<std::size_t>(1, name.size() / 3) + 1;
+  for (const auto& c : candidates) {
+    const std::size_t dist = edit_distance(name, c);
+    // Not when every character differs ('a' for 'b' is no misspelling).
+    if (dist < best_d && dist < std::min(name.size(), std::string_view(c).size())) {
+      best_d = dist;
+      best = c;
+    }
+  }
+  return best;
+}
+
+template <class Names>
+std::string suggest(std::string_view name, const Names& candidates) {
+  const std::string best = closest(name, candidates);
+  return best.empty() ? std::string() : fmt::format(" (did you mean '{}'?)", best);
 }
 
 std::string scalar_text(const YAML::Node& n) {
@@ -60,6 +185,10 @@ std::string scalar_text(const YAML::Node& n) {
 }
 
 }  // namespace
+
+std::string did_you_mean(std::string_view name, const std::vector<std::string>& candidates) {
+  return suggest(name, candidates);
+}
 
 std::string Range::describe() const {
   return fmt::format("{}{}, {}]", min_open ? "(" : "[", min, max);
@@ -74,13 +203,16 @@ Override parse_override(std::string_view assignment) {
   o.text = std::string(assignment.substr(eq + 1));
   for (const auto& seg : split_path(o.path))
     if (seg.empty()) throw ConfigError(fmt::format("--set {}: empty segment in key path '{}'", assignment, o.path));
+  const std::string where = fmt::format("--set {}", assignment);
   try {
+    check_text(o.text, where);
     o.value = YAML::Load(o.text);
   } catch (const YAML::Exception& e) {
-    throw ConfigError(fmt::format("--set {}: cannot parse value: {}", assignment, e.msg));
+    throw ConfigError(fmt::format("{}: cannot parse value: {}", where, e.msg));
   }
-  if (!o.value.IsDefined() || o.value.IsNull())
-    throw ConfigError(fmt::format("--set {}: missing value", assignment));
+  if (!o.value.IsDefined() || o.value.IsNull()) throw ConfigError(fmt::format("{}: missing value", where));
+  WalkBudget budget;
+  check_duplicates(o.value, where, o.path, 0, budget);
   return o;
 }
 
@@ -94,22 +226,32 @@ ConfigNode ConfigNode::load_string(const std::string& text, const std::string& d
   doc->file = display_name;
   doc->base_dir = std::move(base_dir);
   doc->overrides = std::move(overrides);
-  YAML::Node root;
+  check_text(text, display_name);
+  std::vector<YAML::Node> docs;
   try {
-    root = YAML::Load(text);
+    docs = YAML::LoadAll(text);
   } catch (const YAML::ParserException& e) {
     throw ConfigError(fmt::format("{}: YAML syntax error: {}", position(display_name, e.mark), e.msg));
   } catch (const YAML::Exception& e) {
     throw ConfigError(fmt::format("{}: YAML error: {}", position(display_name, e.mark), e.msg));
   }
+  // A second document would be ignored silently by a single-document load; a problem is one map.
+  if (docs.size() > 1)
+    throw ConfigError(fmt::format("{}: a problem file holds one YAML document, this one has {}",
+                                  position(display_name, docs[1].Mark()), docs.size()));
+  YAML::Node root = docs.empty() ? YAML::Node() : docs.front();
   if (!root.IsMap())
     throw ConfigError(fmt::format("{}: the document must be a map of keys, got {}", position(display_name, root.Mark()),
                                   scalar_text(root)));
-  check_duplicates(root, display_name, "");
+  WalkBudget budget;
+  check_duplicates(root, display_name, "", 0, budget);
   return ConfigNode(root, "", doc);
 }
 
 ConfigNode ConfigNode::load_file(const std::filesystem::path& file, std::vector<Override> overrides) {
+  std::error_code ec;
+  if (!std::filesystem::exists(file, ec)) throw ConfigError(fmt::format("{}: no such file", file.string()));
+  if (!std::filesystem::is_regular_file(file, ec)) throw ConfigError(fmt::format("{}: not a regular file", file.string()));
   std::ifstream in(file, std::ios::binary);
   if (!in) throw ConfigError(fmt::format("{}: cannot open file", file.string()));
   std::stringstream ss;
@@ -125,6 +267,12 @@ std::string ConfigNode::key_path(std::string_view key) const {
 bool ConfigNode::is_map() const { return node_.IsMap(); }
 bool ConfigNode::is_sequence() const { return node_.IsSequence(); }
 bool ConfigNode::is_defined() const { return node_.IsDefined() && !node_.IsNull(); }
+
+std::string ConfigNode::position_of(const YAML::Node& n, const Override* o) const {
+  if (o) return fmt::format("--set {}={}", o->path, o->text);
+  const YAML::Mark m = n.IsDefined() ? n.Mark() : YAML::Mark::null_mark();
+  return position(doc_->file, m.is_null() ? anchor_ : m);
+}
 
 ConfigNode::Lookup ConfigNode::lookup(std::string_view key) const {
   asked_->insert(std::string(key));
@@ -143,7 +291,12 @@ ConfigNode::Lookup ConfigNode::lookup(std::string_view key) const {
     for (auto it = node_.begin(); it != node_.end(); ++it) {
       if (it->first.Scalar() == key) {
         l.node = it->second;
-        l.found = !it->second.IsNull();
+        l.override_ = origin_;
+        l.found = true;
+        // A key written without a value is not "use the default": say so (at the key: an empty
+        // value's own position is wherever the next token starts).
+        if (it->second.IsNull())
+          fail_at(Lookup{it->first, origin_, true}, key, "has no value (give one, or leave the key out to use the default)");
         return l;
       }
     }
@@ -158,9 +311,24 @@ std::string ConfigNode::where(std::string_view key) const {
       if (o.path == full) return fmt::format("--set {}={}", o.path, o.text);
     if (node_.IsMap())
       for (auto it = node_.begin(); it != node_.end(); ++it)
-        if (it->first.Scalar() == key) return position(doc_->file, it->second.Mark());
+        if (it->first.Scalar() == key) return position_of(it->second, origin_);
   }
-  return position(doc_->file, node_.Mark());
+  return position_of(node_, origin_);
+}
+
+void ConfigNode::missing(std::string_view key, const char* what) const {
+  if (node_.IsMap()) {
+    std::vector<std::string> unasked;
+    for (auto it = node_.begin(); it != node_.end(); ++it)
+      if (!asked_->count(it->first.Scalar())) unasked.push_back(it->first.Scalar());
+    const std::string near = closest(key, unasked);
+    if (!near.empty())
+      for (auto it = node_.begin(); it != node_.end(); ++it)
+        if (it->first.Scalar() == near)
+          throw ConfigError(fmt::format("{}: {}: missing {} '{}' (is '{}' a misspelling of it?)",
+                                        position_of(it->first, origin_), key_path(key), what, key, near));
+  }
+  fail(key, fmt::format("missing {} '{}'", what, key));
 }
 
 void ConfigNode::fail(std::string_view key, const std::string& message) const {
@@ -172,33 +340,48 @@ void ConfigNode::fail(const std::string& message) const {
 }
 
 void ConfigNode::fail_at(const Lookup& l, std::string_view key, const std::string& message) const {
-  if (l.override_)
-    throw ConfigError(fmt::format("--set {}={}: {}: {}", l.override_->path, l.override_->text, key_path(key), message));
-  throw ConfigError(fmt::format("{}: {}: {}", position(doc_->file, l.node.Mark()), key_path(key), message));
+  throw ConfigError(fmt::format("{}: {}: {}", position_of(l.node, l.override_), key_path(key), message));
 }
 
 void ConfigNode::mark_used(std::string_view key) const { doc_->consumed.insert(key_path(key)); }
 
 void ConfigNode::record(std::string_view key, const YAML::Node& value) const {
   mark_used(key);
-  auto segs = split_path(key_path(key));
+  const auto segs = split_path(key_path(key));
   YAML::Node cur = doc_->resolved;
+  std::string prefix;
+  bool in_list = false;  // cur is the sequence of a list read by list()
   for (std::size_t i = 0; i + 1 < segs.size(); ++i) {
     const auto& s = segs[i];
+    prefix = i == 0 ? s : prefix + "." + s;
+    const bool is_list = doc_->list_paths.count(prefix) > 0;
     YAML::Node next;
-    if (is_index(s) && (cur.IsSequence() || cur.IsNull() || !cur.IsDefined())) {
+    if (in_list && is_index(s)) {
       const std::size_t idx = std::stoul(s);
-      while (cur.size() <= idx && (cur.IsSequence() || cur.IsNull() || !cur.IsDefined()))
-        cur.push_back(YAML::Node(YAML::NodeType::Map));
+      while (cur.size() <= idx) cur.push_back(YAML::Node(YAML::NodeType::Map));
       next = cur[idx];
     } else {
-      if (!cur[s].IsDefined() || cur[s].IsNull()) cur[s] = YAML::Node(YAML::NodeType::Map);
+      if (!cur[s].IsDefined() || cur[s].IsNull())
+        cur[s] = YAML::Node(is_list ? YAML::NodeType::Sequence : YAML::NodeType::Map);
       next = cur[s];
     }
     cur.reset(next);
+    in_list = is_list;
   }
-  cur[segs.back()] = YAML::Clone(value);
+  // Numbers as their shortest round-trip text (0.07, not 0.070000000000000007); lists of scalars in
+  // flow style, so the resolved file reads like the input and reloading it is a fixed point.
+  YAML::Node v = YAML::Clone(value);
+  if (v.IsSequence()) {
+    bool scalars = true;
+    for (std::size_t i = 0; i < v.size(); ++i) scalars = scalars && v[i].IsScalar();
+    if (scalars) v.SetStyle(YAML::EmitterStyle::Flow);
+  }
+  cur[segs.back()] = v;
 }
+
+namespace {
+YAML::Node number_node(double v) { return YAML::Node(fmt::format("{}", v)); }
+}  // namespace
 
 bool ConfigNode::has(std::string_view key) const {
   const std::string full = key_path(key);
@@ -206,7 +389,7 @@ bool ConfigNode::has(std::string_view key) const {
     if (o.path == full) return true;
   if (node_.IsMap())
     for (auto it = node_.begin(); it != node_.end(); ++it)
-      if (it->first.Scalar() == key) return !it->second.IsNull();
+      if (it->first.Scalar() == key) return true;  // present; a missing value is reported when read
   return false;
 }
 
@@ -226,26 +409,26 @@ double ConfigNode::to_number(const Lookup& l, std::string_view key, Range range)
 
 double ConfigNode::number(std::string_view key, Range range) const {
   auto l = lookup(key);
-  if (!l.found) fail(key, fmt::format("missing key '{}'", key));
+  if (!l.found) missing(key, "key");
   const double v = to_number(l, key, range);
-  record(key, YAML::Node(v));
+  record(key, number_node(v));
   return v;
 }
 
 double ConfigNode::number(std::string_view key, double fallback, Range range) const {
   auto l = lookup(key);
   if (!l.found) {
-    record(key, YAML::Node(fallback));
+    record(key, number_node(fallback));
     return fallback;
   }
   const double v = to_number(l, key, range);
-  record(key, YAML::Node(v));
+  record(key, number_node(v));
   return v;
 }
 
 std::int64_t ConfigNode::integer(std::string_view key, Range range) const {
   auto l = lookup(key);
-  if (!l.found) fail(key, fmt::format("missing key '{}'", key));
+  if (!l.found) missing(key, "key");
   const double v = to_number(l, key, range);
   if (v != std::floor(v) || std::fabs(v) > 9.0e15) fail_at(l, key, fmt::format("expected an integer, got {}", l.node.Scalar()));
   const auto i = static_cast<std::int64_t>(v);
@@ -264,7 +447,7 @@ std::int64_t ConfigNode::integer(std::string_view key, std::int64_t fallback, Ra
 
 std::string ConfigNode::string(std::string_view key) const {
   auto l = lookup(key);
-  if (!l.found) fail(key, fmt::format("missing key '{}'", key));
+  if (!l.found) missing(key, "key");
   if (!l.node.IsScalar()) fail_at(l, key, fmt::format("expected a string, got {}", scalar_text(l.node)));
   record(key, l.node);
   return l.node.Scalar();
@@ -292,14 +475,14 @@ std::string ConfigNode::choice(std::string_view key, const std::vector<std::stri
   for (const auto& c : choices)
     if (c == v) return v;
   auto l = lookup(key);
-  fail_at(l, key, fmt::format("'{}' is not one of: {}", v, fmt::join(choices, ", ")));
+  fail_at(l, key, fmt::format("'{}' is not one of: {}{}", v, fmt::join(choices, ", "), suggest(v, choices)));
 }
 
 bool ConfigNode::boolean(std::string_view key) const {
   auto l = lookup(key);
-  if (!l.found) fail(key, fmt::format("missing key '{}'", key));
+  if (!l.found) missing(key, "key");
   bool b = false;
-  if (!l.node.IsScalar()) fail_at(l, key, "expected true or false");
+  if (!l.node.IsScalar()) fail_at(l, key, fmt::format("expected true or false, got {}", scalar_text(l.node)));
   try {
     b = l.node.as<bool>();
   } catch (const YAML::Exception&) {
@@ -320,12 +503,12 @@ bool ConfigNode::boolean(std::string_view key, bool fallback) const {
 
 std::vector<double> ConfigNode::numbers(std::string_view key, Range range) const {
   auto l = lookup(key);
-  if (!l.found) fail(key, fmt::format("missing key '{}'", key));
+  if (!l.found) missing(key, "key");
   if (!l.node.IsSequence()) fail_at(l, key, fmt::format("expected a list of numbers, got {}", scalar_text(l.node)));
   std::vector<double> out;
   for (std::size_t i = 0; i < l.node.size(); ++i) {
     Lookup e{l.node[i], l.override_, true};
-    out.push_back(to_number(e, key, range));
+    out.push_back(to_number(e, fmt::format("{}.{}", key, i), range));
   }
   record(key, l.node);
   return out;
@@ -333,11 +516,13 @@ std::vector<double> ConfigNode::numbers(std::string_view key, Range range) const
 
 std::vector<std::string> ConfigNode::strings(std::string_view key) const {
   auto l = lookup(key);
-  if (!l.found) fail(key, fmt::format("missing key '{}'", key));
+  if (!l.found) missing(key, "key");
   if (!l.node.IsSequence()) fail_at(l, key, fmt::format("expected a list of names, got {}", scalar_text(l.node)));
   std::vector<std::string> out;
   for (std::size_t i = 0; i < l.node.size(); ++i) {
-    if (!l.node[i].IsScalar()) fail_at(Lookup{l.node[i], l.override_, true}, key, "expected a name");
+    if (!l.node[i].IsScalar())
+      fail_at(Lookup{l.node[i], l.override_, true}, fmt::format("{}.{}", key, i),
+              fmt::format("expected a name, got {}", scalar_text(l.node[i])));
     out.push_back(l.node[i].Scalar());
   }
   record(key, l.node);
@@ -358,6 +543,7 @@ std::vector<std::string> ConfigNode::strings(std::string_view key, const std::ve
 std::filesystem::path ConfigNode::file(std::string_view key) const {
   auto l = lookup(key);
   const std::string name = string(key);
+  if (name.empty()) fail_at(l, key, "expected a file name, got an empty string");
   std::filesystem::path p(name);
   if (p.is_relative()) p = doc_->base_dir / p;
   std::error_code ec;
@@ -367,32 +553,44 @@ std::filesystem::path ConfigNode::file(std::string_view key) const {
 
 ConfigNode ConfigNode::child(std::string_view key) const {
   auto l = lookup(key);
-  if (!l.found) fail(key, fmt::format("missing section '{}'", key));
+  if (!l.found) missing(key, "section");
   if (!l.node.IsMap()) fail_at(l, key, fmt::format("expected a map of keys, got {}", scalar_text(l.node)));
   mark_used(key);
-  return ConfigNode(l.node, key_path(key), doc_);
+  ConfigNode c(l.node, key_path(key), doc_);
+  c.origin_ = l.override_;
+  c.anchor_ = l.node.Mark();
+  return c;
 }
 
 ConfigNode ConfigNode::optional_child(std::string_view key) const {
   auto l = lookup(key);
-  if (!l.found) return ConfigNode(YAML::Node(YAML::NodeType::Map), key_path(key), doc_);
-  if (!l.node.IsMap()) fail_at(l, key, fmt::format("expected a map of keys, got {}", scalar_text(l.node)));
-  mark_used(key);
-  return ConfigNode(l.node, key_path(key), doc_);
+  if (!l.found) {
+    // Absent: an empty view, so defaults apply and are recorded; errors point at the parent.
+    ConfigNode c(YAML::Node(YAML::NodeType::Map), key_path(key), doc_);
+    c.origin_ = origin_;
+    const YAML::Mark m = node_.Mark();
+    c.anchor_ = m.is_null() ? anchor_ : m;
+    return c;
+  }
+  return child(key);
 }
 
 std::vector<ConfigNode> ConfigNode::list(std::string_view key, bool allow_empty) const {
   auto l = lookup(key);
-  if (!l.found) fail(key, fmt::format("missing list '{}'", key));
+  if (!l.found) missing(key, "list");
   if (!l.node.IsSequence()) fail_at(l, key, fmt::format("expected a list, got {}", scalar_text(l.node)));
   if (!allow_empty && l.node.size() == 0) fail_at(l, key, "the list must not be empty");
   mark_used(key);
+  doc_->list_paths.insert(key_path(key));
   std::vector<ConfigNode> out;
   for (std::size_t i = 0; i < l.node.size(); ++i) {
-    out.emplace_back(l.node[i], key_path(key) + "." + std::to_string(i), doc_);
+    const std::string element = fmt::format("{}.{}", key, i);
     if (!l.node[i].IsMap())
-      throw ConfigError(fmt::format("{}: {}.{}: expected a map of keys, got {}", position(doc_->file, l.node[i].Mark()),
-                                    key_path(key), i, scalar_text(l.node[i])));
+      fail_at(Lookup{l.node[i], l.override_, true}, element, fmt::format("expected a map of keys, got {}", scalar_text(l.node[i])));
+    ConfigNode c(l.node[i], key_path(element), doc_);
+    c.origin_ = l.override_;
+    c.anchor_ = l.node[i].Mark();
+    out.push_back(std::move(c));
   }
   return out;
 }
@@ -405,7 +603,7 @@ std::vector<std::string> ConfigNode::keys() const {
 }
 
 double ConfigNode::as_number(Range range) const {
-  Lookup l{node_, nullptr, true};
+  Lookup l{node_, origin_, true};
   return to_number(l, "", range);
 }
 
@@ -416,14 +614,17 @@ void ConfigNode::finish() const {
     if (asked_->count(k)) continue;
     std::string known;
     for (const auto& a : *asked_) known += (known.empty() ? "" : ", ") + a;
-    throw ConfigError(fmt::format("{}: {}: unknown key '{}'{}", position(doc_->file, it->first.Mark()), key_path(k), k,
+    throw ConfigError(fmt::format("{}: {}: unknown key '{}'{}{}", position_of(it->first, origin_), key_path(k), k,
+                                  suggest(k, *asked_),
                                   known.empty() ? std::string() : " (known keys here: " + known + ")"));
   }
 }
 
 void ConfigNode::check_overrides_used(const ConfigDocument& doc) {
   for (const auto& o : doc.overrides)
-    if (!o.used) throw ConfigError(fmt::format("--set {}={}: no such key '{}' in {}", o.path, o.text, o.path, doc.file));
+    if (!o.used)
+      throw ConfigError(fmt::format("--set {}={}: no such key '{}' in {}{}", o.path, o.text, o.path, doc.file,
+                                    suggest(o.path, doc.consumed)));
 }
 
 std::string resolved_yaml(const ConfigDocument& doc) {

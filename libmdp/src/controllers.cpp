@@ -12,7 +12,8 @@ namespace {
 
 std::size_t parse_constant(const Problem& p, const std::string& spec, const std::string& body) {
   const auto& A = p.actions();
-  std::vector<double> v(A.dim_count(), std::nan(""));
+  std::vector<double> v(A.dim_count(), 0.0);
+  std::vector<bool> given(A.dim_count(), false);
   std::size_t start = 0;
   while (start <= body.size()) {
     auto comma = body.find(',', start);
@@ -33,10 +34,11 @@ std::size_t parse_constant(const Problem& p, const std::string& spec, const std:
       throw Error(fmt::format("--controller {}: '{}' is not a number", spec, item.substr(eq + 1)));
     }
     v[*d] = x;
+    given[*d] = true;
     start = comma + 1;
   }
   for (std::size_t d = 0; d < v.size(); ++d)
-    if (std::isnan(v[d])) throw Error(fmt::format("--controller {}: no value for action dimension '{}'", spec, A.dim(d).name));
+    if (!given[d]) throw Error(fmt::format("--controller {}: no value for action dimension '{}'", spec, A.dim(d).name));
   auto a = A.find(v);
   if (!a) {
     std::string allowed;

@@ -21,7 +21,7 @@ class UniformStart final : public StartDistribution {
     auto ranges = node.child("ranges");
     for (const auto& k : ranges.keys()) {
       auto i = ctx.state.find(k);
-      if (!i) ranges.fail(k, fmt::format("'{}' is not a state variable", k));
+      if (!i) ranges.fail(k, fmt::format("'{}' is not a state variable{}", k, did_you_mean(k, ctx.state.names())));
       auto r = ranges.numbers(k);
       if (r.size() != 2 || !(r[0] <= r[1])) ranges.fail(k, "expected [min, max] with min <= max");
       const auto& d = ctx.state[*i];
@@ -35,15 +35,13 @@ class UniformStart final : public StartDistribution {
     auto fixed = node.optional_child("fixed");
     for (const auto& k : fixed.keys()) {
       auto i = ctx.state.find(k);
-      if (!i) fixed.fail(k, fmt::format("'{}' is not a state variable", k));
+      if (!i) fixed.fail(k, fmt::format("'{}' is not a state variable{}", k, did_you_mean(k, ctx.state.names())));
       if (set[*i]) fixed.fail(k, "is both ranged and fixed");
       const auto& d = ctx.state[*i];
       lo_[*i] = hi_[*i] = fixed.number(k, Range{d.min, d.max});
       set[*i] = true;
     }
     fixed.finish();
-    for (std::size_t i = 0; i < set.size(); ++i)
-      if (!set[i]) node.fail("ranges", fmt::format("no range or fixed value for state variable '{}'", ctx.state[i].name));
     if (node.has("reject")) {
       for (auto& r : node.list("reject")) {
         auto vars = r.strings("abs_difference");
@@ -59,7 +57,12 @@ class UniformStart final : public StartDistribution {
         rules_.push_back(rule);
       }
     }
-    max_tries_ = node.integer("max_tries", 100000, Range{1, 1e9});
+    // Bounded so that rules that reject (almost) everything fail in about a second, not hang.
+    max_tries_ = node.integer("max_tries", 100000, Range{1, 1e7});
+    // Unknown keys first: a misspelt 'fixed' would otherwise surface as a missing range.
+    node.finish();
+    for (std::size_t i = 0; i < set.size(); ++i)
+      if (!set[i]) node.fail("ranges", fmt::format("no range or fixed value for state variable '{}'", ctx.state[i].name));
   }
   void sample(Rng& rng, std::span<double> x) const override {
     for (std::int64_t tries = 0; tries < max_tries_; ++tries) {
@@ -88,7 +91,7 @@ class StateSensor final : public Sensor {
   StateSensor(const BuildContext& ctx, const ConfigNode& node) {
     const auto v = node.string("variable");
     auto i = ctx.state.find(v);
-    if (!i) node.fail("variable", fmt::format("'{}' is not a state variable", v));
+    if (!i) node.fail("variable", fmt::format("'{}' is not a state variable{}", v, did_you_mean(v, ctx.state.names())));
     idx_ = *i;
   }
   double read(std::span<const double> x, std::span<const double>) const override { return x[idx_]; }

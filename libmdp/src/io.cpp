@@ -3,7 +3,9 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cerrno>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 
@@ -16,23 +18,43 @@ void write_atomic(const std::filesystem::path& file, std::string_view bytes) {
   const auto dir = file.has_parent_path() ? file.parent_path() : std::filesystem::path(".");
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
-  const auto tmp = dir / (file.filename().string() + ".tmp." + std::to_string(::getpid()));
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  // Unique per process and per call, so threads (or processes) writing the same file never share
+  // a temporary file; the last rename wins and every reader sees one complete version.
+  static std::atomic<unsigned long> counter{0};
+  const auto tmp = dir / fmt::format("{}.tmp.{}.{}", file.filename().string(), ::getpid(), counter.fetch_add(1));
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) throw Error(fmt::format("{}: cannot write: {}", tmp.string(), std::strerror(errno)));
+  auto fail = [&](const std::string& what, int e) {
+    ::close(fd);
+    ::unlink(tmp.c_str());
+    throw Error(fmt::format("{}: {}: {}", file.string(), what, std::strerror(e)));
+  };
   std::size_t off = 0;
   while (off < bytes.size()) {
     const ssize_t n = ::write(fd, bytes.data() + off, bytes.size() - off);
     if (n < 0) {
       if (errno == EINTR) continue;
-      const int e = errno;
-      ::close(fd);
-      throw Error(fmt::format("{}: write failed: {}", tmp.string(), std::strerror(e)));
+      fail("write failed", errno);
     }
     off += static_cast<std::size_t>(n);
   }
-  if (::fsync(fd) != 0 || ::close(fd) != 0) throw Error(fmt::format("{}: cannot flush to disk", tmp.string()));
+  if (::fsync(fd) != 0) fail("cannot flush to disk", errno);
+  if (::close(fd) != 0) {
+    const int e = errno;
+    ::unlink(tmp.c_str());
+    throw Error(fmt::format("{}: cannot close: {}", file.string(), std::strerror(e)));
+  }
   std::filesystem::rename(tmp, file, ec);
-  if (ec) throw Error(fmt::format("{}: cannot rename into place: {}", file.string(), ec.message()));
+  if (ec) {
+    ::unlink(tmp.c_str());
+    throw Error(fmt::format("{}: cannot rename into place: {}", file.string(), ec.message()));
+  }
+  // Make the rename itself durable (a crash of the machine, not only of the process).
+  const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (dfd >= 0) {
+    ::fsync(dfd);
+    ::close(dfd);
+  }
 }
 
 std::string read_file(const std::filesystem::path& file) {

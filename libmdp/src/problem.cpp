@@ -144,7 +144,7 @@ std::shared_ptr<const Problem> Problem::build(ConfigNode root, Registry& registr
     auto oob = root.child("out_of_bounds");
     for (const auto& v : oob.strings("variables")) {
       auto i = p->state_.find(v);
-      if (!i) oob.fail("variables", fmt::format("'{}' is not a state variable", v));
+      if (!i) oob.fail("variables", fmt::format("'{}' is not a state variable{}", v, did_you_mean(v, p->state_.names())));
       p->oob_dims_.push_back(*i);
     }
     if (p->oob_dims_.empty()) oob.fail("variables", "name at least one state variable");

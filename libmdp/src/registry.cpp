@@ -23,7 +23,7 @@ const auto& find(const Map& map, const char* kind, const ConfigNode& node, const
   if (it == map.end()) {
     std::vector<std::string> names;
     for (const auto& [n, e] : map) names.push_back(n);
-    node.fail("type", fmt::format("unknown {} '{}' (registered: {})", kind, name,
+    node.fail("type", fmt::format("unknown {} '{}'{} (registered: {})", kind, name, did_you_mean(name, names),
                                   names.empty() ? std::string("none") : fmt::format("{}", fmt::join(names, ", "))));
   }
   return it->second.factory;

@@ -3,6 +3,7 @@
 // mistyped, non-finite and out-of-range values are errors "FILE:LINE:COL: key.path: message",
 // `--set key.path=value` overrides apply to any key, and every value used (defaults included)
 // is recorded into a resolved tree that runs write beside their results.
+#include <cstddef>
 #include <cstdint>
 #include <filesystem>
 #include <limits>
@@ -47,6 +48,15 @@ struct ConfigDocument {
   std::vector<Override> overrides;
   YAML::Node resolved = YAML::Node(YAML::NodeType::Map);  ///< every value used
   std::set<std::string> consumed;        ///< full paths read
+  std::set<std::string> list_paths;      ///< paths read as lists (their elements resolve as sequences)
+};
+
+/// Limits on a problem document, checked before and while parsing so that hostile or broken input
+/// is an error and never a stack overflow or a hang (yaml-cpp's parser recurses per nesting level).
+struct ConfigLimits {
+  static constexpr std::size_t max_bytes = 8u << 20;   ///< document size
+  static constexpr int max_depth = 64;                 ///< nesting of maps and lists
+  static constexpr std::size_t max_nodes = 1000000;    ///< nodes visited (aliases count each time)
 };
 
 /// Parses "a.b.c=value" (value parsed as YAML so lists work) into an Override.
@@ -117,16 +127,27 @@ class ConfigNode {
     bool found = false;
   };
   Lookup lookup(std::string_view key) const;
+  /// A required `key` is absent: the error points at a present key that looks like a misspelling of it.
+  [[noreturn]] void missing(std::string_view key, const char* what) const;
   [[noreturn]] void fail_at(const Lookup& l, std::string_view key, const std::string& message) const;
   double to_number(const Lookup& l, std::string_view key, Range range) const;
   void record(std::string_view key, const YAML::Node& value) const;
   void mark_used(std::string_view key) const;
 
+  /// "FILE:LINE:COL" of a node of this view (or "--set path=value" when it came from an override).
+  std::string position_of(const YAML::Node& n, const Override* o) const;
+
   YAML::Node node_;
   std::string path_;
   std::shared_ptr<ConfigDocument> doc_;
   std::shared_ptr<std::set<std::string>> asked_;  ///< keys asked of this map (for finish())
+  YAML::Mark anchor_ = YAML::Mark::null_mark();   ///< where an absent optional section would be
+  const Override* origin_ = nullptr;              ///< the override this node's value came from
 };
+
+/// " (did you mean 'x'?)" naming the candidate closest to `name` (edit distance within a third of
+/// its length), or "" when none is close: for messages about unknown names.
+std::string did_you_mean(std::string_view name, const std::vector<std::string>& candidates);
 
 /// Writes the resolved tree of a document as YAML text.
 std::string resolved_yaml(const ConfigDocument& doc);

@@ -1,0 +1,128 @@
+// The `mdp` program as users run it: exit codes of validate, the CSV of simulate.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "test_util.hpp"
+
+using mdp::test::run_mdp;
+using mdp::test::TempDir;
+
+namespace {
+
+std::string mc() { return "'" + mdp::test::mountaincar_file().string() + "'"; }
+
+std::vector<std::string> lines(const std::string& text) {
+  std::vector<std::string> out;
+  std::stringstream ss(text);
+  std::string l;
+  while (std::getline(ss, l)) out.push_back(l);
+  return out;
+}
+
+std::vector<double> fields(const std::string& line) {
+  std::vector<double> out;
+  std::stringstream ss(line);
+  std::string f;
+  while (std::getline(ss, f, ',')) out.push_back(std::stod(f));
+  return out;
+}
+
+}  // namespace
+
+TEST(Validate, GoodProblemExitsZeroWithASummary) {
+  const auto r = run_mdp("validate " + mc());
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("problem   mountain-car"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("actions   3 (1 dimensions)"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("horizon = 5000 steps"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("\nok\n"), std::string::npos) << r.output;
+}
+
+TEST(Validate, BadInputExitsNonZeroWithTheMessage) {
+  auto r = run_mdp("validate /nonexistent/p.yaml");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(r.output, "error: /nonexistent/p.yaml: no such file\n");
+  r = run_mdp("validate " + mc() + " --set horizon=0");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(r.output, "error: --set horizon=0: horizon: 0 is out of range [1, 100000000]\n");
+  r = run_mdp("validate " + mc() + " --set no.such.key=1");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.output.find("--set no.such.key=1: no such key 'no.such.key'"), std::string::npos) << r.output;
+  r = run_mdp("validate " + mc() + " --set broken");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(r.output, "error: --set broken: expected key.path=value\n");
+  TempDir dir;
+  std::ofstream(dir / "bad.yaml") << "name: x\nname: y\n";
+  r = run_mdp("validate '" + (dir / "bad.yaml").string() + "'");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(r.output, "error: " + (dir / "bad.yaml").string() + ":2:1: name: duplicate key 'name'\n");
+}
+
+TEST(Validate, UsageErrorsExitNonZero) {
+  EXPECT_NE(run_mdp("").status, 0);
+  EXPECT_NE(run_mdp("validate").status, 0);
+  EXPECT_NE(run_mdp("validate " + mc() + " --no-such-option").status, 0);
+  EXPECT_NE(run_mdp("no-such-command").status, 0);
+  EXPECT_EQ(run_mdp("list").status, 0);
+}
+
+TEST(Simulate, MountainCarCsvColumnsAndRows) {
+  TempDir dir;
+  const auto csv = dir / "run.csv";
+  const auto r = run_mdp("simulate " + mc() + " --controller constant:throttle=1 --start position=-0.5,velocity=0 --steps 25 --csv '" +
+                     csv.string() + "'");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const auto l = lines(mdp::read_file(csv));
+  ASSERT_EQ(l.size(), 26u);
+  EXPECT_EQ(l[0], "step,time_s,position,velocity,throttle,reward,r_step");
+  // Each row: the state at the start of the step, the action, the reward it produced.
+  double x = -0.5, v = 0.0;
+  for (int t = 0; t < 25; ++t) {
+    const auto f = fields(l[static_cast<std::size_t>(t) + 1]);
+    ASSERT_EQ(f.size(), 7u);
+    EXPECT_EQ(f[0], t);
+    EXPECT_EQ(f[1], t);  // dt = 1 s
+    EXPECT_DOUBLE_EQ(f[2], x) << t;
+    EXPECT_DOUBLE_EQ(f[3], v) << t;
+    EXPECT_EQ(f[4], 1.0);
+    EXPECT_EQ(f[5], -1.0);
+    EXPECT_EQ(f[6], -1.0);
+    v = std::min(0.07, std::max(-0.07, v + 0.001 - 0.0025 * std::cos(3 * x)));
+    x = std::min(0.5, std::max(-1.2, x + v));
+    if (x == -1.2) v = 0;
+  }
+  EXPECT_NE(r.output.find("return"), std::string::npos);  // the episode's figures on stderr
+}
+
+TEST(Simulate, ScenarioStartAndStdout) {
+  const auto r = run_mdp("simulate " + mc() + " --controller coast --scenario 3 --steps 2");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const auto l = lines(r.output);
+  ASSERT_EQ(l.size(), 3u);
+  EXPECT_EQ(fields(l[1])[3], 0.0);  // scenario start states have zero velocity
+}
+
+TEST(Simulate, BadControllerAndStartAreErrors) {
+  auto r = run_mdp("simulate " + mc() + " --controller constant:throttle=0.5");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.output.find("not in the action set (throttle in {-1, 0, 1})"), std::string::npos) << r.output;
+  r = run_mdp("simulate " + mc() + " --controller coast --start position=-0.5");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.output.find("no value for 'velocity'"), std::string::npos) << r.output;
+  r = run_mdp("simulate " + mc() + " --controller coast --start position=nan,velocity=0");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.output.find("position is nan (not finite)"), std::string::npos) << r.output;
+  r = run_mdp("simulate " + mc() + " --controller coast --start position=3,velocity=0");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.output.find("position = 3 is outside [-1.2, 0.5]"), std::string::npos) << r.output;
+  r = run_mdp("simulate " + mc() + " --controller coast --scenario 50");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.output.find("--scenario 50: the test set has 50 scenarios"), std::string::npos) << r.output;
+  r = run_mdp("simulate " + mc() + " --controller coast --scenario -1");
+  EXPECT_NE(r.status, 0);
+  r = run_mdp("simulate " + mc() + " --controller coast --steps -3");
+  EXPECT_NE(r.status, 0);
+}
