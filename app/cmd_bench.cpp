@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 
 #include "app.hpp"
+#include "mdp/plugins/rl/sarsa.hpp"
 #include "mdp/problem.hpp"
 
 namespace mdp::app {
@@ -84,6 +85,27 @@ BenchRun problem_loop(const BenchConfig& c, bool random) {
   return {c.steps, cpu_seconds() - t0.cpu, std::chrono::duration<double>(Clock::now() - t0.wall).count(), sum};
 }
 
+/// Sarsa(lambda) learning steps (act + learn + simulate) with the problem's sarsa-lambda settings and
+/// its exploration rate, whole episodes from the solver's start distribution; no evaluation.
+/// Skipped (0 steps) when the problem's solver is not sarsa-lambda.
+BenchRun sarsa_loop(const BenchConfig& c) {
+  const Problem& p = c.problem;
+  if (p.solver_type() != "sarsa-lambda") return {};
+  const auto solver = p.make_solver();
+  const auto& cfg = dynamic_cast<const rl::SarsaLambdaSolver&>(*solver).config();
+  rl::SarsaLearner learner(p, rl::TileCoder(cfg.tiles, p.state_space(), p.actions()), cfg.settings);
+  Rng starts(c.seed), explore(c.seed + 1);
+  Episode ep = p.make_episode(c.seed + 2);
+  std::vector<double> x0(p.state_space().size());
+  double sum = 0.0;
+  const Timer t0;
+  while (learner.stats().steps < c.steps) {
+    p.sample_start(starts, x0);
+    sum += learner.run_episode(ep, x0, cfg.epsilon, explore);
+  }
+  return {learner.stats().steps, cpu_seconds() - t0.cpu, std::chrono::duration<double>(Clock::now() - t0.wall).count(), sum};
+}
+
 std::vector<BenchSection> bench_sections() {
   return {
       {"transition-fixed", "Transition::step, one fixed action", [](const BenchConfig& c) { return transition_loop(c, false); }},
@@ -91,6 +113,7 @@ std::vector<BenchSection> bench_sections() {
       {"problem-fixed", "Problem::step (transition + reward + checks), fixed action",
        [](const BenchConfig& c) { return problem_loop(c, false); }},
       {"problem-random", "Problem::step, uniform random actions", [](const BenchConfig& c) { return problem_loop(c, true); }},
+      {"sarsa-learn", "sarsa-lambda learning step (act + learn + simulate), the solver's epsilon", sarsa_loop},
   };
 }
 
@@ -134,6 +157,10 @@ void add_bench_command(CLI::App& app, Context& ctx) {
       for (int r = 0; r < o->repeat; ++r) {
         const BenchRun run = s.run(BenchConfig{*p, o->steps, action, 1});
         if (run.seconds < best.seconds) best = run;
+      }
+      if (best.steps == 0) {
+        fmt::print("{:<20} skipped (not applicable to this problem)\n", s.name);
+        continue;
       }
       const double rate = static_cast<double>(best.steps) / best.seconds;
       fmt::print("{:<20} {:>14.4g} {:>10.2f} {:>14.4g}  {:.6g}\n", s.name, rate, 1e9 / rate,
