@@ -4,7 +4,14 @@
 
 namespace mdp::rl::detail {
 
-#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) && !defined(__SANITIZE_ADDRESS__)
+// Run-time dispatch (ifunc) is left out of sanitizer builds, whose runtimes start after resolvers run.
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(undefined_behavior_sanitizer)
+#define MDP_RL_NO_CLONES 1
+#endif
+#endif
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) && !defined(__SANITIZE_ADDRESS__) && \
+    !defined(MDP_RL_NO_CLONES)
 #define MDP_RL_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
 #else
 #define MDP_RL_CLONES

@@ -17,7 +17,10 @@ struct Files {
 const Files& files() {
   static const Files f = [] {
     Files x;
-    x.p = test::mountain_car({"solver.episodes=30"});
+    // A small coder (2 tilings of 4 x 4 x 3 = 150 weights) keeps "every truncation" cheap.
+    x.p = test::mountain_car({"solver.episodes=30",
+                              "solver.tiles=[{tilings: 2, variables: {position: {intervals: 4}, velocity: {intervals: 4}, "
+                              "throttle: {intervals: 2}}}]"});
     const auto d = test::temp_dir("files");
     TrainOptions o;
     o.threads = 1;

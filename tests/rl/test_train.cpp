@@ -209,8 +209,11 @@ TEST(TrainCommand, TrainsAndTheResultLoadsInSimulate) {
 TEST(TrainCommand, CtrlCWritesACheckpointAndExits) {
   const auto d = test::temp_dir("sigint");
   const std::string mdp = MDP_BINARY, yaml = std::string(MDP_SOURCE_DIR) + "/examples/mountaincar/mountaincar.yaml";
-  const std::string cmd = "( " + mdp + " train " + yaml + " --episodes 2000000 --threads 1 --quiet --out " + d.string() +
-                          " 2> " + (d / "err.txt").string() + " & pid=$!; sleep 1; kill -INT $pid; wait $pid; exit $? )";
+  // Interrupt once training has begun (resolved.yaml is written after the handler is installed).
+  const std::string cmd = "( timeout 300 " + mdp + " train " + yaml + " --episodes 2000000 --threads 1 --quiet --out " +
+                          d.string() + " 2> " + (d / "err.txt").string() + " & pid=$!; while [ ! -f " +
+                          (d / "resolved.yaml").string() + " ]; do sleep 0.05; done; sleep 0.3; kill -INT $pid; " +
+                          "wait $pid; exit $? )";
   const int rc = std::system(cmd.c_str());
   ASSERT_TRUE(WIFEXITED(rc));
   EXPECT_EQ(WEXITSTATUS(rc), 130) << bytes(d / "err.txt");

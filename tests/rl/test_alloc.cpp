@@ -1,0 +1,57 @@
+// No allocation per learning step: a counting global operator new around whole training episodes.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include "common.hpp"
+
+namespace {
+std::atomic<bool> counting{false};
+std::atomic<long> allocations{0};
+}  // namespace
+
+void* operator new(std::size_t n) {
+  if (counting.load(std::memory_order_relaxed)) allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+namespace mdp::rl {
+namespace {
+
+long allocations_in_episodes(const Problem& p, double epsilon) {
+  const auto solver = p.make_solver();
+  const auto& cfg = dynamic_cast<const SarsaLambdaSolver&>(*solver).config();
+  SarsaLearner l(p, TileCoder(cfg.tiles, p.state_space(), p.actions()), cfg.settings);
+  Rng starts(1), rng(2);
+  Episode ep = p.make_episode(3);
+  std::vector<double> x0(p.state_space().size());
+  p.sample_start(starts, x0);
+  l.run_episode(ep, x0, epsilon, rng);  // warm-up
+  allocations = 0;
+  counting = true;
+  for (int k = 0; k < 5; ++k) {
+    p.sample_start(starts, x0);
+    l.run_episode(ep, x0, epsilon, rng);
+  }
+  counting = false;
+  return allocations.load();
+}
+
+TEST(NoAllocation, MountainCarEpisodes) {
+  auto p = test::mountain_car();
+  EXPECT_EQ(allocations_in_episodes(*p, 0.0), 0);
+  EXPECT_EQ(allocations_in_episodes(*p, 0.2), 0);
+}
+
+TEST(NoAllocation, CabinEpisodes) {
+  auto p = Problem::load(std::string(MDP_SOURCE_DIR) + "/examples/cabin/paper.yaml", test::registry());
+  EXPECT_EQ(allocations_in_episodes(*p, 0.16), 0);
+}
+
+}  // namespace
+}  // namespace mdp::rl
