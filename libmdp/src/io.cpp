@@ -49,12 +49,8 @@ void write_atomic(const std::filesystem::path& file, std::string_view bytes) {
     ::unlink(tmp.c_str());
     throw Error(fmt::format("{}: cannot rename into place: {}", file.string(), ec.message()));
   }
-  // Make the rename itself durable (a crash of the machine, not only of the process).
-  const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (dfd >= 0) {
-    ::fsync(dfd);
-    ::close(dfd);
-  }
+  // No fsync of the directory: without it a power loss may lose the rename (the reader then finds
+  // the previous complete version), never expose a partial file, and it would double the cost.
 }
 
 std::string read_file(const std::filesystem::path& file) {
