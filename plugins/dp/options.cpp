@@ -29,9 +29,9 @@ DpOptions read_options(const Problem& p, const ConfigNode& node) {
   o.grid = read_axes(p, grid, Range{2, 1e6});
   grid.finish();
   if (o.grid.empty()) node.fail("grid", "name the state variables to grid and their point counts, e.g. {T_c: 101, T_m: 101}");
-  // Default 10 steps (20 s on the cabin: a decision then moves the state across a grid cell),
-  // shortened to the horizon when that is shorter; a given value must fit.
-  o.hold = static_cast<int>(node.integer("hold", std::min(10, p.horizon()), Range{1, 1e8}));
+  // Default 2 steps: on the cabin at 101 x 101 within 0.0004 of hold 1 at half the time, and
+  // better than longer holds (docs/dp.md); shortened to a shorter horizon; a given value must fit.
+  o.hold = static_cast<int>(node.integer("hold", std::min(2, p.horizon()), Range{1, 1e8}));
   if (o.hold > p.horizon())
     node.fail("hold", fmt::format("{} steps is longer than the horizon ({} steps)", o.hold, p.horizon()));
   o.discounted = node.boolean("discounted", false);

@@ -22,7 +22,7 @@ def run(tool, problem, grid, hold, replan, args):
             cmd += ["--dp", f"grid.{v}={grid}"]
         for s in args.set:
             cmd += ["--set", s]
-        subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
+        subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)  # mdp-dp finds libmdp.so via LD_LIBRARY_PATH or its runpath
         with open(out) as f:
             return json.load(f)
 

@@ -27,7 +27,7 @@ struct DpOptions {
     grid,     ///< solved once on `constant_grid`, value interpolated between those values
   };
   std::vector<Axis> grid;           ///< gridded variables, in state order
-  int hold = 10;                    ///< steps an action is held (one DP stage)
+  int hold = 2;                     ///< steps an action is held (one DP stage)
   bool discounted = false;          ///< false: the undiscounted return (the KPI); true: problem.discount()
   bool replan = false;              ///< true: re-decide every step (lookahead to the next stage boundary)
   Constants constants = Constants::episode;
