@@ -115,6 +115,11 @@ struct Run {
     nlopt_set_max_objective(o, &Run::objective, this);
     nlopt_set_maxeval(o, static_cast<int>(std::min<long>(budget, opt.max_evals - evals)));
     if (opt.max_seconds > 0) nlopt_set_maxtime(o, std::max(1e-3, opt.max_seconds - seconds()));
+    if (!local && budget < 30L * (n + 1)) {
+      // Population methods default to 10-20 (n + 1) members, more than a small budget can even
+      // draw once (CRS2 would be pure random search): use a third of the stage's budget.
+      nlopt_set_population(o, static_cast<unsigned>(std::max<long>(n + 2, budget / 3)));
+    }
     if (local) {
       // The objective is piecewise constant (outputs snap to the action set): small steps see flat
       // plateaus, so start with a step of a tenth of each range and stop when steps shrink to 1e-4.
