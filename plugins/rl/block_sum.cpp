@@ -3,55 +3,99 @@
 #include <cstring>
 
 namespace mdp::rl::detail {
+namespace {
 
-// Run-time dispatch (ifunc) is left out of sanitizer builds, whose runtimes start after resolvers run.
-#if defined(__has_feature)
-#if __has_feature(address_sanitizer) || __has_feature(undefined_behavior_sanitizer)
-#define MDP_RL_NO_CLONES 1
-#endif
-#endif
-#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) && !defined(__SANITIZE_ADDRESS__) && \
-    !defined(MDP_RL_NO_CLONES)
-#define MDP_RL_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
-#else
-#define MDP_RL_CLONES
-#endif
+// W doubles as one value (GCC/Clang vector extension). Element-wise adds only: no reassociation,
+// no fused multiply-add, so every width adds the same numbers in the same order.
+template <int W>
+struct Vec {
+  typedef double type __attribute__((vector_size(W * 8)));
+};
 
-// Eight doubles as one value (GCC/Clang vector extension): one zmm, two ymm or four xmm registers
-// depending on the clone. Element-wise adds only: no reassociation, no fused multiply-add.
-typedef double v8d __attribute__((vector_size(64)));
-
-MDP_RL_CLONES
-void block_sums(const double* cu, const double* cb, std::size_t tilings, std::size_t stride, double* qa,
-                double* qb) noexcept {
-  for (std::size_t a0 = 0; a0 < stride; a0 += 8) {
-    v8d su = {0, 0, 0, 0, 0, 0, 0, 0}, sb = {0, 0, 0, 0, 0, 0, 0, 0};
+// Column sums of one or two matrices, 8 columns at a time in 8 / W registers per matrix.
+template <int W, bool Two>
+__attribute__((always_inline)) inline void sums(const double* cu, const double* cb, std::size_t n, std::size_t S,
+                                                double* qa, double* qb) noexcept {
+  using V = typename Vec<W>::type;
+  constexpr int K = 8 / W;
+  for (std::size_t a0 = 0; a0 < S; a0 += 8) {
+    V su[K], sb[K];
+    for (int k = 0; k < K; ++k) su[k] = sb[k] = V{};
     const double* u = cu + a0;
-    const double* b = cb + a0;
-    for (std::size_t t = 0; t < tilings; ++t, u += stride, b += stride) {
-      v8d x, y;
-      std::memcpy(&x, u, sizeof x);
-      std::memcpy(&y, b, sizeof y);
-      su += x;
-      sb += y;
+    const double* b = Two ? cb + a0 : nullptr;
+    for (std::size_t t = 0; t < n; ++t, u += S) {
+      for (int k = 0; k < K; ++k) {
+        V x;
+        std::memcpy(&x, u + k * W, sizeof x);
+        su[k] += x;
+      }
+      if constexpr (Two) {
+        for (int k = 0; k < K; ++k) {
+          V y;
+          std::memcpy(&y, b + k * W, sizeof y);
+          sb[k] += y;
+        }
+        b += S;
+      }
     }
-    std::memcpy(qa + a0, &su, sizeof su);
-    std::memcpy(qb + a0, &sb, sizeof sb);
+    for (int k = 0; k < K; ++k) {
+      std::memcpy(qa + a0 + k * W, &su[k], sizeof su[k]);
+      if constexpr (Two) std::memcpy(qb + a0 + k * W, &sb[k], sizeof sb[k]);
+    }
   }
 }
 
-MDP_RL_CLONES
+// Run-time dispatch is left out of sanitizer builds (their runtimes dislike early CPU probing).
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(undefined_behavior_sanitizer)
+#define MDP_RL_BASELINE_ONLY 1
+#endif
+#endif
+#if !defined(__x86_64__) || defined(__SANITIZE_ADDRESS__) || !(defined(__GNUC__) || defined(__clang__))
+#define MDP_RL_BASELINE_ONLY 1
+#endif
+
+using Fn = void (*)(const double*, const double*, std::size_t, std::size_t, double*, double*) noexcept;
+
+template <bool Two>
+void base(const double* cu, const double* cb, std::size_t n, std::size_t S, double* qa, double* qb) noexcept {
+  sums<2, Two>(cu, cb, n, S, qa, qb);
+}
+
+#ifndef MDP_RL_BASELINE_ONLY
+template <bool Two>
+__attribute__((target("avx2"))) void avx2(const double* cu, const double* cb, std::size_t n, std::size_t S,
+                                           double* qa, double* qb) noexcept {
+  sums<4, Two>(cu, cb, n, S, qa, qb);
+}
+template <bool Two>
+__attribute__((target("avx512f"))) void avx512(const double* cu, const double* cb, std::size_t n, std::size_t S,
+                                                double* qa, double* qb) noexcept {
+  sums<8, Two>(cu, cb, n, S, qa, qb);
+}
+#endif
+
+template <bool Two>
+Fn pick() noexcept {
+#ifndef MDP_RL_BASELINE_ONLY
+  __builtin_cpu_init();
+  if (__builtin_cpu_supports("avx512f")) return &avx512<Two>;
+  if (__builtin_cpu_supports("avx2")) return &avx2<Two>;
+#endif
+  return &base<Two>;
+}
+
+}  // namespace
+
+void block_sums(const double* cu, const double* cb, std::size_t tilings, std::size_t stride, double* qa,
+                double* qb) noexcept {
+  static const Fn f = pick<true>();  // chosen once; immutable afterwards
+  f(cu, cb, tilings, stride, qa, qb);
+}
+
 void block_sums(const double* cu, std::size_t tilings, std::size_t stride, double* qa) noexcept {
-  for (std::size_t a0 = 0; a0 < stride; a0 += 8) {
-    v8d su = {0, 0, 0, 0, 0, 0, 0, 0};
-    const double* u = cu + a0;
-    for (std::size_t t = 0; t < tilings; ++t, u += stride) {
-      v8d x;
-      std::memcpy(&x, u, sizeof x);
-      su += x;
-    }
-    std::memcpy(qa + a0, &su, sizeof su);
-  }
+  static const Fn f = pick<false>();
+  f(cu, nullptr, tilings, stride, qa, nullptr);
 }
 
 }  // namespace mdp::rl::detail

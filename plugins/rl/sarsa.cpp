@@ -36,7 +36,7 @@ SarsaLearner::SarsaLearner(const Problem& problem, TileCoder coder, const SarsaS
   if (!(s_.alpha > 0) || !std::isfinite(s_.alpha)) throw Error("sarsa: alpha must be positive");
   // Features with a live trace are distinct, so at most size(); and at most tilings per step.
   const auto per_episode = static_cast<std::uint64_t>(problem.horizon() + 1) * coder_.tilings();
-  touched_.reserve(static_cast<std::size_t>(std::min<std::uint64_t>(coder_.size(), per_episode)));
+  touched_.resize(static_cast<std::size_t>(std::min<std::uint64_t>(coder_.size(), per_episode)));
 }
 
 void SarsaLearner::set_weights(std::span<const double> w) {
@@ -60,35 +60,76 @@ void SarsaLearner::diverged(const char* what, double v) const {
       what, v, stats_.steps, s_.max_abs, s_.alpha));
 }
 
-double SarsaLearner::read(const TileCoder::Index* f) const noexcept {
+double SarsaLearner::read(const TileCoder::Index* f, std::size_t a) const noexcept {
+  // Cells of the current state's cached blocks are read from the (L1-resident) copies.
   double su = 0.0, sb = 0.0;
   for (std::size_t t = 0; t < coder_.tilings(); ++t) {
-    su += u_[f[t]];
-    sb += b_[f[t]];
+    if (cached_sp_[t] == sp_[t] && !coder_.tiling_hashed(t)) {
+      su += cu_[t * stride_ + a];
+      sb += cb_[t * stride_ + a];
+    } else {
+      su += u_[f[t]];
+      sb += b_[f[t]];
+    }
   }
   return su + D_ * sb;
 }
 
-void SarsaLearner::visit(const TileCoder::Index* f, std::size_t a) noexcept {
-  const double c = alpha_over_p_;  // alpha * (trace 1) / p
-  const std::size_t A = coder_.actions();
-  for (std::size_t t = 0; t < coder_.tilings(); ++t) {
+template <bool Read>
+double SarsaLearner::visit_impl(const TileCoder::Index* f, std::size_t a) noexcept {
+  // Locals, so the compiler need not reload members after each store.
+  const double c = alpha_over_p_, D = D_;  // c = alpha * (trace 1) / p
+  const bool acc = s_.accumulating;
+  const std::size_t A = coder_.actions(), S = stride_, n = coder_.tilings();
+  double* const u = u_.data();
+  double* const b = b_.data();
+  double* const cu = cu_.data();
+  double* const cb = cb_.data();
+  const std::uint64_t* const csp = cached_sp_.data();
+  const std::uint64_t* const sp = sp_.data();
+  const std::uint32_t* const sbeg = same_begin_.data();
+  const std::uint16_t* const same = same_.data();
+  TileCoder::Index* const touched = touched_.data();
+  std::size_t nt = n_touched_;
+  const bool hashed = coder_.hashed();
+  double su = 0.0, sb = 0.0;
+  for (std::size_t t = 0; t < n; ++t) {
     const auto i = f[t];
-    const double bi = b_[i];
-    const double w = u_[i] + bi * D_;
-    if (bi == 0.0) touched_.push_back(i);
-    const double nb = s_.accumulating ? bi + c : c;
-    const double nu = w - nb * D_;
-    b_[i] = nb;
-    u_[i] = nu;
-    if (cached_sp_[t] == sp_[t] && !coder_.tiling_hashed(t)) {  // the cell is in the cached block
-      const std::size_t k = t * A + a;
-      for (std::uint32_t j = same_begin_[k]; j < same_begin_[k + 1]; ++j) {
-        cu_[t * stride_ + same_[j]] = nu;
-        cb_[t * stride_ + same_[j]] = nb;
-      }
+    const bool cached = csp[t] == sp[t] && !(hashed && coder_.tiling_hashed(t));  // the cell is in the cached block
+    const std::size_t k = t * S + a;
+    const double bi = cached ? cb[k] : b[i];
+    const double ui = cached ? cu[k] : u[i];
+    if constexpr (Read) {
+      su += ui;
+      sb += bi;
     }
+    const double w = ui + bi * D;
+    if (bi == 0.0) touched[nt++] = i;  // capacity: at most min(weights, tilings x horizon) distinct features
+    const double nb = acc ? bi + c : c;
+    const double nu = w - nb * D;
+    b[i] = nb;
+    u[i] = nu;
+    if (cached)
+      for (std::uint32_t j = sbeg[t * A + a], e = sbeg[t * A + a + 1]; j < e; ++j) {
+        cu[t * S + same[j]] = nu;
+        cb[t * S + same[j]] = nb;
+      }
   }
+  n_touched_ = nt;
+  return su + D * sb;
+}
+
+void SarsaLearner::visit(const TileCoder::Index* f, std::size_t a) noexcept { visit_impl<false>(f, a); }
+
+double SarsaLearner::read_visit(const TileCoder::Index* f, std::size_t a) noexcept {
+  // Hashed tilings may share a cell within f: then read everything before writing anything.
+  // Dense tilings never share a cell, so each is read and rewritten in one pass.
+  if (coder_.hashed()) {
+    const double q = read(f, a);
+    visit_impl<false>(f, a);
+    return q;
+  }
+  return visit_impl<true>(f, a);
 }
 
 std::size_t SarsaLearner::select(const std::uint64_t* sp, double epsilon, Rng& rng, double& q_out) noexcept {
@@ -96,7 +137,7 @@ std::size_t SarsaLearner::select(const std::uint64_t* sp, double epsilon, Rng& r
   if (epsilon > 0.0 && rng.uniform() < epsilon) {
     const auto a = static_cast<std::size_t>(rng.below(A));
     coder_.features(sp, a, f_next_.data());
-    q_out = read(f_next_.data());
+    q_out = read(f_next_.data(), a);
     return a;
   }
   ++stats_.greedy;
@@ -128,14 +169,18 @@ std::size_t SarsaLearner::select(const std::uint64_t* sp, double epsilon, Rng& r
   detail::block_sums(cu_.data(), cb_.data(), n, S, qa, qb);
   // Greedy with uniformly random tie-breaking among the actions within rounding noise of the best
   // (ties are common while weights are still 0; the lazy representation's rounding must not decide).
-  for (std::size_t a = 0; a < A; ++a) qa[a] += D_ * qb[a];  // qa now holds Q(s, a)
-  double best = qa[0];
-  for (std::size_t a = 1; a < A; ++a) best = std::max(best, qa[a]);
+  const double D = D_;
+  double best = qa[0] + D * qb[0];
+  for (std::size_t a = 0; a < A; ++a) {
+    qa[a] += D * qb[a];  // qa now holds Q(s, a)
+    best = qa[a] > best ? qa[a] : best;
+  }
   const double floor = best - tie_tolerance * (1.0 + std::fabs(best));
   std::size_t arg = A, ties = 0;
-  for (std::size_t a = 0; a < A; ++a)
+  for (std::size_t a = A; a-- > 0;)
     if (qa[a] >= floor) {
-      if (ties++ == 0) arg = a;
+      arg = a;  // the lowest tied index, after the loop
+      ++ties;
     }
   if (ties > 1) {
     auto k = rng.below(ties);
@@ -154,13 +199,13 @@ void SarsaLearner::rebase() {
   ++stats_.rebases;
   const double p = p_t_;
   std::size_t keep = 0;
-  for (std::size_t k = 0; k < touched_.size(); ++k) {
+  for (std::size_t k = 0; k < n_touched_; ++k) {
     const auto i = touched_[k];
     u_[i] += b_[i] * D_;
     b_[i] *= p;
     if (b_[i] != 0.0) touched_[keep++] = i;
   }
-  touched_.resize(keep);
+  n_touched_ = keep;
   // The cached blocks hold copies of (u, b): apply the same operations, so they stay bit-identical
   // (cells without a trace have b = 0 and are unchanged).
   for (std::size_t k = 0; k < cu_.size(); ++k) {
@@ -172,12 +217,13 @@ void SarsaLearner::rebase() {
 }
 
 void SarsaLearner::fold() {
-  for (const auto i : touched_) {
+  for (std::size_t k = 0; k < n_touched_; ++k) {
+    const auto i = touched_[k];
     u_[i] += b_[i] * D_;
     b_[i] = 0.0;
     if (!(std::fabs(u_[i]) <= s_.max_abs)) diverged("a weight", u_[i]);
   }
-  touched_.clear();
+  n_touched_ = 0;
   D_ = 0.0;
   p_t_ = 1.0;
   invalidate();
@@ -196,8 +242,7 @@ double SarsaLearner::run_episode(Episode& ep, std::span<const double> x0, double
   std::size_t a = select(sp_.data(), epsilon, explore, q_next);
   std::swap(f_, f_next_);
   for (;;) {
-    const double q = read(f_.data());
-    visit(f_.data(), a);
+    const double q = read_visit(f_.data(), a);
     const StepOutcome out = p_.step(ep, a);
     ++stats_.steps;
     ret += out.reward;

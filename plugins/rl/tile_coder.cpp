@@ -188,15 +188,20 @@ TileCoder::TileCoder(std::vector<TilingGroup> groups, const StateSpace& state, c
 
 void TileCoder::state_part(std::span<const double> x, std::uint64_t* sp) const noexcept {
   for (const Group& g : g_) {
-    std::uint64_t* out = sp + g.first;
-    for (std::size_t k = 0; k < g.count; ++k) out[k] = sbase_[g.first + k];
-    for (std::size_t j = 0; j < g.vars.size(); ++j) {
+    // Scaled once per group; per tiling only the offset, floor and clamp to the top tile.
+    double u[16];
+    const std::size_t nv = g.vars.size();
+    for (std::size_t j = 0; j < nv; ++j) {
       const StateVar& v = g.vars[j];
-      // Scaled once per group; per tiling only the offset, floor and clamp to the top tile.
-      const double u = (std::clamp(x[v.index], v.min, v.max) - v.min) * v.scale;
-      const double* off = g.offsets.data() + j * g.count;
-      for (std::size_t k = 0; k < g.count; ++k)
-        out[k] += std::min(static_cast<std::uint32_t>(u + off[k]), v.top) * v.stride;
+      u[j] = (std::clamp(x[v.index], v.min, v.max) - v.min) * v.scale;
+    }
+    for (std::size_t k = 0; k < g.count; ++k) {
+      std::uint64_t s = sbase_[g.first + k];
+      for (std::size_t j = 0; j < nv; ++j) {
+        const StateVar& v = g.vars[j];
+        s += std::min(static_cast<std::uint32_t>(u[j] + g.offsets[j * g.count + k]), v.top) * v.stride;
+      }
+      sp[g.first + k] = s;
     }
   }
 }

@@ -71,8 +71,11 @@ class SarsaLearner {
   void values(std::span<const double> x, std::span<double> q) const;
 
  private:
-  double read(const TileCoder::Index* f) const noexcept;
+  double read(const TileCoder::Index* f, std::size_t a) const noexcept;
   void visit(const TileCoder::Index* f, std::size_t a) noexcept;
+  double read_visit(const TileCoder::Index* f, std::size_t a) noexcept;  // read() then visit()
+  template <bool Read>
+  double visit_impl(const TileCoder::Index* f, std::size_t a) noexcept;
   void invalidate() noexcept;
   std::size_t select(const std::uint64_t* sp, double epsilon, Rng& rng, double& q_out) noexcept;
   void rebase();
@@ -84,7 +87,8 @@ class SarsaLearner {
   SarsaSettings s_;
   double beta_;
   std::vector<double> u_, b_;                  // see the header comment
-  std::vector<TileCoder::Index> touched_;      // features with b != 0, no duplicates
+  std::vector<TileCoder::Index> touched_;      // [0, n_touched_): features with b != 0, no duplicates
+  std::size_t n_touched_ = 0;
   double D_ = 0.0, p_t_ = 1.0, alpha_over_p_ = 0.0;
   std::vector<std::uint64_t> sp_;
   std::vector<TileCoder::Index> f_, f_next_;
