@@ -22,9 +22,17 @@ add_compile_options(-Wall -Wextra -Wpedantic)
 if(MDP_NATIVE)
   add_compile_options(-march=native)
 endif()
-if(MDP_SANITIZE)
+if(MDP_SANITIZE OR MDP_FUZZ)
+  # Every report is fatal (no recovery), so a test or fuzz run with any report fails.
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+endif()
+if(MDP_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "MDP_FUZZ needs clang++ (libFuzzer): configure with CXX=clang++")
+  endif()
+  # Coverage instrumentation for libFuzzer in every library; only the fuzz targets link its main.
+  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)

@@ -42,12 +42,18 @@ sanitize: deps
 	LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp MDP_SANITIZED=1 \
 	  ctest --test-dir $(SAN_BUILD) --output-on-failure -j $(JOBS)
 
+# libFuzzer over problem loading (tests/fuzz): clang with ASan+UBSan, seeded from tests/fuzz/corpus;
+# new inputs go to $(FUZZ_BUILD)/corpus, crash/leak/timeout inputs to $(FUZZ_BUILD)/artifacts.
 fuzz: deps
-	CXX=clang++ cmake -S . -B $(FUZZ_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMDP_FUZZ=ON -DMDP_BUILD_TESTS=OFF -DMDP_BUILD_BENCH=OFF
+	CC=clang CXX=clang++ cmake -S . -B $(FUZZ_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMDP_FUZZ=ON \
+	  -DMDP_BUILD_TESTS=OFF -DMDP_BUILD_BENCH=OFF
 	cmake --build $(FUZZ_BUILD) -j $(JOBS) --target fuzz_problem
-	mkdir -p $(FUZZ_BUILD)/corpus && cp tests/fuzz/corpus/* $(FUZZ_BUILD)/corpus/
-	cd tests/fuzz && ../../$(FUZZ_BUILD)/tests/fuzz/fuzz_problem -max_total_time=$(FUZZ_SECONDS) -timeout=10 \
-	  -rss_limit_mb=2048 -print_final_stats=1 ../../$(FUZZ_BUILD)/corpus corpus
+	rm -rf $(FUZZ_BUILD)/corpus && mkdir -p $(FUZZ_BUILD)/corpus $(FUZZ_BUILD)/artifacts
+	ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+	LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp \
+	  $(FUZZ_BUILD)/tests/fuzz/fuzz_problem -max_total_time=$(FUZZ_SECONDS) -timeout=10 -rss_limit_mb=2048 \
+	  -max_len=16384 -dict=tests/fuzz/problem.dict -artifact_prefix=$(FUZZ_BUILD)/artifacts/ -print_final_stats=1 \
+	  $(FUZZ_BUILD)/corpus tests/fuzz/corpus
 
 bench: build
 	./$(BUILD)/mdp bench examples/cabin/paper.yaml

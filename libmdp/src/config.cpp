@@ -5,6 +5,8 @@
 #include <fstream>
 #include <sstream>
 
+#include <yaml-cpp/eventhandler.h>
+
 #include <fmt/format.h>
 
 namespace mdp {
@@ -140,6 +142,29 @@ void check_text(const std::string& text, const std::string& file) {
   }
 }
 
+// Parser events of one document: whether it has a root node (and where), or is empty.
+struct DocumentProbe final : YAML::EventHandler {
+  YAML::Mark start_mark = YAML::Mark::null_mark(), content_mark = YAML::Mark::null_mark();
+  bool has_content = false;
+  void content(const YAML::Mark& m) {
+    if (!has_content) content_mark = m;
+    has_content = true;
+  }
+  void OnDocumentStart(const YAML::Mark& m) override { start_mark = m; }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark& m, YAML::anchor_t) override { content(m); }
+  void OnScalar(const YAML::Mark& m, const std::string&, YAML::anchor_t, const std::string&) override { content(m); }
+  void OnSequenceStart(const YAML::Mark& m, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
+    content(m);
+  }
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark& m, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
+    content(m);
+  }
+  void OnMapEnd() override {}
+};
+
 std::size_t edit_distance(std::string_view a, std::string_view b) {
   std::vector<std::size_t> d(b.size() + 1);
   for (std::size_t j = 0; j <= b.size(); ++j) d[j] = j;
@@ -227,19 +252,29 @@ ConfigNode ConfigNode::load_string(const std::string& text, const std::string& d
   doc->base_dir = std::move(base_dir);
   doc->overrides = std::move(overrides);
   check_text(text, display_name);
-  std::vector<YAML::Node> docs;
+  YAML::Node root;
   try {
-    docs = YAML::LoadAll(text);
+    root = YAML::Load(text);
+    // YAML::Load silently ignores what follows the first document; a problem is one document.
+    // (Not YAML::LoadAll: in yaml-cpp 0.7 it never returns on some malformed input, such as a
+    // stray ',' after a top-level value, yaml-cpp issue #1040, fixed upstream by PR #1319. The
+    // parser is asked for at most one more document instead.)
+    std::istringstream in(text);
+    YAML::Parser parser(in);
+    DocumentProbe first, second;
+    parser.HandleNextDocument(first);
+    if (parser.HandleNextDocument(second)) {
+      if (second.has_content)
+        throw ConfigError(fmt::format("{}: a problem file holds one YAML document; a second one starts here",
+                                      position(display_name, second.content_mark)));
+      throw ConfigError(fmt::format("{}: YAML syntax error: unexpected text after the end of the document",
+                                    position(display_name, second.start_mark)));
+    }
   } catch (const YAML::ParserException& e) {
     throw ConfigError(fmt::format("{}: YAML syntax error: {}", position(display_name, e.mark), e.msg));
   } catch (const YAML::Exception& e) {
     throw ConfigError(fmt::format("{}: YAML error: {}", position(display_name, e.mark), e.msg));
   }
-  // A second document would be ignored silently by a single-document load; a problem is one map.
-  if (docs.size() > 1)
-    throw ConfigError(fmt::format("{}: a problem file holds one YAML document, this one has {}",
-                                  position(display_name, docs[1].Mark()), docs.size()));
-  YAML::Node root = docs.empty() ? YAML::Node() : docs.front();
   if (!root.IsMap())
     throw ConfigError(fmt::format("{}: the document must be a map of keys, got {}", position(display_name, root.Mark()),
                                   scalar_text(root)));

@@ -67,7 +67,10 @@ CASES_TABLE = [
     ("syntax-two-documents", "mc", "a second YAML document after the problem",
      [("  full-throttle: {type: constant, action: {throttle: 1}}\n",
        "  full-throttle: {type: constant, action: {throttle: 1}}\n---\n@@name: another\n")],
-     "a problem file holds one YAML document, this one has 2"),
+     "a problem file holds one YAML document; a second one starts here"),
+    ("syntax-stray-comma", "mc", "a stray comma after the last value (yaml-cpp 0.7's multi-document loader never returns)",
+     [("  full-throttle: {type: constant, action: {throttle: 1}}\n",
+       "  full-throttle: {type: constant, action: {throttle: 1}}\n@@, oops\n")], "YAML syntax error"),
     ("syntax-not-a-map", "raw", "the document is a list, not a map of keys",
      [("", "@@- position\n- velocity\n")], "the document must be a map of keys, got a list"),
     # ---- misspelt keys -------------------------------------------------------------------------

@@ -233,7 +233,10 @@ TEST(ConfigStrict, DocumentMustBeOneMap) {
   EXPECT_NE(error_of([] { load(""); }).find("the document must be a map of keys, got nothing"), std::string::npos);
   EXPECT_NE(error_of([] { load("- 1\n- 2\n"); }).find("got a list"), std::string::npos);
   EXPECT_NE(error_of([] { load("just text\n"); }).find("got just text"), std::string::npos);
-  EXPECT_EQ(error_of([] { load("a: 1\n---\nb: 2\n"); }), "t.yaml:3:1: a problem file holds one YAML document, this one has 2");
+  EXPECT_EQ(error_of([] { load("a: 1\n---\nb: 2\n"); }), "t.yaml:3:1: a problem file holds one YAML document; a second one starts here");
+  // yaml-cpp 0.7's LoadAll loops forever on these (issue #1040): errors, not hangs.
+  for (const char* text : {"\"a\", b\n", "[a], b\n", "a: 1\n,\n", "{a: 1}, b\n"})
+    EXPECT_NE(error_of([&] { load(text); }).rfind("t.yaml:", 0), std::string::npos) << text;
   EXPECT_NE(error_of([] { load("? [a]\n: 1\n"); }).find("keys must be plain names"), std::string::npos);
 }
 

@@ -1,6 +1,6 @@
 # Malformed on purpose: a second YAML document after the problem.
 # Derived from examples/mountaincar/mountaincar.yaml by tests/config/make_cases.py; `mdp validate` must reject it with:
-# expect: 33:1: a problem file holds one YAML document, this one has 2
+# expect: 33:1: a problem file holds one YAML document; a second one starts here
 # Mountain Car (Sutton & Barto, 2nd ed., Example 10.1): drive an underpowered car up a hill.
 name: mountain-car
 description: Sutton & Barto Example 10.1, for validating solvers.

@@ -1,0 +1,49 @@
+# Mountain Car (Sutton & Barto, 2nd ed., Example 10.1): drive an underpowered car up a hill.
+name: mountain-car
+description: Sutton & Barto Example 10.1, for validating solvers.
+state:
+  - {name: position, min: -1.2, max: 0.5}
+  - {name: velocity, min: -0.07, max: 0.07}
+actions:
+  - {name: throttle, values: [-1, 0, 1]}
+initial_action: {throttle: 0}
+dt: 1
+horizon: 5000          # step cap per episode (S&B run episodes to the goal)
+discount: 1.0
+start:
+  type: uniform
+  ranges: {position: [-0.6, -0.4]}
+  fixed: {velocity: 0}
+scenarios:
+  test: {count: 50, seed: 11}
+  train: {count: 50, seed: 22}
+transition: {type: mountain-car}
+reward: {type: step-cost, per_step: -1}
+sensors:
+  position: {type: state, variable: position}
+metrics:
+  final_position: {type: final, signal: position}
+controllers:
+  coast: {type: constant, action: {throttle: 0}}
+  full-throttle: {type: constant, action: {throttle: 1}}
+# Sutton & Barto's settings (Example 10.1 / Figure 10.2): 8 tilings of 8 x 8 over position and
+# velocity, asymmetric offsets, alpha 0.5/8 per weight, epsilon 0, Q = 0, gamma 1, lambda 0.9.
+# Here the tiles span the throttle as well (3 values in 2 intervals: one tile per value in
+# every tiling), which makes the coder equivalent to one 8 x 8 x 8 coder per action.
+solver:
+  type: sarsa-lambda
+  episodes: 500
+  alpha: 0.5
+  alpha_per_tiling: true
+  lambda: 0.9
+  epsilon: 0
+  traces: replacing
+  eval_every: 50
+  tiles:
+    - name: pos-vel-throttle
+      tilings: 8
+      offsets: asymmetric
+      variables:
+        position: {min: -1.2, max: 0.5, intervals: 8}
+        velocity: {min: -0.07, max: 0.07, intervals: 8}
+        throttle: {min: -1, max: 1, intervals: 2}
