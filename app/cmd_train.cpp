@@ -98,7 +98,7 @@ void add_train_command(CLI::App& app, Context& ctx) {
       std::fflush(stderr);
       std::exit(130);
     }
-    fmt::print(stderr, "trained {} episodes ({} steps) in {:.1f} s ({:.3g} steps/s); {}\n", result.episodes,
+    fmt::print(stderr, "trained {} episodes ({} steps) in {:.1f} s wall ({:.3g} steps/s); {}\n", result.episodes,
                result.env_steps, result.seconds, rate, last_status);
     fmt::print("{}\n", result.policy_file.string());
   });

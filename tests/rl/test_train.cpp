@@ -5,6 +5,7 @@
 
 #include <cstdlib>
 #include <stdexcept>
+#include <thread>
 
 #include "common.hpp"
 #include "mdp/controllers.hpp"
@@ -54,6 +55,24 @@ TEST(Train, ThreadCountDoesNotChangeResults) {
   train_to_dir(*p, b, o);
   EXPECT_EQ(bytes(a / "learning_curve.csv"), bytes(b / "learning_curve.csv"));
   EXPECT_EQ(bytes(a / "policy.bin"), bytes(b / "policy.bin"));
+}
+
+TEST(Train, ParallelTrainingsMatchSequentialOnes) {
+  // What mdp compare / mdp sweep do: several trainings on threads, one const Problem.
+  auto p = test::mountain_car({"solver.episodes=20"});
+  std::vector<std::filesystem::path> seq, par;
+  for (int s = 0; s < 3; ++s) {
+    seq.push_back(test::temp_dir("seq" + std::to_string(s)));
+    par.push_back(test::temp_dir("par" + std::to_string(s)));
+    train_to_dir(*p, seq.back(), opts(10 + s));
+  }
+  std::vector<std::thread> threads;
+  for (int s = 0; s < 3; ++s) threads.emplace_back([&, s] { train_to_dir(*p, par[s], opts(10 + s)); });
+  for (auto& t : threads) t.join();
+  for (int s = 0; s < 3; ++s) {
+    EXPECT_EQ(bytes(seq[s] / "policy.bin"), bytes(par[s] / "policy.bin")) << s;
+    EXPECT_EQ(bytes(seq[s] / "learning_curve.csv"), bytes(par[s] / "learning_curve.csv")) << s;
+  }
 }
 
 TEST(Train, PolicyRoundTripGivesTheSameGreedyActions) {
