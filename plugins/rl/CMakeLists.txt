@@ -1,4 +1,5 @@
-add_library(mdp_rl register.cpp tile_coder.cpp q_function.cpp sarsa.cpp block_sum.cpp sarsa_solver.cpp train.cpp)
+add_library(mdp_rl register.cpp tile_coder.cpp q_function.cpp sarsa.cpp block_sum.cpp sarsa_solver.cpp train.cpp
+            training.cpp td_learner.cpp td_solvers.cpp)
 target_include_directories(mdp_rl PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/../include)
 target_link_libraries(mdp_rl PUBLIC mdp_core)
 

@@ -6,6 +6,7 @@
 #include <new>
 
 #include "common.hpp"
+#include "mdp/plugins/rl/td_learner.hpp"
 
 namespace {
 std::atomic<bool> counting{false};
@@ -51,6 +52,34 @@ TEST(NoAllocation, MountainCarEpisodes) {
 TEST(NoAllocation, CabinEpisodes) {
   auto p = Problem::load(std::string(MDP_SOURCE_DIR) + "/examples/cabin/paper.yaml", test::registry());
   EXPECT_EQ(allocations_in_episodes(*p, 0.16), 0);
+}
+
+long td_allocations_in_episodes(const Problem& p, TdAlgorithm a, double epsilon) {
+  const auto solver = p.make_solver();
+  const auto& cfg = dynamic_cast<const SarsaLambdaSolver&>(*solver).config();
+  TdLearner l(p, TileCoder(cfg.tiles, p.state_space(), p.actions()), cfg.settings, a);
+  Rng starts(1), rng(2);
+  Episode ep = p.make_episode(3);
+  std::vector<double> x0(p.state_space().size());
+  p.sample_start(starts, x0);
+  l.run_episode(ep, x0, epsilon, rng);  // warm-up
+  allocations = 0;
+  counting = true;
+  for (int k = 0; k < 5; ++k) {
+    p.sample_start(starts, x0);
+    l.run_episode(ep, x0, epsilon, rng);
+  }
+  counting = false;
+  return allocations.load();
+}
+
+TEST(NoAllocation, OtherLearnersMountainCarAndCabin) {
+  auto mc = test::mountain_car();
+  auto cabin = Problem::load(std::string(MDP_SOURCE_DIR) + "/examples/cabin/paper.yaml", test::registry());
+  for (auto a : {TdAlgorithm::q_lambda, TdAlgorithm::expected_sarsa, TdAlgorithm::true_online_sarsa}) {
+    EXPECT_EQ(td_allocations_in_episodes(*mc, a, 0.2), 0) << algorithm_name(a);
+    EXPECT_EQ(td_allocations_in_episodes(*cabin, a, 0.16), 0) << algorithm_name(a);
+  }
 }
 
 }  // namespace

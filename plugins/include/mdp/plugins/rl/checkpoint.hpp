@@ -2,11 +2,14 @@
 // Training checkpoints: everything needed to continue a run so that it ends byte-identical to an
 // uninterrupted one. Written at episode boundaries (traces are zero there), atomically.
 //
-//   "MDPCK001", u32 version (1), u64 space hash, u64 run fingerprint (configuration and seed),
-//   i64 episodes done, i64 env steps, i64 greedy steps, i64 rebases,
+//   "MDPCK001", u32 version (2), u64 space hash, u64 run fingerprint (configuration, algorithm
+//   and seed), i64 episodes done, i64 env steps, i64 greedy steps, i64 rebases,
 //   3 x 4 u64 generator states (start states, exploration, episode dynamics),
 //   f64 training-return sum and i64 count since the last curve row,
-//   string learning-curve text so far, u64 weight count + float64 weights, u32 CRC-32.
+//   string learning-curve text so far,
+//   [version 2 only: string timing.csv text so far, f64 training-thread CPU seconds, f64 wall seconds],
+//   u64 weight count + float64 weights, u32 CRC-32.
+// Version 1 files (no timing) are still read: their times are 0 and their timing text empty.
 #include <array>
 #include <cstdint>
 #include <filesystem>
@@ -18,6 +21,7 @@
 namespace mdp::rl {
 
 inline constexpr char checkpoint_magic[] = "MDPCK001";
+inline constexpr std::uint32_t checkpoint_version = 2;
 
 struct Checkpoint {
   std::uint64_t space_hash = 0;
@@ -28,10 +32,15 @@ struct Checkpoint {
   double return_sum = 0.0;
   long return_count = 0;
   std::string curve;
+  std::string timing;          ///< timing.csv text so far (empty from a version-1 file)
+  double cpu_seconds = 0.0;    ///< training-thread CPU time of all run segments up to this checkpoint
+  double wall_seconds = 0.0;   ///< wall time, likewise
+  std::uint32_t version = checkpoint_version;  ///< as read (checkpoint_bytes always writes the current one)
   std::vector<double> weights;
 };
 
-std::string checkpoint_bytes(const Checkpoint& c);
+/// The file bytes; `version` 1 (no timing) only for tests of the reader.
+std::string checkpoint_bytes(const Checkpoint& c, std::uint32_t version = checkpoint_version);
 /// Checks magic, CRC and structure; throws Error naming `file` (never crashes on any input).
 Checkpoint parse_checkpoint(std::string_view bytes, const std::string& file, std::size_t expected_weights);
 

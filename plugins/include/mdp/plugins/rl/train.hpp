@@ -29,8 +29,11 @@ struct TrainOptions {
   std::function<void(long done, long total, const std::string& status)> progress;
 };
 
-/// Writes DIR/resolved.yaml, DIR/learning_curve.csv, DIR/policy.bin (unless stopped) and
-/// DIR/checkpoint.bin (every checkpoint_every episodes and when stopped). Throws mdp::Error on bad
+/// Writes DIR/resolved.yaml, DIR/learning_curve.csv, DIR/timing.csv (episode, env_steps, cpu_seconds,
+/// wall_seconds per curve row: training-thread CPU and wall time summed over resumed segments),
+/// DIR/policy.bin (unless stopped) and DIR/checkpoint.bin (every checkpoint_every episodes and when
+/// stopped). Any registered tile-coded learning solver: sarsa-lambda, q-lambda, expected-sarsa,
+/// true-online-sarsa (see mdp/plugins/rl/training.hpp). Throws mdp::Error on bad
 /// input, mdp::NumericError when learning diverges (no non-finite weights are ever written).
 SolveResult train_to_dir(const Problem& problem, const std::filesystem::path& dir, const TrainOptions& options);
 

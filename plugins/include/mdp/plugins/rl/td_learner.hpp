@@ -1,0 +1,122 @@
+#pragma once
+// Further learners on the same tile coder as SarsaLearner: Watkins's Q(lambda), Expected Sarsa(lambda)
+// and True Online Sarsa(lambda), all with binary features and the same exact lazy trace representation
+// (see sarsa.hpp): w_i = u_i + b_i * D with b_i = alpha * z_i / p, so "w += c * z" is D += c * p / alpha
+// scaled, "z *= gamma*lambda" is p *= gamma*lambda, and work per step is proportional to the features
+// touched. Each step of an episode (S, A) -> R, S', A' with x = F(S, A):
+//
+//   sarsa              z_x = 1 (or += 1);  delta = R + gamma Q(S', A') - Q(S, A);  w += alpha delta z;  z *= gamma lambda
+//   q-lambda           as sarsa with the target gamma Q(S', A*), A* = A' when A' is greedy (ties with the
+//                      maximum) else an argmax; after the update z = 0 when A' was exploratory (Watkins)
+//   expected-sarsa     as sarsa with the target gamma sum_a pi(a|S') Q(S', a), pi the epsilon-greedy policy
+//                      that selects: epsilon/|A| + (1 - epsilon)/|G| on each of the |G| tied-greedy actions
+//   true-online-sarsa  dutch traces (S&B 2nd ed. §12.8, van Seijen et al. 2016):
+//                      z = gamma lambda z + (1 - alpha gamma lambda z.x) x;
+//                      w += alpha (delta + Q - Q_old) z - alpha (Q - Q_old) x;  Q_old = Q(S', A')
+//
+// Selection (shared, and generator-compatible with SarsaLearner): with epsilon > 0 one uniform draw
+// decides exploration, then a uniform action; otherwise the greedy set G (values within
+// tie_tolerance * (1 + |best|) of the best) and, when |G| > 1, a uniform member of G. Terminal states
+// do not bootstrap; the horizon bootstraps; absorbing states end the episode with the discounted
+// remaining penalties as the final reward (as SarsaLearner). Deterministic; no allocation per step.
+#include <cstdint>
+#include <string>
+#include <span>
+#include <string_view>
+#include <vector>
+
+#include "mdp/plugin.hpp"
+#include "mdp/plugins/rl/sarsa.hpp"
+#include "mdp/plugins/rl/tile_coder.hpp"
+#include "mdp/problem.hpp"
+
+namespace mdp::rl {
+
+enum class TdAlgorithm : std::uint8_t { sarsa, q_lambda, expected_sarsa, true_online_sarsa };
+
+/// The solver name of an algorithm ("sarsa-lambda", "q-lambda", "expected-sarsa", "true-online-sarsa").
+std::string_view algorithm_name(TdAlgorithm a) noexcept;
+
+class TdLearner {
+ public:
+  /// settings.accumulating is ignored by true-online-sarsa (dutch traces).
+  TdLearner(const Problem& problem, TileCoder coder, const SarsaSettings& settings, TdAlgorithm algorithm);
+
+  /// One training episode from x0 (see SarsaLearner::run_episode): returns the undiscounted return.
+  double run_episode(Episode& ep, std::span<const double> x0, double epsilon, Rng& explore);
+
+  const TileCoder& coder() const { return coder_; }
+  const std::vector<double>& weights() const { return u_; }  ///< between episodes
+  void set_weights(std::span<const double> w);
+  const SarsaSettings& settings() const { return s_; }
+  TdAlgorithm algorithm() const { return algo_; }
+  const LearnerStats& stats() const { return stats_; }
+  void set_stats(const LearnerStats& s) { stats_ = s; }
+  /// Q(x, a) for all a with the current weights (between episodes), for tests.
+  void values(std::span<const double> x, std::span<double> q) const;
+
+ private:
+  struct Choice {
+    std::size_t action;
+    double q;        // Q(S', A')
+    double target;   // what the TD target bootstraps from (before gamma)
+    bool greedy;     // A' is in the greedy set
+  };
+  Choice select(double epsilon, Rng& rng) noexcept;
+  void all_values() noexcept;               // qv_ = Q(sp_, a) for all a (refreshes the block cache)
+  double read(const TileCoder::Index* f, const std::uint64_t* sp, std::size_t a, double& sum_b) const noexcept;
+  // Sets b_i += db (add) or b_i = db (replace) on every feature of f (action a at state parts sp), keeping w_i.
+  void write(const TileCoder::Index* f, const std::uint64_t* sp, std::size_t a, double db, bool add) noexcept;
+  // w_i -= du on every feature of f.
+  void shift(const TileCoder::Index* f, const std::uint64_t* sp, std::size_t a, double du) noexcept;
+  void cache_store(std::size_t t, std::size_t a, double u, double b) noexcept;
+  void rebase() noexcept;
+  void fold();                               // u += b D, b = 0 over live traces; D = 0, p = 1
+  void invalidate() noexcept;
+  [[noreturn]] void diverged(const char* what, double v) const;
+
+  const Problem& p_;
+  TileCoder coder_;
+  SarsaSettings s_;
+  TdAlgorithm algo_;
+  bool needs_all_ = false;                   // target needs every action's value at every step
+  double beta_;
+  std::vector<double> u_, b_;
+  std::vector<std::uint8_t> live_;           // feature is in touched_
+  std::vector<TileCoder::Index> touched_;    // [0, n_touched_): features with a live trace
+  std::size_t n_touched_ = 0;
+  double D_ = 0.0, p_t_ = 1.0;
+  std::vector<std::uint64_t> sp_, sp_prev_;  // state parts of S' and S
+  std::vector<TileCoder::Index> f_, f_next_;
+  std::size_t stride_;
+  std::vector<double> qa_, qb_, qv_;
+  // Per tiling, the (u, b) of all actions at cached_sp_[t] (dense tilings), kept equal to u_, b_ by
+  // every write; actions sharing a cell are listed in same_.
+  std::vector<std::uint64_t> cached_sp_;
+  std::vector<double> cu_, cb_;
+  std::vector<std::uint32_t> same_begin_;
+  std::vector<std::uint16_t> same_;
+  LearnerStats stats_;
+};
+
+/// The `q-lambda`, `expected-sarsa` and `true-online-sarsa` solvers: the sarsa-lambda keys (no
+/// `traces` for true-online-sarsa; lambda defaults to 0 for expected-sarsa), the shared training loop.
+class TdSolver final : public Solver {
+ public:
+  TdSolver(const Problem& p, const ConfigNode& n, TdAlgorithm algorithm);
+  ParameterSet parameters() const override;
+  SolveResult solve(const Problem& p, const SolveOptions& o, const SolveHooks& hooks) override;
+  const SarsaConfig& config() const { return cfg_; }
+  TdAlgorithm algorithm() const { return algo_; }
+  std::string describe() const;
+
+ private:
+  TdAlgorithm algo_;
+  SarsaConfig cfg_;
+  std::uint64_t fingerprint_;
+};
+
+/// Registers q-lambda, expected-sarsa and true-online-sarsa.
+void register_td_solvers(Registry& registry);
+
+}  // namespace mdp::rl

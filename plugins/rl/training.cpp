@@ -1,0 +1,277 @@
+// The shared training loop of the tile-coded learning solvers (see training.hpp), their common
+// configuration keys, and the checkpoint file.
+#include "mdp/plugins/rl/training.hpp"
+
+#include <time.h>
+
+#include <chrono>
+#include <cmath>
+#include <memory>
+
+#include <fmt/format.h>
+
+#include "mdp/error.hpp"
+#include "mdp/evaluate.hpp"
+#include "mdp/io.hpp"
+#include "mdp/plugins/rl/checkpoint.hpp"
+#include "mdp/plugins/rl/q_function.hpp"
+
+namespace mdp::rl {
+
+// --- configuration --------------------------------------------------------------------------------
+
+SarsaConfig read_learning_config(const Problem& p, const ConfigNode& n, const LearningKeys& keys) {
+  SarsaConfig c;
+  c.tiles = read_tiling_groups(n, "tiles", p.state_space(), p.actions());
+  c.episodes = static_cast<long>(n.integer("episodes", 1000, Range{1, 1e12}));
+  c.alpha_raw = n.number("alpha", 0.1, Range::positive());
+  c.alpha_per_tiling = n.boolean("alpha_per_tiling", false);
+  c.settings.lambda = n.number("lambda", keys.lambda_default, Range::unit());
+  c.settings.gamma = n.number("gamma", p.discount(), Range::unit());
+  if (keys.traces) {
+    c.traces = n.choice("traces", {"replacing", "accumulating"}, "replacing");
+    c.settings.accumulating = c.traces == "accumulating";
+  } else {
+    // Dutch traces are part of the algorithm: the key may only name them (so a file written for
+    // sarsa-lambda with `traces: replacing` is refused, not silently changed).
+    c.traces = n.choice("traces", {"dutch"}, "dutch");
+    c.settings.accumulating = false;
+  }
+  c.epsilon = n.number("epsilon", 0.1, Range::unit());
+  if (n.has("epsilon_until_episode")) {
+    if (n.has("epsilon_until")) n.fail("epsilon_until_episode", "give either epsilon_until (a fraction) or epsilon_until_episode, not both");
+    c.epsilon_until_episode = static_cast<long>(n.integer("epsilon_until_episode", Range{0, 1e12}));
+  } else {
+    c.epsilon_until = n.number("epsilon_until", 0.95, Range::unit());
+  }
+  c.epsilon_after = n.number("epsilon_after", 0.0, Range::unit());
+  c.eval_every = static_cast<long>(n.integer("eval_every", 0, Range{0, 1e12}));
+  c.settings.max_abs = n.number("divergence_bound", 1e9, Range::positive());
+  c.settings.init = n.number("initial_weight", 0.0);
+  std::size_t tilings = 0;
+  for (const auto& g : c.tiles) tilings += g.tilings;
+  c.settings.alpha = c.alpha_per_tiling ? c.alpha_raw / static_cast<double>(tilings) : c.alpha_raw;
+  return c;
+}
+
+std::string describe_learning_config(const SarsaConfig& c, std::string_view name) {
+  std::size_t tilings = 0;
+  for (const auto& g : c.tiles) tilings += g.tilings;
+  return fmt::format("{}: {} tilings in {} groups, alpha {:g}{} (per weight {:g}), gamma {:g}, lambda {:g}, "
+                     "{} traces, epsilon {:g} for episodes < {} then {:g}, {} episodes",
+                     name, tilings, c.tiles.size(), c.alpha_raw, c.alpha_per_tiling ? "/tilings" : "", c.settings.alpha,
+                     c.settings.gamma, c.settings.lambda, c.traces, c.epsilon, c.epsilon_switch(), c.epsilon_after,
+                     c.episodes);
+}
+
+ParameterSet learning_parameters(const SarsaConfig& c) {
+  ParameterSet s;
+  s.add({"alpha", c.alpha_raw, 0.0, 10.0, false, "step size (see alpha_per_tiling)"});
+  s.add({"lambda", c.settings.lambda, 0.0, 1.0, false, "trace decay"});
+  s.add({"gamma", c.settings.gamma, 0.0, 1.0, false, "discount"});
+  s.add({"epsilon", c.epsilon, 0.0, 1.0, false, "exploration rate until the switch"});
+  s.add({"episodes", static_cast<double>(c.episodes), 1.0, 1e12, true, "training episodes"});
+  return s;
+}
+
+double thread_cpu_seconds() noexcept {
+  timespec ts{};
+  if (clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts) != 0) return 0.0;
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+// --- checkpoints ----------------------------------------------------------------------------------
+
+std::string checkpoint_bytes(const Checkpoint& c, std::uint32_t version) {
+  if (version != 1 && version != 2) throw Error(fmt::format("checkpoint version {} cannot be written", version));
+  BinaryWriter w;
+  w.bytes().append(checkpoint_magic, 8);
+  w.put<std::uint32_t>(version);
+  w.put<std::uint64_t>(c.space_hash);
+  w.put<std::uint64_t>(c.fingerprint);
+  w.put<std::int64_t>(c.episodes);
+  w.put<std::int64_t>(c.stats.steps);
+  w.put<std::int64_t>(c.stats.greedy);
+  w.put<std::int64_t>(c.stats.rebases);
+  for (const auto& r : c.rngs)
+    for (auto v : r) w.put<std::uint64_t>(v);
+  w.put<double>(c.return_sum);
+  w.put<std::int64_t>(c.return_count);
+  w.put_string(c.curve);
+  if (version >= 2) {
+    w.put_string(c.timing);
+    w.put<double>(c.cpu_seconds);
+    w.put<double>(c.wall_seconds);
+  }
+  w.put_array<double>(c.weights);
+  std::string bytes = std::move(w.bytes());
+  append_crc(bytes);
+  return bytes;
+}
+
+Checkpoint parse_checkpoint(std::string_view bytes, const std::string& file, std::size_t expected_weights) {
+  if (bytes.size() < 8 || bytes.compare(0, 8, std::string_view(checkpoint_magic, 8)) != 0)
+    throw Error(fmt::format("{}: not a training checkpoint (bad magic bytes)", file));
+  std::string_view body;
+  if (!check_crc(bytes, body))
+    throw Error(fmt::format("{}: corrupt checkpoint (checksum mismatch: truncated or modified)", file));
+  BinaryReader r(body.substr(8), file);
+  Checkpoint c;
+  c.version = r.get<std::uint32_t>("version");
+  if (c.version != 1 && c.version != 2) r.fail("version", "unsupported checkpoint version");
+  c.space_hash = r.get<std::uint64_t>("space hash");
+  c.fingerprint = r.get<std::uint64_t>("fingerprint");
+  c.episodes = r.get<std::int64_t>("episodes");
+  c.stats.steps = r.get<std::int64_t>("steps");
+  c.stats.greedy = r.get<std::int64_t>("greedy steps");
+  c.stats.rebases = r.get<std::int64_t>("rebases");
+  if (c.episodes < 0 || c.stats.steps < 0) r.fail("episodes", "negative count");
+  for (auto& g : c.rngs)
+    for (auto& v : g) v = r.get<std::uint64_t>("generator state");
+  c.return_sum = r.get<double>("return sum");
+  c.return_count = r.get<std::int64_t>("return count");
+  c.curve = r.get_string("learning curve", std::size_t{1} << 30);
+  if (c.version >= 2) {
+    c.timing = r.get_string("timing", std::size_t{1} << 30);
+    c.cpu_seconds = r.get<double>("cpu seconds");
+    c.wall_seconds = r.get<double>("wall seconds");
+    if (!(c.cpu_seconds >= 0 && c.wall_seconds >= 0 && std::isfinite(c.cpu_seconds) && std::isfinite(c.wall_seconds)))
+      r.fail("cpu seconds", "negative or non-finite time");
+  }
+  c.weights = r.get_array<double>("weights", TileCoder::max_features);
+  if (c.weights.size() != expected_weights)
+    r.fail("weights", fmt::format("{} weights, this configuration needs {}", c.weights.size(), expected_weights));
+  if (r.remaining() != 0) r.fail("end", "unexpected bytes after the weights");
+  for (double v : c.weights)
+    if (!std::isfinite(v)) r.fail("weights", "non-finite weight");
+  return c;
+}
+
+// --- the loop -------------------------------------------------------------------------------------
+
+namespace {
+
+std::string curve_header(const Problem& p) {
+  std::string h = "episode,epsilon,train_return";
+  for (const auto& f : figure_names(p)) h += fmt::format(",{}_mean,{}_ci95", f, f);
+  return h + "\n";
+}
+
+constexpr const char* timing_header = "episode,env_steps,cpu_seconds,wall_seconds\n";
+
+}  // namespace
+
+SolveResult train_loop(const Problem& p, const SolveOptions& o, const SolveHooks& hooks, const TrainingSpec& spec,
+                       LearnerRef& learner) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const double cpu0 = thread_cpu_seconds();
+  const SarsaConfig& cfg = *spec.config;
+  const std::uint64_t base = derive_seed(p.solver_seed(), o.seed);
+  Rng starts(derive_seed(base, 1)), explore(derive_seed(base, 2));
+  Episode ep = p.make_episode(derive_seed(base, 3));
+  const std::uint64_t fingerprint = spec.fingerprint ^ derive_seed(o.seed, 0x5eed);
+  const long total = cfg.episodes;
+  const long eval_every = o.eval_every > 0 ? o.eval_every : cfg.eval_every > 0 ? cfg.eval_every : std::max(1L, total / 50);
+  const bool write = !o.out_dir.empty();
+  const auto ckpt_file = o.out_dir / "checkpoint.bin", curve_file = o.out_dir / "learning_curve.csv",
+             timing_file = o.out_dir / "timing.csv";
+
+  long done = 0;
+  double ret_sum = 0.0;
+  long ret_count = 0;
+  std::string curve = curve_header(p), timing = timing_header;
+  double cpu_before = 0.0, wall_before = 0.0;  // recorded by the resumed checkpoint
+  std::error_code ec;
+  if (o.resume && write && std::filesystem::exists(ckpt_file, ec)) {
+    const auto c = parse_checkpoint(read_file(ckpt_file), ckpt_file.string(), learner.coder().size());
+    if (c.space_hash != p.space_hash())
+      throw Error(fmt::format("{}: this checkpoint belongs to a problem with other state and action spaces", ckpt_file.string()));
+    if (c.fingerprint != fingerprint)
+      throw Error(fmt::format("{}: this checkpoint was written with another configuration or seed (or another solver: "
+                              "resolved settings differ); resume with the same problem file, --solver, --set values and "
+                              "--seed, or use another --out",
+                              ckpt_file.string()));
+    if (c.episodes > total) throw Error(fmt::format("{}: checkpoint is past the end of this run", ckpt_file.string()));
+    learner.set_weights(c.weights);
+    learner.set_stats(c.stats);
+    starts.set_state(c.rngs[0]);
+    explore.set_state(c.rngs[1]);
+    ep.rng.set_state(c.rngs[2]);
+    done = c.episodes;
+    ret_sum = c.return_sum;
+    ret_count = c.return_count;
+    curve = c.curve;
+    if (!c.timing.empty()) timing = c.timing;  // a version-1 checkpoint: the earlier rows are unknown
+    cpu_before = c.cpu_seconds;
+    wall_before = c.wall_seconds;
+  }
+  auto cpu_now = [&] { return cpu_before + (thread_cpu_seconds() - cpu0); };
+  auto wall_now = [&] { return wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+
+  auto save_checkpoint = [&] {
+    if (!write) return;
+    Checkpoint c;
+    c.space_hash = p.space_hash();
+    c.fingerprint = fingerprint;
+    c.episodes = done;
+    c.stats = learner.stats();
+    c.rngs = {starts.state(), explore.state(), ep.rng.state()};
+    c.return_sum = ret_sum;
+    c.return_count = ret_count;
+    c.curve = curve;
+    c.timing = timing;
+    c.cpu_seconds = cpu_now();
+    c.wall_seconds = wall_now();
+    c.weights = learner.weights();
+    write_atomic(ckpt_file, checkpoint_bytes(c));
+  };
+  auto snapshot = [&] { return std::make_shared<const QFunction>(QFunction{learner.coder(), learner.weights()}); };
+
+  std::string status;
+  std::vector<double> x0(p.state_space().size());
+  SolveResult result;
+  while (done < total) {
+    if (hooks.stop && hooks.stop->load()) {
+      save_checkpoint();
+      result.interrupted = true;
+      break;
+    }
+    const double eps = cfg.epsilon_at(done);
+    p.sample_start(starts, x0);
+    ret_sum += learner.run_episode(ep, x0, eps, explore);
+    ++ret_count;
+    ++done;
+    if (done % eval_every == 0 || done == total) {
+      GreedyPolicy pol(snapshot());
+      const auto s = evaluate(p, pol, spec.name, p.test_scenarios(), o.threads);
+      std::string row = fmt::format("{},{},{}", done, eps, ret_sum / static_cast<double>(ret_count));
+      for (const auto& a : s.aggregates) row += fmt::format(",{},{}", a.mean, a.ci95);
+      curve += row + "\n";
+      ret_sum = 0.0;
+      ret_count = 0;
+      // The time of a row includes its evaluation (on this thread with threads = 1).
+      timing += fmt::format("{},{},{:.6f},{:.6f}\n", done, learner.stats().steps, cpu_now(), wall_now());
+      const auto &mr = s.at("mean_reward"), &rt = s.at("return");
+      status = fmt::format("eval@{}: mean_reward {:.4g} ±{:.2g}, return {:.4g} ±{:.2g}", done, mr.mean, mr.ci95,
+                           rt.mean, rt.ci95);
+      if (write) {
+        write_atomic(curve_file, curve);
+        write_atomic(timing_file, timing);
+      }
+    }
+    if (o.checkpoint_every > 0 && done % o.checkpoint_every == 0 && done < total) save_checkpoint();
+    if (hooks.progress) hooks.progress(done, total, status);
+  }
+  result.episodes = done;
+  result.env_steps = learner.stats().steps;
+  auto q = snapshot();
+  if (write && !result.interrupted) {
+    result.policy_file = o.out_dir / "policy.bin";
+    save_policy(result.policy_file, p, *q, spec.description + fmt::format(", seed {}", o.seed));
+  }
+  result.policy = std::make_unique<GreedyPolicy>(std::move(q));
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return result;
+}
+
+}  // namespace mdp::rl
