@@ -29,6 +29,13 @@ void add_compare_command(CLI::App& app, Context& ctx) {
   cmd->add_flag("!--no-tune", o->tune, "skip tuning the hand-coded controllers");
   cmd->add_flag("!--no-alpha", o->alpha, "skip the learning-rate sensitivity runs");
   cmd->add_flag("!--no-optimal", o->optimal, "skip the dynamic-programming oracle row");
+  cmd->add_option("--solvers", o->solvers,
+                  "solver benchmark: comma-separated solver types to train and compare (e.g. sarsa-lambda,q-lambda), "
+                  "plus nlopt-tune (the tuned baselines) and dynamic-programming (the oracle); writes solvers.md")
+      ->delimiter(',');
+  cmd->add_option("--solver-set", o->solver_sets,
+                  "an override for one --solvers entry only: SOLVER:key.path=value (repeatable), "
+                  "e.g. true-online-sarsa:solver.traces=dutch");
   cmd->add_option("--set", o->sets, "override a configuration value: key.path=value (repeatable)");
   cmd->callback([&ctx, o] {
     install_stop_handler(ctx);

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <map>
 #include <mutex>
+#include <set>
 #include <sstream>
 
 #include <fmt/format.h>
@@ -17,6 +18,7 @@
 #include "mdp/plugins/dp.hpp"
 #include "mdp/plugins/rl/train.hpp"
 #include "mdp/progress.hpp"
+#include "compare_solvers.hpp"
 #include "plot.hpp"
 #include "report.hpp"
 #include "sweep.hpp"
@@ -151,31 +153,105 @@ void run_compare(Context& ctx, const CompareOptions& o) {
   fmt::print(stderr, "compare: {} ({} test scenarios), {} RL seeds, {} controllers, {} threads\n", P->name(),
              P->test_scenarios().size(), o.seeds, names.size(), threads);
 
+  // --- 0. The solver benchmark's solvers (--solvers), each checked before anything runs ----------
+  struct BenchSolver {
+    std::string name, kind;                    ///< kind: learning, tuning or oracle
+    std::shared_ptr<const Problem> problem;    ///< learning: the problem with solver.type = name
+    std::vector<std::filesystem::path> dirs;   ///< learning: one training folder per seed
+    bool shares_rl = false;                    ///< the problem's own solver: the `rl` trainings serve
+  };
+  std::vector<BenchSolver> bench;
+  std::map<std::string, std::vector<std::string>> solver_sets;  // --solver-set NAME:key=value
+  for (const auto& a : o.solver_sets) {
+    const auto colon = a.find(':');
+    if (colon == std::string::npos || colon == 0 || a.find('=', colon) == std::string::npos)
+      throw Error(fmt::format("--solver-set {}: expected SOLVER:key.path=value", a));
+    const auto name = a.substr(0, colon);
+    if (std::find(o.solvers.begin(), o.solvers.end(), name) == o.solvers.end())
+      throw Error(fmt::format("--solver-set {}: '{}' is not listed in --solvers", a, name));
+    if (name == "nlopt-tune" || name == "dynamic-programming")
+      throw Error(fmt::format("--solver-set {}: only learning solvers take settings here", a));
+    solver_sets[name].push_back(a.substr(colon + 1));
+  }
+  for (const auto& name : o.solvers) {
+    for (const auto& b : bench)
+      if (b.name == name) throw Error(fmt::format("--solvers: '{}' is listed twice", name));
+    BenchSolver b{name, "learning", P, {}, false};
+    if (name == "nlopt-tune") {
+      if (!o.tune) throw Error("--solvers nlopt-tune: needs the tuned baselines (drop --no-tune)");
+      b.kind = "tuning";
+    } else if (name == "dynamic-programming") {
+      if (!o.optimal || !P->registry().has_solver(name))
+        throw Error("--solvers dynamic-programming: needs the oracle (drop --no-optimal)");
+      b.kind = "oracle";
+    } else if (!P->registry().has_solver(name)) {
+      std::string known;
+      const auto catalogue = P->registry().catalogue();  // (a named copy: iterating a temporary's member dangles)
+      for (const auto& [n, d] : catalogue.at("solver")) known += (known.empty() ? "" : ", ") + n;
+      throw Error(fmt::format("--solvers {}: unknown solver (registered: {})", name, known));
+    } else {
+      b.shares_rl = name == P->solver_type() && !solver_sets.count(name);
+      if (!b.shares_rl) {
+        // The same solver section (episodes, step sizes, tiles, ...) with another type: every
+        // learner sees the same features and budget; --solver-set adjusts what one of them needs.
+        auto s2 = sets;
+        put_set(s2, "solver.type=" + name);
+        for (const auto& a : solver_sets[name]) put_set(s2, a);
+        std::vector<Override> ov2;
+        for (const auto& s : s2) ov2.push_back(parse_override(s));
+        auto Q = Problem::load(o.problem_file, ctx.registry, std::move(ov2));
+        Q->make_solver();
+        check_overrides(*Q);
+        b.problem = Q;
+      }
+      for (int k = 0; k < o.seeds; ++k)
+        b.dirs.push_back(b.shares_rl ? o.out / "rl" / fmt::format("seed{}", k + 1)
+                                     : o.out / "solvers" / name / fmt::format("seed{}", k + 1));
+    }
+    bench.push_back(std::move(b));
+  }
+
   // --- 1. RL trainings and controller tunings, one pool ---------------------------------------
   struct Work {
     std::string label;
     std::function<void(std::function<void(long, long)>)> run;
   };
   std::vector<Work> work;
+  // One training of `prob`'s solver into `dir` (skipped when done); what it cost goes to
+  // DIR/train_cost.json (this thread's CPU time: the training and its evaluations run on it).
+  auto training = [&](const std::string& label, std::shared_ptr<const Problem> prob, std::filesystem::path dir, int k) {
+    return Work{label, [&, prob, dir, k](std::function<void(long, long)> progress) {
+                  if (std::filesystem::exists(dir / "done")) return;
+                  rl::TrainOptions t;
+                  t.seed = static_cast<std::uint64_t>(k + 1);
+                  t.resume = true;
+                  t.checkpoint_every = o.quick ? 0 : 10000;
+                  if (o.quick) t.eval_every = 300;
+                  t.threads = 1;
+                  t.stop = &ctx.stop;
+                  t.progress = [progress](long d, long n, const std::string&) { progress(d, n); };
+                  const double cpu0 = thread_cpu_seconds();
+                  auto r = rl::train_to_dir(*prob, dir, t);
+                  if (r.interrupted) throw Error("interrupted: rerun the same command to resume");
+                  RunCost c;
+                  c.wall_seconds = r.seconds;
+                  c.cpu_seconds = thread_cpu_seconds() - cpu0;
+                  c.env_steps = static_cast<double>(r.env_steps);
+                  c.episodes = static_cast<double>(r.episodes);
+                  write_cost(dir / "train_cost.json", c);
+                  write_atomic(dir / "done", fmt::format("{}\n", r.seconds));
+                }};
+  };
   std::vector<std::filesystem::path> policy(static_cast<std::size_t>(o.seeds));
   for (int k = 0; k < o.seeds; ++k) {
     const auto dir = o.out / "rl" / fmt::format("seed{}", k + 1);
     policy[static_cast<std::size_t>(k)] = dir / "policy.bin";
-    work.push_back({fmt::format("rl-seed{}", k + 1), [&, dir, k](std::function<void(long, long)> progress) {
-                      if (std::filesystem::exists(dir / "done")) return;
-                      rl::TrainOptions t;
-                      t.seed = static_cast<std::uint64_t>(k + 1);
-                      t.resume = true;
-                      t.checkpoint_every = o.quick ? 0 : 10000;
-                      if (o.quick) t.eval_every = 300;
-                      t.threads = 1;
-                      t.stop = &ctx.stop;
-                      t.progress = [progress](long d, long n, const std::string&) { progress(d, n); };
-                      auto r = rl::train_to_dir(*P, dir, t);
-                      if (r.interrupted) throw Error("interrupted: rerun the same command to resume");
-                      write_atomic(dir / "done", fmt::format("{}\n", r.seconds));
-                    }});
+    work.push_back(training(fmt::format("rl-seed{}", k + 1), P, dir, k));
   }
+  for (const auto& b : bench)
+    if (b.kind == "learning" && !b.shares_rl)
+      for (int k = 0; k < o.seeds; ++k)
+        work.push_back(training(fmt::format("{}-seed{}", b.name, k + 1), b.problem, b.dirs[static_cast<std::size_t>(k)], k));
   std::map<std::string, std::filesystem::path> tuned;
   if (o.tune) {
     for (const auto& n : names) {
@@ -191,8 +267,15 @@ void run_compare(Context& ctx, const CompareOptions& o) {
                         t.stop = &ctx.stop;
                         if (o.quick) t.train_scenarios = 50;
                         t.progress = [progress, tune_evals](long e, long, double) { progress(e, tune_evals); };
+                        const double cpu0 = thread_cpu_seconds();
                         auto r = optim::tune_controller(*P, n, t);
                         if (r.stopped_by == "interrupted") throw Error("interrupted: rerun the same command to resume");
+                        RunCost c;  // beside the parameter file, which stays free of timings
+                        c.wall_seconds = r.seconds;
+                        c.cpu_seconds = thread_cpu_seconds() - cpu0;
+                        c.env_steps = static_cast<double>(r.env_steps);
+                        c.evaluations = static_cast<double>(r.evals);
+                        write_cost(o.out / "tuned" / (n + ".cost.json"), c);
                         optim::write_tuned_file(file, r, t);
                       }});
     }
@@ -225,8 +308,30 @@ void run_compare(Context& ctx, const CompareOptions& o) {
   }
   rows.push_back(mean_over(seeds_eval, "rl"));
   for (auto& s : seeds_eval) rows.push_back(s);
+  std::set<std::string> learned{"rl"};  // rows of learning solvers (no hand-coded family)
+  for (const auto& s : seeds_eval) learned.insert(s.controller);
+  for (const auto& b : bench) {
+    if (b.kind != "learning") continue;
+    std::vector<EvalSummary> ev;
+    for (int k = 0; k < o.seeds; ++k) {
+      const auto label = fmt::format("{}-seed{}", b.name, k + 1);
+      if (b.shares_rl) {  // the same trainings as `rl`: the same evaluations, under this name
+        ev.push_back(seeds_eval[static_cast<std::size_t>(k)]);
+        ev.back().controller = label;
+        continue;
+      }
+      auto c = make_controller(*b.problem, "policy:" + (b.dirs[static_cast<std::size_t>(k)] / "policy.bin").string());
+      ev.push_back(evaluate(*b.problem, *c.controller, label, b.problem->test_scenarios(), threads));
+    }
+    rows.push_back(mean_over(ev, b.name));
+    learned.insert(b.name);
+    for (auto& s : ev) {
+      learned.insert(s.controller);
+      rows.push_back(std::move(s));
+    }
+  }
   std::unique_ptr<Controller> optimal;
-  double optimal_seconds = 0, optimal_grid = std::nan("");
+  double optimal_seconds = 0, optimal_cpu = std::nan(""), optimal_grid = std::nan("");
   if (o.optimal && P->registry().has_solver("dynamic-programming")) {
     dp::DpOptions d;
     for (const auto& v : moving_variables(*P)) d.grid.push_back({v, o.quick ? 26 : 51});
@@ -236,7 +341,9 @@ void run_compare(Context& ctx, const CompareOptions& o) {
       for (const auto& a : d.grid) s += fmt::format("{}{}×{}", s.empty() ? "" : ", ", a.variable, a.points);
       return s;
     }());
+    const double cpu0 = process_cpu_seconds();  // nothing else runs now: the oracle's threads
     auto r = dp::solve_optimal(*P, d, threads);
+    optimal_cpu = process_cpu_seconds() - cpu0;
     optimal_seconds = r.seconds;
     optimal_grid = r.grid_estimate_mean.mean;
     r.rollout.controller = "optimal";
@@ -268,7 +375,7 @@ void run_compare(Context& ctx, const CompareOptions& o) {
   const double r_rl = rows.front().at("mean_reward").mean;
   std::map<std::string, std::pair<const EvalSummary*, const EvalSummary*>> best;  // family -> (untuned, tuned)
   for (const auto& r : rows) {
-    if (r.controller.rfind("rl", 0) == 0 || r.controller == "optimal") continue;
+    if (r.controller.rfind("rl", 0) == 0 || r.controller == "optimal" || learned.count(r.controller)) continue;
     auto& slot = best[family_of(r.controller)];
     auto*& b = r.controller.find("@tuned") != std::string::npos ? slot.second : slot.first;
     if (!b || r.at("mean_reward").mean > b->at("mean_reward").mean) b = &r;
@@ -290,6 +397,79 @@ void run_compare(Context& ctx, const CompareOptions& o) {
   }
   j["rl_improvement"] = ij;
   j["timing_seconds"] = {{"train_and_tune", train_seconds}, {"optimal", optimal_seconds}};
+
+  // The solver benchmark: one entry per --solvers name, from the rows above and the costs on disk.
+  std::vector<BenchEntry> entries;
+  for (const auto& b : bench) {
+    BenchEntry e;
+    e.name = b.name;
+    e.kind = b.kind;
+    auto row = [&](const std::string& name) -> const EvalSummary* {
+      for (const auto& r : rows)
+        if (r.controller == name) return &r;
+      return nullptr;
+    };
+    if (b.kind == "learning") {
+      e.row = b.name;
+      e.summary = row(b.name);
+      double n_cost = 0;
+      e.cost.wall_seconds = e.cost.cpu_seconds = e.total.wall_seconds = e.total.cpu_seconds = 0;
+      e.cost.env_steps = e.total.env_steps = e.cost.episodes = e.total.episodes = 0;
+      for (int k = 0; k < o.seeds; ++k) {
+        e.seed_rewards.push_back(row(fmt::format("{}-seed{}", b.name, k + 1))->at("mean_reward").mean);
+        e.runs.push_back(read_training(b.dirs[static_cast<std::size_t>(k)]));
+        const auto& t = e.runs.back().total;
+        e.total.wall_seconds += t.wall_seconds;  // NaN when a seed's cost is unknown: the sum is unknown
+        e.total.cpu_seconds += t.cpu_seconds;
+        e.total.env_steps = t.env_steps >= 0 && e.total.env_steps >= 0 ? e.total.env_steps + t.env_steps : -1;
+        e.total.episodes = t.episodes >= 0 && e.total.episodes >= 0 ? e.total.episodes + t.episodes : -1;
+        n_cost += 1;
+      }
+      e.cost.wall_seconds = e.total.wall_seconds / n_cost;
+      e.cost.cpu_seconds = e.total.cpu_seconds / n_cost;
+      e.cost.env_steps = e.total.env_steps >= 0 ? e.total.env_steps / n_cost : -1;
+      e.cost.episodes = e.total.episodes >= 0 ? e.total.episodes / n_cost : -1;
+      e.reward = aggregate(e.seed_rewards);
+      if (b.shares_rl) e.note = "the problem's own solver: the same trainings (rl/seed<k>) and figures as the `rl` rows.";
+    } else if (b.kind == "tuning") {
+      e.total.wall_seconds = e.total.cpu_seconds = 0;
+      e.total.env_steps = e.total.evaluations = 0;
+      for (const auto& r : rows) {
+        const auto at = r.controller.find("@tuned");
+        if (at == std::string::npos) continue;
+        const auto c = read_cost(o.out / "tuned" / (r.controller.substr(0, at) + ".cost.json"));
+        e.total.wall_seconds += c.wall_seconds;
+        e.total.cpu_seconds += c.cpu_seconds;
+        e.total.env_steps = c.env_steps >= 0 && e.total.env_steps >= 0 ? e.total.env_steps + c.env_steps : -1;
+        e.total.evaluations = c.evaluations >= 0 && e.total.evaluations >= 0 ? e.total.evaluations + c.evaluations : -1;
+        if (!e.summary || r.at("mean_reward").mean > e.summary->at("mean_reward").mean) {
+          e.summary = &r;
+          e.cost = c;
+        }
+      }
+      if (e.summary) {
+        e.row = e.summary->controller;
+        e.reward = e.summary->at("mean_reward");
+      } else {
+        e.reward.mean = e.reward.ci95 = std::nan("");
+        e.note = "no controller of this problem has parameters to tune.";
+      }
+    } else {
+      e.row = "optimal";
+      e.summary = opt_row;
+      e.reward = opt_row->at("mean_reward");
+      e.cost.wall_seconds = optimal_seconds;
+      e.cost.cpu_seconds = optimal_cpu;
+      e.total = e.cost;
+      e.note = "the dynamic-programming oracle: a model-based solve on a grid, no environment episodes.";
+    }
+    e.score = opt_row ? (e.reward.mean - worst) / (opt_row->at("mean_reward").mean - worst) : std::nan("");
+    entries.push_back(std::move(e));
+  }
+  if (!entries.empty()) {
+    j["solvers"] = bench_json(entries);
+    write_atomic(o.out / "solvers.md", bench_markdown(entries, P->name(), P->test_scenarios().size()));
+  }
   write_json((o.out / "results.json").string(), j);
   write_atomic(o.out / "scenarios.csv", report_csv(*P, rows));
 
@@ -516,7 +696,7 @@ void run_compare(Context& ctx, const CompareOptions& o) {
       }
     dat += "\n\n# controllers\n";
     for (const auto& r : rows) {
-      if (r.controller.rfind("rl", 0) == 0) continue;
+      if (r.controller.rfind("rl", 0) == 0 || learned.count(r.controller)) continue;
       dat += fmt::format("{} {} \"{}\"\n", r.at("mean_hvac_power_kw").mean, 100 * r.at("comfort_fraction").mean, r.controller);
     }
     write_atomic(plots / "front.dat", dat);
@@ -531,9 +711,13 @@ void run_compare(Context& ctx, const CompareOptions& o) {
                 1100, 750);
   }
 
+  // 5. solver benchmark: test reward against training CPU time and environment steps.
+  if (!entries.empty()) bench_plot(plots, entries);
+
   fmt::print("{}", md);
-  fmt::print("\nwrote {}: results.json, scenarios.csv, table.md, resolved.yaml, plots/ ({:.0f} s)\n", o.out.string(),
-             seconds_since(t0));
+  if (!entries.empty()) fmt::print("\n{}", read_file(o.out / "solvers.md"));
+  fmt::print("\nwrote {}: results.json, scenarios.csv, table.md, {}resolved.yaml, plots/ ({:.0f} s)\n", o.out.string(),
+             entries.empty() ? "" : "solvers.md, ", seconds_since(t0));
 }
 
 }  // namespace mdp::app

@@ -20,6 +20,13 @@ struct CompareOptions {
   int seeds = 3;
   int threads = 0;
   long tune_evals = 0;
+  /// --solvers: the solver benchmark. Learning solver types (trained like `rl`, same seeds, rows
+  /// NAME and NAME-seed<k>), `nlopt-tune` (the tuned baselines) and `dynamic-programming` (the
+  /// oracle). Empty: no benchmark (the `rl` rows only).
+  std::vector<std::string> solvers;
+  /// --solver-set NAME:key.path=value: an override for one listed learning solver only (e.g. a key
+  /// the shared solver section sets that this solver reads differently).
+  std::vector<std::string> solver_sets;
 };
 
 void run_compare(Context& ctx, const CompareOptions& options);

@@ -1,0 +1,8 @@
+# End-to-end tests of the `mdp` program (issue 6): compare --quick and its outputs, the solver
+# benchmark (--solvers), sweep resumability, bad input.
+file(GLOB APP_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_executable(test_app ${APP_TEST_SOURCES})
+target_link_libraries(test_app PRIVATE mdp_plugins_all nlohmann_json::nlohmann_json GTest::gtest_main)
+target_compile_definitions(test_app PRIVATE MDP_SOURCE_DIR="${PROJECT_SOURCE_DIR}" MDP_BINARY="$<TARGET_FILE:mdp>")
+add_dependencies(test_app mdp)
+gtest_discover_tests(test_app DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
