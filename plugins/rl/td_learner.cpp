@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include <fmt/format.h>
 
@@ -14,6 +15,70 @@ namespace mdp::rl {
 namespace {
 // Rebase when p drops below this: bounds the cancellation in u = w - b D to about 10 bits (as sarsa).
 constexpr double rebase_below = 1.0 / 1024.0;
+
+// Column sums of two row-major n x S matrices (S a multiple of 8), in row order: vertical adds
+// only, so every vector width gives the same bits. Built for AVX-512, AVX2 and baseline x86-64.
+template <int W>
+__attribute__((always_inline)) inline void column_sums_w(const double* cu, const double* cb, std::size_t n,
+                                                         std::size_t S, double* qa, double* qb) noexcept {
+  typedef double V __attribute__((vector_size(W * 8)));
+  constexpr int K = 8 / W;
+  for (std::size_t a0 = 0; a0 < S; a0 += 8) {
+    V su[K], sb[K];
+    for (int k = 0; k < K; ++k) su[k] = sb[k] = V{};
+    for (std::size_t t = 0; t < n; ++t) {
+      for (int k = 0; k < K; ++k) {
+        V x, y;
+        std::memcpy(&x, cu + t * S + a0 + k * W, sizeof x);
+        std::memcpy(&y, cb + t * S + a0 + k * W, sizeof y);
+        su[k] += x;
+        sb[k] += y;
+      }
+    }
+    for (int k = 0; k < K; ++k) {
+      std::memcpy(qa + a0 + k * W, &su[k], sizeof su[k]);
+      std::memcpy(qb + a0 + k * W, &sb[k], sizeof sb[k]);
+    }
+  }
+}
+
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(undefined_behavior_sanitizer)
+#define MDP_TD_BASELINE_ONLY 1
+#endif
+#endif
+#if !defined(__x86_64__) || defined(__SANITIZE_ADDRESS__) || !(defined(__GNUC__) || defined(__clang__))
+#define MDP_TD_BASELINE_ONLY 1
+#endif
+
+using SumFn = void (*)(const double*, const double*, std::size_t, std::size_t, double*, double*) noexcept;
+void sums_base(const double* cu, const double* cb, std::size_t n, std::size_t S, double* qa, double* qb) noexcept {
+  column_sums_w<2>(cu, cb, n, S, qa, qb);
+}
+#ifndef MDP_TD_BASELINE_ONLY
+__attribute__((target("avx2"))) void sums_avx2(const double* cu, const double* cb, std::size_t n, std::size_t S,
+                                                double* qa, double* qb) noexcept {
+  column_sums_w<4>(cu, cb, n, S, qa, qb);
+}
+__attribute__((target("avx512f"))) void sums_avx512(const double* cu, const double* cb, std::size_t n, std::size_t S,
+                                                     double* qa, double* qb) noexcept {
+  column_sums_w<8>(cu, cb, n, S, qa, qb);
+}
+#endif
+
+SumFn pick_sums() noexcept {
+#ifndef MDP_TD_BASELINE_ONLY
+  __builtin_cpu_init();
+  if (__builtin_cpu_supports("avx512f")) return sums_avx512;
+  if (__builtin_cpu_supports("avx2")) return sums_avx2;
+#endif
+  return sums_base;
+}
+
+void column_sums(const double* cu, const double* cb, std::size_t n, std::size_t S, double* qa, double* qb) noexcept {
+  static const SumFn fn = pick_sums();
+  fn(cu, cb, n, S, qa, qb);
+}
 }  // namespace
 
 std::string_view algorithm_name(TdAlgorithm a) noexcept {
@@ -151,19 +216,10 @@ void TdLearner::all_values() noexcept {
       }
     }
   }
-  // Column sums in tiling order (element-wise across actions: vectorisable without reassociation).
+  // Column sums in tiling order (element-wise across actions, vectorised without reassociation).
   double* qa = qa_.data();
   double* qb = qb_.data();
-  std::copy(cu_.begin(), cu_.begin() + static_cast<std::ptrdiff_t>(S), qa);
-  std::copy(cb_.begin(), cb_.begin() + static_cast<std::ptrdiff_t>(S), qb);
-  for (std::size_t t = 1; t < n; ++t) {
-    const double* cu = cu_.data() + t * S;
-    const double* cb = cb_.data() + t * S;
-    for (std::size_t a = 0; a < S; ++a) {
-      qa[a] += cu[a];
-      qb[a] += cb[a];
-    }
-  }
+  column_sums(cu_.data(), cb_.data(), n, S, qa, qb);
   const double D = D_;
   for (std::size_t a = 0; a < A; ++a) qv_[a] = qa[a] + D * qb[a];
 }

@@ -107,12 +107,12 @@ int main(int argc, char** argv) {
     fmt::print("{} ({} traces), epsilon {}: {} runs x {} episodes, step cap {} per episode, {} tilings\n", solver,
                trace_name, epsilon, runs, episodes, p->horizon(),
                rl::TileCoder(cfg.tiles, p->state_space(), p->actions()).tilings());
-    fmt::print("{:>7} {:>8} {:>16} {:>18} {:>18} {:>8} {:>16}\n", "lambda", "alpha*8", "first 50 (±ci95)",
+    fmt::print("{:>7} {:>8} {:>16} {:>18} {:>18} {:>8} {:>16} {:>9}\n", "lambda", "alpha*8", "first 50 (±ci95)",
                fmt::format("episodes {}-{}", episodes - 49, episodes), fmt::format("episode {}", episodes), "capped",
-               "first 20");
+               "first 20", "diverged");
     for (const auto& s : settings) {
       std::vector<double> first50, last50, at_end, first20;
-      long capped = 0;
+      long capped = 0, diverged = 0;
       for (int r = 0; r < runs; ++r) {
         auto set = cfg.settings;
         set.lambda = s.lambda;
@@ -121,12 +121,17 @@ int main(int argc, char** argv) {
         const std::uint64_t base = derive_seed(p->solver_seed(), static_cast<std::uint64_t>(r));
         rl::TileCoder coder(cfg.tiles, p->state_space(), p->actions());
         std::vector<double> steps;
-        if (algo == rl::TdAlgorithm::sarsa) {
-          rl::SarsaLearner l(*p, coder, set);
-          steps = run(l, *p, base, episodes, epsilon);
-        } else {
-          rl::TdLearner l(*p, coder, set, algo);
-          steps = run(l, *p, base, episodes, epsilon);
+        try {
+          if (algo == rl::TdAlgorithm::sarsa) {
+            rl::SarsaLearner l(*p, coder, set);
+            steps = run(l, *p, base, episodes, epsilon);
+          } else {
+            rl::TdLearner l(*p, coder, set, algo);
+            steps = run(l, *p, base, episodes, epsilon);
+          }
+        } catch (const NumericError&) {  // a diverged run is counted, and left out of the means
+          ++diverged;
+          continue;
         }
         double f = 0, f20 = 0, lst = 0;
         for (long e = 0; e < episodes; ++e) {
@@ -141,9 +146,14 @@ int main(int argc, char** argv) {
         last50.push_back(lst);
         at_end.push_back(steps.back());
       }
+      if (first50.empty()) {
+        fmt::print("{:>7} {:>8} {:>16} {:>18} {:>18} {:>8} {:>16} {:>9}\n", s.lambda, s.alpha8, "-", "-", "-", "-", "-",
+                   diverged);
+        continue;
+      }
       const auto a = aggregate(first50), b = aggregate(last50), c = aggregate(at_end), d = aggregate(first20);
-      fmt::print("{:>7} {:>8} {:>9.1f} ±{:<5.1f} {:>11.1f} ±{:<5.1f} {:>11.1f} ±{:<5.1f} {:>8} {:>9.1f} ±{:<5.1f}\n",
-                 s.lambda, s.alpha8, a.mean, a.ci95, b.mean, b.ci95, c.mean, c.ci95, capped, d.mean, d.ci95);
+      fmt::print("{:>7} {:>8} {:>9.1f} ±{:<5.1f} {:>11.1f} ±{:<5.1f} {:>11.1f} ±{:<5.1f} {:>8} {:>9.1f} ±{:<5.1f} {:>9}\n",
+                 s.lambda, s.alpha8, a.mean, a.ci95, b.mean, b.ci95, c.mean, c.ci95, capped, d.mean, d.ci95, diverged);
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
