@@ -1,9 +1,9 @@
 #pragma once
 // Further learners on the same tile coder as SarsaLearner: Watkins's Q(lambda), Expected Sarsa(lambda)
 // and True Online Sarsa(lambda), all with binary features and the same exact lazy trace representation
-// (see sarsa.hpp): w_i = u_i + b_i * D with b_i = alpha * z_i / p, so "w += c * z" is D += c * p / alpha
-// scaled, "z *= gamma*lambda" is p *= gamma*lambda, and work per step is proportional to the features
-// touched. Each step of an episode (S, A) -> R, S', A' with x = F(S, A):
+// (see sarsa.hpp): w_i = u_i + b_i * D with b_i = alpha * z_i / p, so "w += alpha * c * z" is
+// D += c * p, "z *= gamma*lambda" is p *= gamma*lambda, and work per step is proportional to the
+// features touched. stats().greedy counts the steps that evaluated every action. Each step of an episode (S, A) -> R, S', A' with x = F(S, A):
 //
 //   sarsa              z_x = 1 (or += 1);  delta = R + gamma Q(S', A') - Q(S, A);  w += alpha delta z;  z *= gamma lambda
 //   q-lambda           as sarsa with the target gamma Q(S', A*), A* = A' when A' is greedy (ties with the
