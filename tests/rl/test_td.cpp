@@ -190,6 +190,61 @@ INSTANTIATE_TEST_SUITE_P(
                       Case{T, 0.0, 0.1, 0.5, false, 5000}, Case{T, 1.0, 0.0, 0.2, false, 400},
                       Case{T, 0.95, 0.05, 1.0, false, 150}));
 
+TEST(LazyTdVsNaiveHashed, CollidingCellsWithinOneStep) {
+  // A group hashed into 61 cells: the 8 tilings' features of one (state, action) often collide, so a
+  // cell appears twice in x (x_i = 2); every learner must treat it as the textbook does.
+  auto p = test::mountain_car(
+      {"horizon=400", "solver.tiles=[{tilings: 8, hash: 61, variables: {position: {intervals: 8}, velocity: "
+                      "{intervals: 8}, throttle: {intervals: 2}}}]"});
+  const auto solver = p->make_solver();
+  const auto& cfg = dynamic_cast<const SarsaLambdaSolver&>(*solver).config();
+  TileCoder coder(cfg.tiles, p->state_space(), p->actions());
+  ASSERT_TRUE(coder.hashed());
+  {  // collisions within one feature vector do happen at this size
+    std::vector<std::uint64_t> sp(coder.tilings());
+    std::vector<TileCoder::Index> f(coder.tilings());
+    const std::vector<double> x = {-0.5, 0.0};
+    coder.state_part(x, sp.data());
+    int with_duplicates = 0;
+    for (std::size_t a = 0; a < coder.actions(); ++a) {
+      coder.features(sp.data(), a, f.data());
+      std::sort(f.begin(), f.end());
+      with_duplicates += std::adjacent_find(f.begin(), f.end()) != f.end();
+    }
+    Rng r(5);
+    for (int k = 0; k < 100; ++k) {
+      const std::vector<double> y = {r.uniform(-1.2, 0.5), r.uniform(-0.07, 0.07)};
+      coder.state_part(y, sp.data());
+      coder.features(sp.data(), 0, f.data());
+      std::sort(f.begin(), f.end());
+      with_duplicates += std::adjacent_find(f.begin(), f.end()) != f.end();
+    }
+    EXPECT_GT(with_duplicates, 10);
+  }
+  for (auto algo : {Q, E, T, TdAlgorithm::sarsa})
+    for (bool acc : {false, true}) {
+      if (acc && algo == T) continue;
+      SarsaSettings s;
+      s.alpha = 0.1 / 8;
+      s.gamma = 1.0;
+      s.lambda = 0.9;
+      s.accumulating = acc;
+      TdLearner lazy(*p, coder, s, algo);
+      NaiveTd naive(*p, coder, s, algo);
+      Rng starts(7), r1(8), r2(8);
+      Episode e1 = p->make_episode(9), e2 = p->make_episode(9);
+      std::vector<double> x0(2);
+      for (int k = 0; k < 8; ++k) {
+        p->sample_start(starts, x0);
+        ASSERT_EQ(lazy.run_episode(e1, x0, 0.1, r1), naive.run_episode(e2, x0, 0.1, r2))
+            << algorithm_name(algo) << " episode " << k;
+      }
+      const double worst = max_diff(lazy.weights(), naive.w), scale = max_abs(naive.w);
+      EXPECT_GT(scale, 1.0);
+      EXPECT_LE(worst, 1e-12 * scale) << algorithm_name(algo) << (acc ? " accumulating" : " replacing");
+    }
+}
+
 // Runs `a` and Sarsa(lambda) (the optimised SarsaLearner) side by side; returns max |dw| / max |w|.
 double against_sarsa(TdAlgorithm a, SarsaSettings s, double epsilon, int episodes, bool expect_same = true) {
   auto p = test::mountain_car();
