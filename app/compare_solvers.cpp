@@ -55,10 +55,14 @@ nlohmann::json count(double v) { return v >= 0 ? nlohmann::json(static_cast<long
 std::string cell(double v, const char* f = "{:.3g}") {
   return std::isfinite(v) ? fmt::format(fmt::runtime(f), v) : std::string("—");
 }
-std::string cell_count(double v) {
-  if (v < 0) return "—";
-  if (v >= 1e6) return fmt::format("{:.3g}", v);
-  return fmt::format("{:.0f}", v);
+std::string cell_count(double v) {  // 12,000,000
+  if (!(v >= 0)) return "—";
+  std::string digits = fmt::format("{:.0f}", v), out;
+  for (std::size_t i = 0; i < digits.size(); ++i) {
+    if (i > 0 && (digits.size() - i) % 3 == 0) out += ',';
+    out += digits[i];
+  }
+  return out;
 }
 
 double figure_or_nan(const EvalSummary* s, const std::string& f) {
@@ -272,8 +276,9 @@ void bench_plot(const std::filesystem::path& plots, const std::vector<BenchEntry
   write_atomic(plots / "solver_benchmark.dat", dat);
 
   const char* colours[] = {"#08519c", "#e6550d", "#31a354", "#756bb1", "#636363", "#d6616b", "#3182bd", "#8c6d31"};
-  auto panel = [&](const std::string& xlabel, int xcol, int tuned_col, double lo, double hi) {
+  auto panel = [&](const std::string& xlabel, int xcol, int tuned_col, double lo, double hi, bool key) {
     std::string b = fmt::format("set xlabel {}\nset ylabel 'test mean reward per step'\n", gp_quote(xlabel));
+    b += key ? "set key outside right top\n" : "unset key\n";  // one key for both panels
     if (lo <= hi) b += fmt::format("set xrange [{}:{}]\n", lo / 1.5, hi * 1.5);
     std::string p = "plot ";
     bool first = true;
@@ -297,11 +302,11 @@ void bench_plot(const std::filesystem::path& plots, const std::vector<BenchEntry
   };
   std::string body = "set multiplot layout 2,1 title 'Solver benchmark: test mean reward against training cost (mean over seeds, 95 % CI)'\n";
   body += learners.empty() && !tuned_point ? "set xrange [0:1]\n" : "set logscale x\nset format x '10^{%L}'\n";
-  body += "set key below\n";
-  body += panel("training CPU time (s)", 2, 1, cpu_lo, cpu_hi);
-  body += panel("environment steps", 3, 2, steps_lo, steps_hi);
+  body += "set lmargin at screen 0.08\nset rmargin at screen 0.62\n";  // both panels the same width
+  body += panel("training CPU time (s)", 2, 1, cpu_lo, cpu_hi, true);
+  body += panel("environment steps", 3, 2, steps_lo, steps_hi, false);
   body += "unset multiplot\n";
-  render_plot(plots, "solver_benchmark", body, 1100, 900);
+  render_plot(plots, "solver_benchmark", body, 1250, 900);
 }
 
 }  // namespace mdp::app
