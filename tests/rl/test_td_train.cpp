@@ -6,6 +6,7 @@
 #include <atomic>
 #include <cstdio>
 #include <cstdlib>
+#include <sys/wait.h>
 #include <sstream>
 #include <stdexcept>
 
@@ -244,6 +245,22 @@ TEST(TdSolvers, TrainCommandWithEachSolver) {
     ASSERT_EQ(std::system(cmd.c_str()), 0) << bytes(e / "out.txt");
     EXPECT_NE(bytes(e / "policy.bin").find(name + ": 2 tilings"), std::string::npos);
   }
+}
+
+TEST(TdSolvers, CtrlCWritesACheckpoint) {
+  const auto d = test::temp_dir("tsigint");
+  const std::string mdp = MDP_BINARY, yaml = std::string(MDP_SOURCE_DIR) + "/examples/mountaincar/mountaincar.yaml";
+  const std::string args = " --set solver.type=true-online-sarsa --set solver.traces=dutch --threads 1 --quiet";
+  const std::string cmd = "( timeout 300 " + mdp + " train " + yaml + args + " --episodes 2000000 --out " + d.string() +
+                          " 2> " + (d / "err.txt").string() + " & pid=$!; while [ ! -f " + (d / "resolved.yaml").string() +
+                          " ]; do sleep 0.05; done; sleep 0.3; kill -INT $pid; wait $pid; exit $? )";
+  const int rc = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(rc));
+  EXPECT_EQ(WEXITSTATUS(rc), 130) << bytes(d / "err.txt");
+  const auto ck = parse_checkpoint(bytes(d / "checkpoint.bin"), "ck", 9 * 9 * 3 * 8);
+  EXPECT_GT(ck.episodes, 0);
+  EXPECT_GT(ck.wall_seconds, 0.0);
+  EXPECT_NE(bytes(d / "err.txt").find("--resume"), std::string::npos);
 }
 
 }  // namespace
