@@ -13,25 +13,31 @@ namespace mdp::rl {
 namespace {
 // Rebase when p drops below this: bounds the cancellation in u = w - b D to about 10 bits.
 constexpr double rebase_below = 1.0 / 1024.0;
+// The running action-value sums are recomputed exactly at least every this many selections.
+constexpr unsigned exact_every = 256;
 }  // namespace
 
 SarsaLearner::SarsaLearner(const Problem& problem, TileCoder coder, const SarsaSettings& settings)
     : p_(problem), coder_(std::move(coder)), s_(settings), beta_(settings.gamma * settings.lambda),
       u_(coder_.size(), settings.init), b_(coder_.size(), 0.0), sp_(coder_.tilings()), f_(coder_.tilings()),
-      f_next_(coder_.tilings()), qa_((coder_.actions() + 7) / 8 * 8), qb_((coder_.actions() + 7) / 8 * 8), cached_sp_(coder_.tilings()),
-      stride_((coder_.actions() + 7) / 8 * 8), cu_(coder_.tilings() * stride_, 0.0), cb_(coder_.tilings() * stride_, 0.0) {
+      f_next_(coder_.tilings()), qa_((coder_.actions() + 7) / 8 * 8), cached_sp_(coder_.tilings()),
+      stride_((coder_.actions() + 7) / 8 * 8), cu_(coder_.tilings() * stride_, 0.0), cb_(coder_.tilings() * stride_, 0.0),
+      su_(stride_, 0.0), sb_(stride_, 0.0) {
   if (coder_.actions() != problem.actions().size()) throw Error("tile coder and problem disagree on the action count");
   if (coder_.actions() > 65535) throw Error("sarsa-lambda: at most 65535 actions");
   const std::size_t A = coder_.actions();
-  for (std::size_t t = 0; t < coder_.tilings(); ++t) {
-    const std::uint64_t* off = coder_.action_offsets(t);
-    for (std::size_t a = 0; a < A; ++a) {
-      same_begin_.push_back(static_cast<std::uint32_t>(same_.size()));
+  for (std::size_t a = 0; a < A; ++a) {
+    share_begin_.push_back(static_cast<std::uint32_t>(share_.size()));
+    for (std::size_t t = 0; t < coder_.tilings(); ++t) {
+      if (coder_.tiling_hashed(t)) continue;
+      const std::uint64_t* off = coder_.action_offsets(t);
       for (std::size_t b = 0; b < A; ++b)
-        if (off[b] == off[a]) same_.push_back(static_cast<std::uint16_t>(b));
+        if (b != a && off[b] == off[a])
+          share_.push_back(Share{static_cast<std::uint32_t>(t * stride_ + a), static_cast<std::uint32_t>(t * stride_ + b),
+                                 static_cast<std::uint32_t>(b)});
     }
   }
-  same_begin_.push_back(static_cast<std::uint32_t>(same_.size()));
+  share_begin_.push_back(static_cast<std::uint32_t>(share_.size()));
   invalidate();
   if (!(s_.alpha > 0) || !std::isfinite(s_.alpha)) throw Error("sarsa: alpha must be positive");
   // Features with a live trace are distinct, so at most size(); and at most tilings per step.
@@ -45,7 +51,10 @@ void SarsaLearner::set_weights(std::span<const double> w) {
   invalidate();
 }
 
-void SarsaLearner::invalidate() noexcept { std::fill(cached_sp_.begin(), cached_sp_.end(), ~std::uint64_t{0}); }
+void SarsaLearner::invalidate() noexcept {
+  std::fill(cached_sp_.begin(), cached_sp_.end(), ~std::uint64_t{0});
+  sums_valid_ = false;
+}
 
 void SarsaLearner::values(std::span<const double> x, std::span<double> q) const {
   std::vector<std::uint64_t> sp(coder_.tilings());
@@ -61,10 +70,10 @@ void SarsaLearner::diverged(const char* what, double v) const {
 }
 
 double SarsaLearner::read(const TileCoder::Index* f, std::size_t a) const noexcept {
-  // Cells of the current state's cached blocks are read from the (L1-resident) copies.
+  // Dense tilings' cells are read from the current rows, hashed ones from the weight arrays.
   double su = 0.0, sb = 0.0;
   for (std::size_t t = 0; t < coder_.tilings(); ++t) {
-    if (cached_sp_[t] == sp_[t] && !coder_.tiling_hashed(t)) {
+    if (!coder_.tiling_hashed(t)) {
       su += cu_[t * stride_ + a];
       sb += cb_[t * stride_ + a];
     } else {
@@ -75,27 +84,25 @@ double SarsaLearner::read(const TileCoder::Index* f, std::size_t a) const noexce
   return su + D_ * sb;
 }
 
-template <bool Read>
+template <bool Read, bool Hashed>
 double SarsaLearner::visit_impl(const TileCoder::Index* f, std::size_t a) noexcept {
   // Locals, so the compiler need not reload members after each store.
   const double c = alpha_over_p_, D = D_;  // c = alpha * (trace 1) / p
   const bool acc = s_.accumulating;
-  const std::size_t A = coder_.actions(), S = stride_, n = coder_.tilings();
+  const std::size_t S = stride_, n = coder_.tilings();
   double* const u = u_.data();
   double* const b = b_.data();
   double* const cu = cu_.data();
   double* const cb = cb_.data();
-  const std::uint64_t* const csp = cached_sp_.data();
-  const std::uint64_t* const sp = sp_.data();
-  const std::uint32_t* const sbeg = same_begin_.data();
-  const std::uint16_t* const same = same_.data();
+  double* const csu = su_.data();
+  double* const csb = sb_.data();
   TileCoder::Index* const touched = touched_.data();
   std::size_t nt = n_touched_;
-  const bool hashed = coder_.hashed();
   double su = 0.0, sb = 0.0;
+  double dsu = 0.0, dsb = 0.0;  // changes of a's own running sums, added once at the end
   for (std::size_t t = 0; t < n; ++t) {
     const auto i = f[t];
-    const bool cached = csp[t] == sp[t] && !(hashed && coder_.tiling_hashed(t));  // the cell is in the cached block
+    const bool cached = !Hashed || !coder_.tiling_hashed(t);  // dense rows are the current state's
     const std::size_t k = t * S + a;
     const double bi = cached ? cb[k] : b[i];
     const double ui = cached ? cu[k] : u[i];
@@ -109,89 +116,168 @@ double SarsaLearner::visit_impl(const TileCoder::Index* f, std::size_t a) noexce
     const double nu = w - nb * D;
     b[i] = nb;
     u[i] = nu;
-    if (cached)
-      for (std::uint32_t j = sbeg[t * A + a], e = sbeg[t * A + a + 1]; j < e; ++j) {
-        cu[t * S + same[j]] = nu;
-        cb[t * S + same[j]] = nb;
-      }
+    if (cached) {
+      cu[k] = nu;
+      cb[k] = nb;
+      dsu += nu - ui;
+      dsb += nb - bi;
+    }
+  }
+  csu[a] += dsu;
+  csb[a] += dsb;
+  // Other actions' copies of the cells just written (actions sharing a cell in some tiling).
+  for (std::uint32_t j = share_begin_[a], e = share_begin_[a + 1]; j < e; ++j) {
+    const Share& sh = share_[j];
+    const double nu = cu[sh.src], nb = cb[sh.src];
+    csu[sh.action] += nu - cu[sh.dst];
+    csb[sh.action] += nb - cb[sh.dst];
+    cu[sh.dst] = nu;
+    cb[sh.dst] = nb;
   }
   n_touched_ = nt;
   return su + D * sb;
 }
 
-void SarsaLearner::visit(const TileCoder::Index* f, std::size_t a) noexcept { visit_impl<false>(f, a); }
+void SarsaLearner::visit(const TileCoder::Index* f, std::size_t a) noexcept {
+  if (coder_.hashed())
+    visit_impl<false, true>(f, a);
+  else
+    visit_impl<false, false>(f, a);
+}
 
 double SarsaLearner::read_visit(const TileCoder::Index* f, std::size_t a) noexcept {
   // Hashed tilings may share a cell within f: then read everything before writing anything.
   // Dense tilings never share a cell, so each is read and rewritten in one pass.
   if (coder_.hashed()) {
     const double q = read(f, a);
-    visit_impl<false>(f, a);
+    visit_impl<false, true>(f, a);
     return q;
   }
-  return visit_impl<true>(f, a);
+  return visit_impl<true, false>(f, a);
 }
 
-std::size_t SarsaLearner::select(const std::uint64_t* sp, double epsilon, Rng& rng, double& q_out) noexcept {
-  const std::size_t A = coder_.actions(), n = coder_.tilings();
-  if (epsilon > 0.0 && rng.uniform() < epsilon) {
-    const auto a = static_cast<std::size_t>(rng.below(A));
-    coder_.features(sp, a, f_next_.data());
-    q_out = read(f_next_.data(), a);
-    return a;
-  }
-  ++stats_.greedy;
-  double* qa = qa_.data();
-  double* qb = qb_.data();
-  const std::size_t S = stride_;
-  for (std::size_t t = 0; t < n; ++t) {
-    double* cu = cu_.data() + t * S;
-    double* cb = cb_.data() + t * S;
-    if (coder_.tiling_hashed(t)) {
-      for (std::size_t a = 0; a < A; ++a) {
-        const auto i = coder_.feature(t, sp[t], a);
-        cu[a] = u_[i];
-        cb[a] = b_[i];
+void SarsaLearner::refresh(const std::uint64_t* sp) noexcept {
+  const std::size_t A = coder_.actions(), n = coder_.tilings(), S = stride_;
+  double* const su = su_.data();
+  double* const sb = sb_.data();
+  const double* const u = u_.data();
+  const double* const b = b_.data();
+  if (!sums_valid_) {
+    // Episode start (or after new weights): gather every row and sum them exactly, in tiling order.
+    for (std::size_t t = 0; t < n; ++t) {
+      double* cu = cu_.data() + t * S;
+      double* cb = cb_.data() + t * S;
+      if (coder_.tiling_hashed(t)) {
+        for (std::size_t a = 0; a < A; ++a) {
+          const auto i = coder_.feature(t, sp[t], a);
+          cu[a] = u[i];
+          cb[a] = b[i];
+        }
+        continue;
       }
-    } else if (cached_sp_[t] != sp[t]) {
       ++stats_.regathers;
       cached_sp_[t] = sp[t];
-      const double* ub = u_.data() + sp[t];
-      const double* bb = b_.data() + sp[t];
+      const double* ub = u + sp[t];
+      const double* bb = b + sp[t];
       const std::uint64_t* off = coder_.action_offsets(t);
       for (std::size_t a = 0; a < A; ++a) {
         cu[a] = ub[off[a]];
         cb[a] = bb[off[a]];
       }
     }
+    detail::block_sums(cu_.data(), cb_.data(), n, S, su, sb);
+    sums_valid_ = true;
+    since_exact_ = 0;
+    return;
   }
-  // Sums over tilings in tiling order (as action_values does), vectorised across actions.
-  detail::block_sums(cu_.data(), cb_.data(), n, S, qa, qb);
-  // Greedy with uniformly random tie-breaking among the actions within rounding noise of the best
-  // (ties are common while weights are still 0; the lazy representation's rounding must not decide).
-  const double D = D_;
-  double best = qa[0] + D * qb[0];
-  for (std::size_t a = 0; a < A; ++a) {
-    qa[a] += D * qb[a];  // qa now holds Q(s, a)
-    best = qa[a] > best ? qa[a] : best;
-  }
-  const double floor = best - tie_tolerance * (1.0 + std::fabs(best));
-  std::size_t arg = A, ties = 0;
-  for (std::size_t a = A; a-- > 0;)
-    if (qa[a] >= floor) {
-      arg = a;  // the lowest tied index, after the loop
-      ++ties;
-    }
-  if (ties > 1) {
-    auto k = rng.below(ties);
-    for (std::size_t a = arg; a < A; ++a)
-      if (qa[a] >= floor && k-- == 0) {
-        arg = a;
-        break;
+  // Rows whose state part changed are gathered again; the sums move by the differences.
+  for (std::size_t t = 0; t < n; ++t) {
+    double* cu = cu_.data() + t * S;
+    double* cb = cb_.data() + t * S;
+    if (coder_.tiling_hashed(t)) {
+      for (std::size_t a = 0; a < A; ++a) {
+        const auto i = coder_.feature(t, sp[t], a);
+        const double nu = u[i], nb = b[i];
+        su[a] += nu - cu[a];
+        sb[a] += nb - cb[a];
+        cu[a] = nu;
+        cb[a] = nb;
       }
+    } else if (cached_sp_[t] != sp[t]) {
+      ++stats_.regathers;
+      cached_sp_[t] = sp[t];
+      const double* ub = u + sp[t];
+      const double* bb = b + sp[t];
+      const std::uint64_t* off = coder_.action_offsets(t);
+      for (std::size_t a = 0; a < A; ++a) {
+        const double nu = ub[off[a]], nb = bb[off[a]];
+        su[a] += nu - cu[a];
+        sb[a] += nb - cb[a];
+        cu[a] = nu;
+        cb[a] = nb;
+      }
+    }
+  }
+  // Exact sums again now and then (rebases do it too), so the drift stays bounded for any lambda.
+  if (++since_exact_ >= exact_every) {
+    detail::block_sums(cu_.data(), cb_.data(), n, S, su, sb);
+    since_exact_ = 0;
+  }
+}
+
+std::size_t SarsaLearner::select(const std::uint64_t* sp, double epsilon, Rng& rng, double& q_out) noexcept {
+  const std::size_t A = coder_.actions(), S = stride_;
+  refresh(sp);
+  const double* const su = su_.data();
+  const double* const sb = sb_.data();
+  const double D = D_;
+  std::size_t arg = 0;
+  if (epsilon > 0.0 && rng.uniform() < epsilon) {
+    arg = static_cast<std::size_t>(rng.below(A));
+    q_out = su[arg] + D * sb[arg];
+  } else {
+    ++stats_.greedy;
+    double* const qa = qa_.data();
+    for (std::size_t a = 0; a < S; ++a) qa[a] = su[a] + D * sb[a];  // Q(s, a)
+    // The maximum (exact in any order) and where it is, in four independent chains.
+    double m[4] = {qa[0], qa[0], qa[0], qa[0]};
+    std::size_t im[4] = {0, 0, 0, 0};
+    std::size_t a4 = 0;
+    for (; a4 + 4 <= A; a4 += 4)
+      for (std::size_t k = 0; k < 4; ++k)
+        if (qa[a4 + k] > m[k]) {
+          m[k] = qa[a4 + k];
+          im[k] = a4 + k;
+        }
+    for (; a4 < A; ++a4)
+      if (qa[a4] > m[0]) {
+        m[0] = qa[a4];
+        im[0] = a4;
+      }
+    double best = m[0];
+    arg = im[0];
+    for (std::size_t k = 1; k < 4; ++k)
+      if (m[k] > best) {
+        best = m[k];
+        arg = im[k];
+      }
+    // Uniformly random tie-breaking among the actions within rounding noise of the best (ties are
+    // common while weights are still 0; the lazy representation's rounding must not decide).
+    const double floor = best - tie_tolerance * (1.0 + std::fabs(best));
+    std::size_t ties = 0;
+    for (std::size_t a = 0; a < A; ++a)
+      if (qa[a] >= floor) ++ties;  // almost always only at arg: predictable
+    if (ties > 1) {
+      auto k = rng.below(ties);
+      for (std::size_t a = 0; a < A; ++a)
+        if (qa[a] >= floor && k-- == 0) {
+          arg = a;
+          break;
+        }
+    }
+    q_out = qa[arg];
   }
   coder_.features(sp, arg, f_next_.data());
-  q_out = qa[arg];
   return arg;
 }
 
@@ -211,6 +297,11 @@ void SarsaLearner::rebase() {
   for (std::size_t k = 0; k < cu_.size(); ++k) {
     cu_[k] += cb_[k] * D_;
     cb_[k] *= p;
+  }
+  // Fresh exact sums of the rebased rows (this also discards the drift of the running sums).
+  if (sums_valid_) {
+    detail::block_sums(cu_.data(), cb_.data(), coder_.tilings(), stride_, su_.data(), sb_.data());
+    since_exact_ = 0;
   }
   D_ = 0.0;
   p_t_ = 1.0;

@@ -188,20 +188,23 @@ TileCoder::TileCoder(std::vector<TilingGroup> groups, const StateSpace& state, c
 
 void TileCoder::state_part(std::span<const double> x, std::uint64_t* sp) const noexcept {
   for (const Group& g : g_) {
-    // Scaled once per group; per tiling only the offset, floor and clamp to the top tile.
-    double u[16];
-    const std::size_t nv = g.vars.size();
-    for (std::size_t j = 0; j < nv; ++j) {
+    // Scaled once per group; per tiling only the offset, floor and clamp to the top tile, one
+    // variable at a time across the group's tilings (independent lanes, so the compiler vectorises).
+    std::uint64_t* const out = sp + g.first;
+    const std::uint64_t* const base = sbase_.data() + g.first;
+    const std::size_t m = g.count;
+    for (std::size_t k = 0; k < m; ++k) out[k] = base[k];
+    for (std::size_t j = 0; j < g.vars.size(); ++j) {
       const StateVar& v = g.vars[j];
-      u[j] = (std::clamp(x[v.index], v.min, v.max) - v.min) * v.scale;
-    }
-    for (std::size_t k = 0; k < g.count; ++k) {
-      std::uint64_t s = sbase_[g.first + k];
-      for (std::size_t j = 0; j < nv; ++j) {
-        const StateVar& v = g.vars[j];
-        s += std::min(static_cast<std::uint32_t>(u[j] + g.offsets[j * g.count + k]), v.top) * v.stride;
+      const double u = (std::clamp(x[v.index], v.min, v.max) - v.min) * v.scale;
+      const double* const o = g.offsets.data() + j * m;
+      // 0 <= u + o < intervals + 1 <= 1e6 + 1: the int32 truncation is the floor.
+      const auto top = static_cast<std::int32_t>(v.top);
+      const std::uint64_t stride = v.stride;
+      for (std::size_t k = 0; k < m; ++k) {
+        const std::int32_t c = std::min(static_cast<std::int32_t>(u + o[k]), top);
+        out[k] += static_cast<std::uint64_t>(c) * stride;
       }
-      sp[g.first + k] = s;
     }
   }
 }

@@ -74,9 +74,10 @@ class SarsaLearner {
   double read(const TileCoder::Index* f, std::size_t a) const noexcept;
   void visit(const TileCoder::Index* f, std::size_t a) noexcept;
   double read_visit(const TileCoder::Index* f, std::size_t a) noexcept;  // read() then visit()
-  template <bool Read>
+  template <bool Read, bool Hashed>
   double visit_impl(const TileCoder::Index* f, std::size_t a) noexcept;
   void invalidate() noexcept;
+  void refresh(const std::uint64_t* sp) noexcept;
   std::size_t select(const std::uint64_t* sp, double epsilon, Rng& rng, double& q_out) noexcept;
   void rebase();
   void fold();
@@ -92,17 +93,30 @@ class SarsaLearner {
   double D_ = 0.0, p_t_ = 1.0, alpha_over_p_ = 0.0;
   std::vector<std::uint64_t> sp_;
   std::vector<TileCoder::Index> f_, f_next_;
-  std::vector<double> qa_, qb_;
-  // Greedy selection reads, per tiling, the (u, b) pairs of all actions' cells around the current
-  // state. They are cached per tiling and regathered only when that tiling's
-  // state part changes; a visit updates the cached copies of the cell it writes (actions sharing a
-  // cell are listed in same_) [t * stride_ + a]. Summation order is unchanged, so values are identical to a fresh
-  // gather. Hashed tilings are always gathered.
+  std::vector<double> qa_;
+  // Every step reads, per tiling, the (u, b) pairs of all actions' cells around the current state
+  // (row t of cu_/cb_, [t * stride_ + a]). Rows are cached and regathered only when that tiling's
+  // state part changes, so after each selection every dense tiling's row is the current state's;
+  // a visit updates the cached copies of the cells it writes. Hashed tilings are gathered at every
+  // selection and visited in the weight arrays.
   std::vector<std::uint64_t> cached_sp_;
   std::size_t stride_;          // row length of cu_/cb_: actions rounded up to 8 (padding stays 0)
   std::vector<double> cu_, cb_;
-  std::vector<std::uint32_t> same_begin_;
-  std::vector<std::uint16_t> same_;
+  // Running column sums su_[a] = sum_t cu_[t][a] (sb_ likewise) over the rows, kept by
+  // differences when a row is regathered or a visit writes a cached cell, so a step does not
+  // re-add 30 rows. Recomputed exactly (in tiling order) at episode start, at every rebase and
+  // at least every 256 selections, which bounds their rounding drift to that many steps' updates.
+  std::vector<double> su_, sb_;
+  bool sums_valid_ = false;
+  unsigned since_exact_ = 0;
+  // Per action a: the cached copies of a's cells held by other actions sharing that cell in a
+  // dense tiling ([share_begin_[a], share_begin_[a + 1]) of share_).
+  struct Share {
+    std::uint32_t src, dst;     // cu_ index of a's copy and of the other action's copy
+    std::uint32_t action;       // the other action
+  };
+  std::vector<std::uint32_t> share_begin_;
+  std::vector<Share> share_;
   LearnerStats stats_;
 };
 

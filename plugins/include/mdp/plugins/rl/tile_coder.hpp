@@ -80,6 +80,11 @@ class TileCoder {
   }
   /// All tilings' features of (state part, a).
   void features(const std::uint64_t* sp, std::size_t a, Index* out) const noexcept {
+    if (!any_hashed_) {  // the common case, without the per-tiling hash test
+      const std::uint64_t* off = aoff_.data() + a;
+      for (std::size_t t = 0; t < n_; ++t) out[t] = static_cast<Index>(sp[t] + off[t * n_actions_]);
+      return;
+    }
     for (std::size_t t = 0; t < n_; ++t) out[t] = feature(t, sp[t], a);
   }
   /// Action part of tiling t, one value per action (for dense tilings: an offset from the state part).
