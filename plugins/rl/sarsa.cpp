@@ -191,10 +191,13 @@ void SarsaLearner::refresh(const std::uint64_t* sp) noexcept {
     return;
   }
   // Rows whose state part changed are gathered again; the sums move by the differences.
+  const bool any_hashed = coder_.hashed();
+  std::uint64_t* const csp = cached_sp_.data();
   for (std::size_t t = 0; t < n; ++t) {
+    if (!any_hashed && csp[t] == sp[t]) continue;  // the common case: this tiling's row is current
     double* cu = cu_.data() + t * S;
     double* cb = cb_.data() + t * S;
-    if (coder_.tiling_hashed(t)) {
+    if (any_hashed && coder_.tiling_hashed(t)) {
       for (std::size_t a = 0; a < A; ++a) {
         const auto i = coder_.feature(t, sp[t], a);
         const double nu = u[i], nb = b[i];
