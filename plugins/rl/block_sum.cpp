@@ -2,6 +2,10 @@
 
 #include <cstring>
 
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
+
 namespace mdp::rl::detail {
 namespace {
 
@@ -85,7 +89,58 @@ Fn pick() noexcept {
   return &base<Two>;
 }
 
+using RowFn = void (*)(const double*, const double*, const std::uint64_t*, std::size_t, double*, double*, double*,
+                       double*) noexcept;
+
+inline void row_scalar(const double* ub, const double* bb, const std::uint64_t* off, std::size_t a, std::size_t n,
+                       double* cu, double* cb, double* su, double* sb) noexcept {
+  for (; a < n; ++a) {
+    const double nu = ub[off[a]], nb = bb[off[a]];
+    su[a] += nu - cu[a];
+    sb[a] += nb - cb[a];
+    cu[a] = nu;
+    cb[a] = nb;
+  }
+}
+
+void row_base(const double* ub, const double* bb, const std::uint64_t* off, std::size_t n, double* cu, double* cb,
+              double* su, double* sb) noexcept {
+  row_scalar(ub, bb, off, 0, n, cu, cb, su, sb);
+}
+
+#ifndef MDP_RL_BASELINE_ONLY
+__attribute__((target("avx2"))) void row_avx2(const double* ub, const double* bb, const std::uint64_t* off,
+                                               std::size_t n, double* cu, double* cb, double* su, double* sb) noexcept {
+  std::size_t a = 0;
+  for (; a + 4 <= n; a += 4) {
+    const __m256i idx = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(off + a));
+    const __m256d nu = _mm256_i64gather_pd(ub, idx, 8);
+    const __m256d nb = _mm256_i64gather_pd(bb, idx, 8);
+    const __m256d ou = _mm256_loadu_pd(cu + a), ob = _mm256_loadu_pd(cb + a);
+    _mm256_storeu_pd(su + a, _mm256_add_pd(_mm256_loadu_pd(su + a), _mm256_sub_pd(nu, ou)));
+    _mm256_storeu_pd(sb + a, _mm256_add_pd(_mm256_loadu_pd(sb + a), _mm256_sub_pd(nb, ob)));
+    _mm256_storeu_pd(cu + a, nu);
+    _mm256_storeu_pd(cb + a, nb);
+  }
+  row_scalar(ub, bb, off, a, n, cu, cb, su, sb);
+}
+#endif
+
+RowFn pick_row() noexcept {
+#ifndef MDP_RL_BASELINE_ONLY
+  __builtin_cpu_init();
+  if (__builtin_cpu_supports("avx2")) return &row_avx2;
+#endif
+  return &row_base;
+}
+
 }  // namespace
+
+void regather_row(const double* ub, const double* bb, const std::uint64_t* off, std::size_t n, double* cu, double* cb,
+                  double* su, double* sb) noexcept {
+  static const RowFn f = pick_row();
+  f(ub, bb, off, n, cu, cb, su, sb);
+}
 
 void block_sums(const double* cu, const double* cb, std::size_t tilings, std::size_t stride, double* qa,
                 double* qb) noexcept {

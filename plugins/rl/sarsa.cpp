@@ -211,14 +211,7 @@ void SarsaLearner::refresh(const std::uint64_t* sp) noexcept {
       cached_sp_[t] = sp[t];
       const double* ub = u + sp[t];
       const double* bb = b + sp[t];
-      const std::uint64_t* off = coder_.action_offsets(t);
-      for (std::size_t a = 0; a < A; ++a) {
-        const double nu = ub[off[a]], nb = bb[off[a]];
-        su[a] += nu - cu[a];
-        sb[a] += nb - cb[a];
-        cu[a] = nu;
-        cb[a] = nb;
-      }
+      detail::regather_row(ub, bb, coder_.action_offsets(t), A, cu, cb, su, sb);
     }
   }
   // Exact sums again now and then (rebases do it too), so the drift stays bounded for any lambda.
