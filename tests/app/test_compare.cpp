@@ -74,7 +74,7 @@ struct Budget {
   bool alpha, optimal;
 };
 Budget budget() {
-  if (sanitized()) return {2, 150, 6, 5, 3, false, false};
+  if (sanitized()) return {2, 150, 6, 5, 3, false, true};  // no alpha study: 5,600 more episodes
   return {2, 600, 20, 10, 6, true, true};
 }
 
