@@ -283,10 +283,19 @@ std::vector<JobResult> run_sweep(Context& ctx, const SweepSpec& spec) {
   Progress bar("sweep", 1000, spec.progress);
   std::mutex mu;
   auto report = [&] {
-    long d = 0, t = 0;
+    // Jobs not started yet count as large as the average started one, so the bar never runs backwards
+    // when a new job reveals its size.
+    long d = 0, t = 0, known = 0, known_total = 0;
+    for (std::size_t i = 0; i < jobs.size(); ++i)
+      if (const long ti = total[i].load(); ti > 0) {
+        ++known;
+        known_total += ti;
+      }
+    const long unknown_size = known > 0 ? std::max(1L, known_total / known) : 1;
     for (std::size_t i = 0; i < jobs.size(); ++i) {
       d += done[i].load();
-      t += std::max(1L, total[i].load());
+      const long ti = total[i].load();
+      t += ti > 0 ? ti : unknown_size;
     }
     bar.update(t > 0 ? d * 1000 / t : 0, fmt::format("{} jobs", jobs.size()));
   };
