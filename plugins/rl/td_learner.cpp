@@ -1,5 +1,6 @@
 // Q(lambda), Expected Sarsa(lambda), True Online Sarsa(lambda) (and plain Sarsa(lambda), for tests) on
-// the exact lazy trace representation; see td_learner.hpp for the updates.
+// the exact lazy trace representation; see td_learner.hpp for the updates. The speed work is
+// SarsaLearner's (sarsa.cpp): cached rows refreshed at every selection, running per-action sums.
 #include "mdp/plugins/rl/td_learner.hpp"
 
 #include <algorithm>
@@ -8,6 +9,7 @@
 
 #include <fmt/format.h>
 
+#include "block_sum.hpp"
 #include "mdp/error.hpp"
 #include "mdp/plugins/rl/q_function.hpp"
 
@@ -15,30 +17,29 @@ namespace mdp::rl {
 namespace {
 // Rebase when p drops below this: bounds the cancellation in u = w - b D to about 10 bits (as sarsa).
 constexpr double rebase_below = 1.0 / 1024.0;
+// The running action-value sums are recomputed exactly at least every this many selections (as sarsa).
+constexpr unsigned exact_every = 256;
 
-// Column sums of two row-major n x S matrices (S a multiple of 8), in row order: vertical adds
-// only, so every vector width gives the same bits. Built for AVX-512, AVX2 and baseline x86-64.
+// The cached rows' part of a rebase (cu += cb D, cb *= p) or of a Watkins cut (p = 0: cb = 0), over
+// n doubles (a multiple of 8). Element-wise, no fused multiply-add (none of the targets enables
+// FMA), so every width gives the scalar loop's bits. Built for AVX-512, AVX2 and baseline x86-64.
 template <int W>
-__attribute__((always_inline)) inline void column_sums_w(const double* cu, const double* cb, std::size_t n,
-                                                         std::size_t S, double* qa, double* qb) noexcept {
-  typedef double V __attribute__((vector_size(W * 8)));
-  constexpr int K = 8 / W;
-  for (std::size_t a0 = 0; a0 < S; a0 += 8) {
-    V su[K], sb[K];
-    for (int k = 0; k < K; ++k) su[k] = sb[k] = V{};
-    for (std::size_t t = 0; t < n; ++t) {
-      for (int k = 0; k < K; ++k) {
-        V x, y;
-        std::memcpy(&x, cu + t * S + a0 + k * W, sizeof x);
-        std::memcpy(&y, cb + t * S + a0 + k * W, sizeof y);
-        su[k] += x;
-        sb[k] += y;
-      }
-    }
-    for (int k = 0; k < K; ++k) {
-      std::memcpy(qa + a0 + k * W, &su[k], sizeof su[k]);
-      std::memcpy(qb + a0 + k * W, &sb[k], sizeof sb[k]);
-    }
+struct Vec {
+  typedef double type __attribute__((vector_size(W * 8)));
+};
+template <int W, bool Cut>
+__attribute__((always_inline)) inline void rows_w(double* cu, double* cb, std::size_t n, double D, double p) noexcept {
+  using V = typename Vec<W>::type;
+  V d = V{} + D, q = V{} + p;
+  for (std::size_t i = 0; i < n; i += W) {
+    V x, y;
+    std::memcpy(&x, cu + i, sizeof x);
+    std::memcpy(&y, cb + i, sizeof y);
+    x += y * d;
+    if constexpr (Cut) y = V{};
+    else y *= q;
+    std::memcpy(cu + i, &x, sizeof x);
+    std::memcpy(cb + i, &y, sizeof y);
   }
 }
 
@@ -51,33 +52,35 @@ __attribute__((always_inline)) inline void column_sums_w(const double* cu, const
 #define MDP_TD_BASELINE_ONLY 1
 #endif
 
-using SumFn = void (*)(const double*, const double*, std::size_t, std::size_t, double*, double*) noexcept;
-void sums_base(const double* cu, const double* cb, std::size_t n, std::size_t S, double* qa, double* qb) noexcept {
-  column_sums_w<2>(cu, cb, n, S, qa, qb);
+using RowsFn = void (*)(double*, double*, std::size_t, double, double, bool) noexcept;
+void rows_base(double* cu, double* cb, std::size_t n, double D, double p, bool cut) noexcept {
+  if (cut) rows_w<2, true>(cu, cb, n, D, p);
+  else rows_w<2, false>(cu, cb, n, D, p);
 }
 #ifndef MDP_TD_BASELINE_ONLY
-__attribute__((target("avx2"))) void sums_avx2(const double* cu, const double* cb, std::size_t n, std::size_t S,
-                                                double* qa, double* qb) noexcept {
-  column_sums_w<4>(cu, cb, n, S, qa, qb);
+__attribute__((target("avx2"))) void rows_avx2(double* cu, double* cb, std::size_t n, double D, double p, bool cut) noexcept {
+  if (cut) rows_w<4, true>(cu, cb, n, D, p);
+  else rows_w<4, false>(cu, cb, n, D, p);
 }
-__attribute__((target("avx512f"))) void sums_avx512(const double* cu, const double* cb, std::size_t n, std::size_t S,
-                                                     double* qa, double* qb) noexcept {
-  column_sums_w<8>(cu, cb, n, S, qa, qb);
+__attribute__((target("avx512f"))) void rows_avx512(double* cu, double* cb, std::size_t n, double D, double p,
+                                                     bool cut) noexcept {
+  if (cut) rows_w<8, true>(cu, cb, n, D, p);
+  else rows_w<8, false>(cu, cb, n, D, p);
 }
 #endif
 
-SumFn pick_sums() noexcept {
+RowsFn pick_rows() noexcept {
 #ifndef MDP_TD_BASELINE_ONLY
   __builtin_cpu_init();
-  if (__builtin_cpu_supports("avx512f")) return sums_avx512;
-  if (__builtin_cpu_supports("avx2")) return sums_avx2;
+  if (__builtin_cpu_supports("avx512f")) return rows_avx512;
+  if (__builtin_cpu_supports("avx2")) return rows_avx2;
 #endif
-  return sums_base;
+  return rows_base;
 }
 
-void column_sums(const double* cu, const double* cb, std::size_t n, std::size_t S, double* qa, double* qb) noexcept {
-  static const SumFn fn = pick_sums();
-  fn(cu, cb, n, S, qa, qb);
+void update_rows(double* cu, double* cb, std::size_t n, double D, double p, bool cut) noexcept {
+  static const RowsFn fn = pick_rows();
+  fn(cu, cb, n, D, p, cut);
 }
 }  // namespace
 
@@ -96,23 +99,27 @@ TdLearner::TdLearner(const Problem& problem, TileCoder coder, const SarsaSetting
       needs_all_(algorithm == TdAlgorithm::q_lambda || algorithm == TdAlgorithm::expected_sarsa),
       beta_(settings.gamma * settings.lambda), u_(coder_.size(), settings.init), b_(coder_.size(), 0.0),
       live_(coder_.size(), 0), sp_(coder_.tilings()), sp_prev_(coder_.tilings()), f_(coder_.tilings()), f_next_(coder_.tilings()),
-      stride_((coder_.actions() + 7) / 8 * 8), qa_(stride_), qb_(stride_), qv_(stride_),
-      cached_sp_(coder_.tilings()), cu_(coder_.tilings() * stride_, 0.0), cb_(coder_.tilings() * stride_, 0.0) {
+      stride_((coder_.actions() + 7) / 8 * 8), qv_(stride_, 0.0), cached_sp_(coder_.tilings()),
+      cu_(coder_.tilings() * stride_, 0.0), cb_(coder_.tilings() * stride_, 0.0), su_(stride_, 0.0),
+      sb_(stride_, 0.0) {
   const std::string_view name = algorithm_name(algo_);
   if (coder_.actions() != problem.actions().size()) throw Error("tile coder and problem disagree on the action count");
   if (coder_.actions() > 65535) throw Error(fmt::format("{}: at most 65535 actions", name));
   if (!(s_.alpha > 0) || !std::isfinite(s_.alpha)) throw Error(fmt::format("{}: alpha must be positive", name));
   if (algo_ == TdAlgorithm::true_online_sarsa) s_.accumulating = false;
   const std::size_t A = coder_.actions();
-  for (std::size_t t = 0; t < coder_.tilings(); ++t) {
-    const std::uint64_t* off = coder_.action_offsets(t);
-    for (std::size_t a = 0; a < A; ++a) {
-      same_begin_.push_back(static_cast<std::uint32_t>(same_.size()));
+  for (std::size_t a = 0; a < A; ++a) {
+    share_begin_.push_back(static_cast<std::uint32_t>(share_.size()));
+    for (std::size_t t = 0; t < coder_.tilings(); ++t) {
+      if (coder_.tiling_hashed(t)) continue;
+      const std::uint64_t* off = coder_.action_offsets(t);
       for (std::size_t c = 0; c < A; ++c)
-        if (off[c] == off[a]) same_.push_back(static_cast<std::uint16_t>(c));
+        if (c != a && off[c] == off[a])
+          share_.push_back(Share{static_cast<std::uint32_t>(t * stride_ + a), static_cast<std::uint32_t>(t * stride_ + c),
+                                 static_cast<std::uint32_t>(c), static_cast<std::uint32_t>(t)});
     }
   }
-  same_begin_.push_back(static_cast<std::uint32_t>(same_.size()));
+  share_begin_.push_back(static_cast<std::uint32_t>(share_.size()));
   // Live traces are distinct features, at most tilings per step of an episode.
   const auto per_episode = static_cast<std::uint64_t>(problem.horizon() + 1) * coder_.tilings();
   touched_.resize(static_cast<std::size_t>(std::min<std::uint64_t>(coder_.size(), per_episode)));
@@ -125,7 +132,10 @@ void TdLearner::set_weights(std::span<const double> w) {
   invalidate();
 }
 
-void TdLearner::invalidate() noexcept { std::fill(cached_sp_.begin(), cached_sp_.end(), ~std::uint64_t{0}); }
+void TdLearner::invalidate() noexcept {
+  std::fill(cached_sp_.begin(), cached_sp_.end(), ~std::uint64_t{0});
+  sums_valid_ = false;
+}
 
 void TdLearner::values(std::span<const double> x, std::span<double> q) const {
   std::vector<std::uint64_t> sp(coder_.tilings());
@@ -140,10 +150,11 @@ void TdLearner::diverged(const char* what, double v) const {
       algorithm_name(algo_), what, v, stats_.steps, s_.max_abs, s_.alpha));
 }
 
-double TdLearner::read(const TileCoder::Index* f, const std::uint64_t* sp, std::size_t a, double& sum_b) const noexcept {
+double TdLearner::read(const TileCoder::Index* f, std::size_t a, double& sum_b) const noexcept {
+  // Dense tilings' cells are read from the current rows, hashed ones from the weight arrays.
   double su = 0.0, sb = 0.0;
   for (std::size_t t = 0; t < coder_.tilings(); ++t) {
-    if (cached_sp_[t] == sp[t] && !coder_.tiling_hashed(t)) {  // from the (L1-resident) block copy
+    if (!coder_.tiling_hashed(t)) {
       su += cu_[t * stride_ + a];
       sb += cb_[t * stride_ + a];
     } else {
@@ -155,139 +166,262 @@ double TdLearner::read(const TileCoder::Index* f, const std::uint64_t* sp, std::
   return su + D_ * sb;
 }
 
-void TdLearner::cache_store(std::size_t t, std::size_t a, double u, double b) noexcept {
-  const std::size_t A = coder_.actions();
-  for (std::uint32_t j = same_begin_[t * A + a], e = same_begin_[t * A + a + 1]; j < e; ++j) {
-    cu_[t * stride_ + same_[j]] = u;
-    cb_[t * stride_ + same_[j]] = b;
-  }
-}
-
-void TdLearner::write(const TileCoder::Index* f, const std::uint64_t* sp, std::size_t a, double db, bool add) noexcept {
+template <bool Read, bool Hashed>
+double TdLearner::visit_impl(const TileCoder::Index* f, std::size_t a, double db, bool add) noexcept {
+  // Locals, so the compiler need not reload members after each store.
   const double D = D_;
+  const std::size_t S = stride_, n = coder_.tilings();
+  double* const u = u_.data();
+  double* const b = b_.data();
+  double* const cu = cu_.data();
+  double* const cb = cb_.data();
+  double* const csu = su_.data();
+  double* const csb = sb_.data();
+  std::uint8_t* const live = live_.data();
+  TileCoder::Index* const touched = touched_.data();
   std::size_t nt = n_touched_;
-  // Sequential read-modify-write on u_, b_: a hashed cell listed twice in f gets both updates.
-  for (std::size_t t = 0; t < coder_.tilings(); ++t) {
+  double su = 0.0, sb = 0.0;
+  double dsu = 0.0, dsb = 0.0;  // changes of a's own running sums, added once at the end
+  // Sequential read-modify-write: a hashed cell listed twice in f gets both updates (dense tilings
+  // never share a cell, and their current values are the cached copies).
+  for (std::size_t t = 0; t < n; ++t) {
     const auto i = f[t];
-    const double bi = b_[i], ui = u_[i];
+    const bool cached = !Hashed || !coder_.tiling_hashed(t);
+    const std::size_t k = t * S + a;
+    const double bi = cached ? cb[k] : b[i];
+    const double ui = cached ? cu[k] : u[i];
+    if constexpr (Read) {
+      su += ui;
+      sb += bi;
+    }
     const double w = ui + bi * D;
     const double nb = add ? bi + db : db;
     const double nu = w - nb * D;
-    if (!live_[i] && nb != 0.0) {
-      live_[i] = 1;
-      touched_[nt++] = i;
+    if (!live[i] && nb != 0.0) {
+      live[i] = 1;
+      touched[nt++] = i;  // capacity: at most min(weights, tilings x horizon) distinct features
     }
-    u_[i] = nu;
-    b_[i] = nb;
-    if (cached_sp_[t] == sp[t] && !coder_.tiling_hashed(t)) cache_store(t, a, nu, nb);
+    u[i] = nu;
+    b[i] = nb;
+    if (cached) {
+      cu[k] = nu;
+      cb[k] = nb;
+      dsu += nu - ui;
+      dsb += nb - bi;
+    }
+  }
+  csu[a] += dsu;
+  csb[a] += dsb;
+  // Other actions' copies of the cells just written (actions sharing a cell in some tiling).
+  for (std::uint32_t j = share_begin_[a], e = share_begin_[a + 1]; j < e; ++j) {
+    const Share& sh = share_[j];
+    const double nu = cu[sh.src], nb = cb[sh.src];
+    csu[sh.action] += nu - cu[sh.dst];
+    csb[sh.action] += nb - cb[sh.dst];
+    cu[sh.dst] = nu;
+    cb[sh.dst] = nb;
   }
   n_touched_ = nt;
+  return su + D * sb;
+}
+
+void TdLearner::write(const TileCoder::Index* f, std::size_t a, double db, bool add) noexcept {
+  if (coder_.hashed())
+    visit_impl<false, true>(f, a, db, add);
+  else
+    visit_impl<false, false>(f, a, db, add);
+}
+
+double TdLearner::read_write(const TileCoder::Index* f, std::size_t a, double db, bool add) noexcept {
+  // Hashed tilings may share a cell within f: then read everything before writing anything.
+  if (coder_.hashed()) {
+    double sb;
+    const double q = read(f, a, sb);
+    visit_impl<false, true>(f, a, db, add);
+    return q;
+  }
+  return visit_impl<true, false>(f, a, db, add);
 }
 
 void TdLearner::shift(const TileCoder::Index* f, const std::uint64_t* sp, std::size_t a, double du) noexcept {
+  // The rows may already be those of the next state: only cells in a current row have copies.
+  const std::size_t S = stride_;
+  double* const cu = cu_.data();
+  double* const csu = su_.data();
+  const std::uint64_t* const csp = cached_sp_.data();
+  double dsu = 0.0;
   for (std::size_t t = 0; t < coder_.tilings(); ++t) {
     const auto i = f[t];
     u_[i] -= du;
-    if (cached_sp_[t] == sp[t] && !coder_.tiling_hashed(t)) cache_store(t, a, u_[i], b_[i]);
+    if (!coder_.tiling_hashed(t) && csp[t] == sp[t]) {
+      const std::size_t k = t * S + a;
+      const double nu = u_[i];
+      dsu += nu - cu[k];
+      cu[k] = nu;
+    }
+  }
+  csu[a] += dsu;
+  for (std::uint32_t j = share_begin_[a], e = share_begin_[a + 1]; j < e; ++j) {
+    const Share& sh = share_[j];
+    if (csp[sh.tiling] != sp[sh.tiling]) continue;
+    const double nu = cu[sh.src];
+    csu[sh.action] += nu - cu[sh.dst];
+    cu[sh.dst] = nu;
   }
 }
 
-void TdLearner::all_values() noexcept {
-  ++stats_.greedy;
+void TdLearner::refresh() noexcept {
   const std::size_t A = coder_.actions(), n = coder_.tilings(), S = stride_;
-  for (std::size_t t = 0; t < n; ++t) {
-    double* cu = cu_.data() + t * S;
-    double* cb = cb_.data() + t * S;
-    if (coder_.tiling_hashed(t)) {
-      for (std::size_t a = 0; a < A; ++a) {
-        const auto i = coder_.feature(t, sp_[t], a);
-        cu[a] = u_[i];
-        cb[a] = b_[i];
+  const std::uint64_t* const sp = sp_.data();
+  double* const su = su_.data();
+  double* const sb = sb_.data();
+  const double* const u = u_.data();
+  const double* const b = b_.data();
+  if (!sums_valid_) {
+    // Episode start (or after new weights): gather every row and sum them exactly, in tiling order.
+    for (std::size_t t = 0; t < n; ++t) {
+      double* cu = cu_.data() + t * S;
+      double* cb = cb_.data() + t * S;
+      if (coder_.tiling_hashed(t)) {
+        for (std::size_t a = 0; a < A; ++a) {
+          const auto i = coder_.feature(t, sp[t], a);
+          cu[a] = u[i];
+          cb[a] = b[i];
+        }
+        continue;
       }
-    } else if (cached_sp_[t] != sp_[t]) {
       ++stats_.regathers;
-      cached_sp_[t] = sp_[t];
-      const double* ub = u_.data() + sp_[t];
-      const double* bb = b_.data() + sp_[t];
+      cached_sp_[t] = sp[t];
+      const double* ub = u + sp[t];
+      const double* bb = b + sp[t];
       const std::uint64_t* off = coder_.action_offsets(t);
       for (std::size_t a = 0; a < A; ++a) {
         cu[a] = ub[off[a]];
         cb[a] = bb[off[a]];
       }
     }
+    detail::block_sums(cu_.data(), cb_.data(), n, S, su, sb);
+    sums_valid_ = true;
+    since_exact_ = 0;
+    return;
   }
-  // Column sums in tiling order (element-wise across actions, vectorised without reassociation).
-  double* qa = qa_.data();
-  double* qb = qb_.data();
-  column_sums(cu_.data(), cb_.data(), n, S, qa, qb);
-  const double D = D_;
-  for (std::size_t a = 0; a < A; ++a) qv_[a] = qa[a] + D * qb[a];
+  // Rows whose state part changed are gathered again; the sums move by the differences.
+  const bool any_hashed = coder_.hashed();
+  std::uint64_t* const csp = cached_sp_.data();
+  for (std::size_t t = 0; t < n; ++t) {
+    if (!any_hashed && csp[t] == sp[t]) continue;  // the common case: this tiling's row is current
+    double* cu = cu_.data() + t * S;
+    double* cb = cb_.data() + t * S;
+    if (any_hashed && coder_.tiling_hashed(t)) {
+      for (std::size_t a = 0; a < A; ++a) {
+        const auto i = coder_.feature(t, sp[t], a);
+        const double nu = u[i], nb = b[i];
+        su[a] += nu - cu[a];
+        sb[a] += nb - cb[a];
+        cu[a] = nu;
+        cb[a] = nb;
+      }
+    } else if (csp[t] != sp[t]) {
+      ++stats_.regathers;
+      csp[t] = sp[t];
+      detail::regather_row(u + sp[t], b + sp[t], coder_.action_offsets(t), A, cu, cb, su, sb);
+    }
+  }
+  // Exact sums again now and then (rebases do it too), so the drift stays bounded for any lambda.
+  if (++since_exact_ >= exact_every) {
+    detail::block_sums(cu_.data(), cb_.data(), n, S, su, sb);
+    since_exact_ = 0;
+  }
 }
 
 TdLearner::Choice TdLearner::select(double epsilon, Rng& rng) noexcept {
-  const std::size_t A = coder_.actions();
+  const std::size_t A = coder_.actions(), S = stride_;
+  refresh();
+  const double* const su = su_.data();
+  const double* const sb = sb_.data();
+  double* const qv = qv_.data();
+  const double D = D_;
   double best = 0.0, floor = 0.0;
-  auto greedy_set = [&] {
-    best = qv_[0];
-    for (std::size_t a = 1; a < A; ++a) best = qv_[a] > best ? qv_[a] : best;
+  std::size_t arg_best = 0;
+  auto all_values = [&] {
+    ++stats_.greedy;
+    for (std::size_t a = 0; a < S; ++a) qv[a] = su[a] + D * sb[a];  // Q(s, a)
+    // The maximum (exact in any order) and where it is, in four independent chains.
+    double m[4] = {qv[0], qv[0], qv[0], qv[0]};
+    std::size_t im[4] = {0, 0, 0, 0};
+    std::size_t a4 = 0;
+    for (; a4 + 4 <= A; a4 += 4)
+      for (std::size_t k = 0; k < 4; ++k)
+        if (qv[a4 + k] > m[k]) {
+          m[k] = qv[a4 + k];
+          im[k] = a4 + k;
+        }
+    for (; a4 < A; ++a4)
+      if (qv[a4] > m[0]) {
+        m[0] = qv[a4];
+        im[0] = a4;
+      }
+    best = m[0];
+    arg_best = im[0];
+    for (std::size_t k = 1; k < 4; ++k)
+      if (m[k] > best) {
+        best = m[k];
+        arg_best = im[k];
+      }
     floor = best - tie_tolerance * (1.0 + std::fabs(best));
   };
-  if (needs_all_) {
-    all_values();
-    greedy_set();
-  }
+  if (needs_all_) all_values();
   Choice c{};
   if (epsilon > 0.0 && rng.uniform() < epsilon) {
     c.action = static_cast<std::size_t>(rng.below(A));
-    coder_.features(sp_.data(), c.action, f_next_.data());
-    if (needs_all_) {
-      c.q = qv_[c.action];
-      c.greedy = c.q >= floor;
-    } else {
-      double sb;
-      c.q = read(f_next_.data(), sp_.data(), c.action, sb);
-      c.greedy = false;  // not used by these algorithms
-    }
+    c.q = su[c.action] + D * sb[c.action];  // the same bits as qv[c.action]
+    c.greedy = needs_all_ && c.q >= floor;   // (not used by the other algorithms)
   } else {
-    if (!needs_all_) {
-      all_values();
-      greedy_set();
-    }
-    std::size_t arg = A, ties = 0;
-    for (std::size_t a = A; a-- > 0;)
-      if (qv_[a] >= floor) {
-        arg = a;  // the lowest tied index, after the loop
-        ++ties;
-      }
+    if (!needs_all_) all_values();
+    // Uniformly random tie-breaking among the actions within rounding noise of the best.
+    std::size_t arg = arg_best, ties = 0;
+    for (std::size_t a = 0; a < A; ++a)
+      if (qv[a] >= floor) ++ties;  // almost always only at arg_best: predictable
     if (ties > 1) {
       auto k = rng.below(ties);
-      for (std::size_t a = arg; a < A; ++a)
-        if (qv_[a] >= floor && k-- == 0) {
+      for (std::size_t a = 0; a < A; ++a)
+        if (qv[a] >= floor && k-- == 0) {
           arg = a;
           break;
         }
     }
     c.action = arg;
-    c.q = qv_[arg];
+    c.q = qv[arg];
     c.greedy = true;
-    coder_.features(sp_.data(), arg, f_next_.data());
   }
+  coder_.features(sp_.data(), c.action, f_next_.data());
   switch (algo_) {
     case TdAlgorithm::q_lambda:
       c.target = c.greedy ? c.q : best;  // A* = A' when A' ties for the maximum
       break;
     case TdAlgorithm::expected_sarsa: {
-      double sum_g = 0.0, sum_all = 0.0;
+      // The greedy mean: almost always one action (then it is the maximum), else summed in index order.
       std::size_t n_g = 0;
-      for (std::size_t a = 0; a < A; ++a) {
-        sum_all += qv_[a];
-        if (qv_[a] >= floor) {
-          sum_g += qv_[a];
-          ++n_g;
-        }
+      for (std::size_t a = 0; a < A; ++a) n_g += qv[a] >= floor;
+      double mean_g = best;
+      if (n_g > 1) {
+        double sum_g = 0.0;
+        for (std::size_t a = 0; a < A; ++a)
+          if (qv[a] >= floor) sum_g += qv[a];
+        mean_g = sum_g / static_cast<double>(n_g);
       }
-      const double mean_g = n_g == 1 ? sum_g : sum_g / static_cast<double>(n_g);
-      c.target = epsilon > 0.0 ? (1.0 - epsilon) * mean_g + epsilon * (sum_all / static_cast<double>(A)) : mean_g;
+      if (epsilon > 0.0) {
+        // Mean over all actions in four chains (a 60-add chain would cost more than the rest of the target).
+        double s4[4] = {0.0, 0.0, 0.0, 0.0};
+        std::size_t a4 = 0;
+        for (; a4 + 4 <= A; a4 += 4)
+          for (std::size_t k = 0; k < 4; ++k) s4[k] += qv[a4 + k];
+        for (; a4 < A; ++a4) s4[0] += qv[a4];
+        const double sum_all = (s4[0] + s4[1]) + (s4[2] + s4[3]);
+        c.target = (1.0 - epsilon) * mean_g + epsilon * (sum_all / static_cast<double>(A));
+      } else {
+        c.target = mean_g;
+      }
       break;
     }
     default:
@@ -309,10 +443,32 @@ void TdLearner::rebase() noexcept {
   }
   n_touched_ = keep;
   // Same operations on the cached copies (cells without a trace have b = 0 and do not change).
-  for (std::size_t k = 0; k < cu_.size(); ++k) {
-    cu_[k] += cb_[k] * D;
-    cb_[k] *= p;
+  update_rows(cu_.data(), cb_.data(), cu_.size(), D, p, false);
+  // Fresh exact sums of the rebased rows (this also discards the drift of the running sums).
+  if (sums_valid_) {
+    detail::block_sums(cu_.data(), cb_.data(), coder_.tilings(), stride_, su_.data(), sb_.data());
+    since_exact_ = 0;
   }
+  D_ = 0.0;
+  p_t_ = 1.0;
+}
+
+void TdLearner::cut() {
+  const double D = D_;
+  for (std::size_t k = 0; k < n_touched_; ++k) {
+    const auto i = touched_[k];
+    u_[i] += b_[i] * D;
+    b_[i] = 0.0;
+    live_[i] = 0;
+    if (!(std::fabs(u_[i]) <= s_.max_abs)) diverged("a weight", u_[i]);
+  }
+  update_rows(cu_.data(), cb_.data(), cu_.size(), D, 0.0, true);
+  // Each action's value su + D sb becomes its u sum (the same bits), with no b part.
+  for (std::size_t a = 0; a < stride_; ++a) {
+    su_[a] += D * sb_[a];
+    sb_[a] = 0.0;
+  }
+  n_touched_ = 0;
   D_ = 0.0;
   p_t_ = 1.0;
 }
@@ -326,13 +482,10 @@ void TdLearner::fold() {
     live_[i] = 0;
     if (!(std::fabs(u_[i]) <= s_.max_abs)) diverged("a weight", u_[i]);
   }
-  for (std::size_t k = 0; k < cu_.size(); ++k) {
-    cu_[k] += cb_[k] * D;
-    cb_[k] = 0.0;
-  }
   n_touched_ = 0;
   D_ = 0.0;
   p_t_ = 1.0;
+  invalidate();  // the next episode gathers its rows and sums afresh
 }
 
 double TdLearner::run_episode(Episode& ep, std::span<const double> x0, double epsilon, Rng& explore) {
@@ -350,10 +503,15 @@ double TdLearner::run_episode(Episode& ep, std::span<const double> x0, double ep
   for (;;) {
     // Q(S, A) and its trace: replacing/accumulating, or dutch z += (1 - alpha beta z.x) x (p already
     // holds this step's decay, so alpha beta z_old.x = p * sum_b). A visit leaves w unchanged.
-    double sum_b = 0.0;
-    const double q = read(f_.data(), sp_.data(), a, sum_b);
-    if (dutch) write(f_.data(), sp_.data(), a, alpha * (1.0 - p_t_ * sum_b) / p_t_, true);
-    else write(f_.data(), sp_.data(), a, alpha / p_t_, s_.accumulating);
+    // The rows are S's (refreshed when A was selected).
+    double q;
+    if (dutch) {
+      double sum_b = 0.0;
+      q = read(f_.data(), a, sum_b);
+      write(f_.data(), a, alpha * (1.0 - p_t_ * sum_b) / p_t_, true);
+    } else {
+      q = read_write(f_.data(), a, alpha / p_t_, s_.accumulating);
+    }
     const StepOutcome out = p_.step(ep, a);
     ++stats_.steps;
     ret += out.reward;
@@ -394,7 +552,7 @@ double TdLearner::run_episode(Episode& ep, std::span<const double> x0, double ep
     }
     if (end) break;
     if (algo_ == TdAlgorithm::q_lambda && !c.greedy) {
-      fold();  // Watkins: an exploratory action cuts every trace
+      cut();  // Watkins: an exploratory action cuts every trace
     } else {
       p_t_ *= beta_;
       if (p_t_ < rebase_below) rebase();

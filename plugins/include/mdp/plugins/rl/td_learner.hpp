@@ -63,15 +63,20 @@ class TdLearner {
     bool greedy;     // A' is in the greedy set
   };
   Choice select(double epsilon, Rng& rng) noexcept;
-  void all_values() noexcept;               // qv_ = Q(sp_, a) for all a (refreshes the block cache)
-  double read(const TileCoder::Index* f, const std::uint64_t* sp, std::size_t a, double& sum_b) const noexcept;
-  // Sets b_i += db (add) or b_i = db (replace) on every feature of f (action a at state parts sp), keeping w_i.
-  void write(const TileCoder::Index* f, const std::uint64_t* sp, std::size_t a, double db, bool add) noexcept;
-  // w_i -= du on every feature of f.
+  void refresh() noexcept;                   // rows of sp_ current, running sums valid
+  // Q(S, A) from the current rows (dense tilings) and the weight arrays (hashed ones); sum_b: its b part.
+  double read(const TileCoder::Index* f, std::size_t a, double& sum_b) const noexcept;
+  // Sets b_i += db (add) or b_i = db (replace) on every feature of f (action a at the current rows'
+  // state), keeping w_i; with Read, returns Q(S, A) read before the writes (dense coders only).
+  template <bool Read, bool Hashed>
+  double visit_impl(const TileCoder::Index* f, std::size_t a, double db, bool add) noexcept;
+  double read_write(const TileCoder::Index* f, std::size_t a, double db, bool add) noexcept;
+  void write(const TileCoder::Index* f, std::size_t a, double db, bool add) noexcept;
+  // w_i -= du on every feature of f (action a at state parts sp, which may differ from the rows').
   void shift(const TileCoder::Index* f, const std::uint64_t* sp, std::size_t a, double du) noexcept;
-  void cache_store(std::size_t t, std::size_t a, double u, double b) noexcept;
   void rebase() noexcept;
-  void fold();                               // u += b D, b = 0 over live traces; D = 0, p = 1
+  void cut();                                // Watkins: u += b D, b = 0 over live traces mid-episode
+  void fold();                               // the same at the end of an episode
   void invalidate() noexcept;
   [[noreturn]] void diverged(const char* what, double v) const;
 
@@ -89,13 +94,26 @@ class TdLearner {
   std::vector<std::uint64_t> sp_, sp_prev_;  // state parts of S' and S
   std::vector<TileCoder::Index> f_, f_next_;
   std::size_t stride_;
-  std::vector<double> qa_, qb_, qv_;
-  // Per tiling, the (u, b) of all actions at cached_sp_[t] (dense tilings), kept equal to u_, b_ by
-  // every write; actions sharing a cell are listed in same_.
+  std::vector<double> qv_;
+  // As SarsaLearner: per tiling, the (u, b) of all actions at cached_sp_[t] (a row), refreshed at
+  // every selection (dense tilings regathered only when their state part changed, hashed ones
+  // always), kept equal to u_, b_ by every write. Running per-action sums su_, sb_ of the rows,
+  // moved by differences and recomputed exactly at episode start, at rebases and every 256
+  // selections.
   std::vector<std::uint64_t> cached_sp_;
   std::vector<double> cu_, cb_;
-  std::vector<std::uint32_t> same_begin_;
-  std::vector<std::uint16_t> same_;
+  std::vector<double> su_, sb_;
+  bool sums_valid_ = false;
+  unsigned since_exact_ = 0;
+  // Per action a: the cached copies of a's cells held by other actions sharing the cell in a dense
+  // tiling ([share_begin_[a], share_begin_[a + 1]) of share_).
+  struct Share {
+    std::uint32_t src, dst;     // cu_ index of a's copy and of the other action's copy
+    std::uint32_t action;       // the other action
+    std::uint32_t tiling;
+  };
+  std::vector<std::uint32_t> share_begin_;
+  std::vector<Share> share_;
   LearnerStats stats_;
 };
 
