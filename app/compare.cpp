@@ -19,6 +19,7 @@
 #include "mdp/plugins/rl/train.hpp"
 #include "mdp/progress.hpp"
 #include "compare_solvers.hpp"
+#include "numeric_csv.hpp"
 #include "plot.hpp"
 #include "report.hpp"
 #include "sweep.hpp"
@@ -33,33 +34,6 @@ bool has_set(const std::vector<std::string>& sets, const std::string& key) {
   for (const auto& s : sets)
     if (s.rfind(key + "=", 0) == 0) return true;
   return false;
-}
-
-/// A learning curve as columns by header name.
-struct Curve {
-  std::vector<std::string> header;
-  std::vector<std::vector<double>> rows;
-  int col(const std::string& name) const {
-    for (std::size_t i = 0; i < header.size(); ++i)
-      if (header[i] == name) return static_cast<int>(i);
-    return -1;
-  }
-};
-
-Curve read_curve(const std::filesystem::path& file) {
-  Curve c;
-  std::istringstream in(read_file(file));
-  std::string line;
-  if (!std::getline(in, line)) return c;
-  std::stringstream hs(line);
-  for (std::string h; std::getline(hs, h, ',');) c.header.push_back(h);
-  while (std::getline(in, line)) {
-    std::vector<double> r;
-    std::stringstream ls(line);
-    for (std::string v; std::getline(ls, v, ',');) r.push_back(std::strtod(v.c_str(), nullptr));
-    if (r.size() == c.header.size()) c.rows.push_back(r);
-  }
-  return c;
 }
 
 /// The family of a controller name: the law without its sensor ("bang-bang-avg" -> "bang-bang").
@@ -516,8 +490,8 @@ void run_compare(Context& ctx, const CompareOptions& o) {
   std::filesystem::create_directories(plots);
   {
     // 1. learning curve: per seed and mean, with a band of ±1.96 sd over seeds, the ε switch marked.
-    std::vector<Curve> curves;
-    for (int k = 0; k < o.seeds; ++k) curves.push_back(read_curve(o.out / "rl" / fmt::format("seed{}", k + 1) / "learning_curve.csv"));
+    std::vector<NumericCsv> curves;
+    for (int k = 0; k < o.seeds; ++k) curves.push_back(read_numeric_csv(o.out / "rl" / fmt::format("seed{}", k + 1) / "learning_curve.csv"));
     const auto& c0 = curves.front();
     std::vector<std::pair<std::string, std::string>> panels{{"mean_reward_mean", "mean reward per step"}};
     if (c0.col("comfort_fraction_mean") >= 0) panels.emplace_back("comfort_fraction_mean", "time in comfort (fraction)");
@@ -640,7 +614,7 @@ void run_compare(Context& ctx, const CompareOptions& o) {
     std::map<std::string, std::vector<double>> per_alpha;
     for (const auto& r : res) {
       if (r.diverged) continue;
-      auto c = read_curve(r.dir / "learning_curve.csv");
+      auto c = read_numeric_csv(r.dir / "learning_curve.csv");
       const int col = c.col("mean_reward_mean");
       std::vector<double> v;
       for (const auto& row : c.rows)

@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "mdp/io.hpp"
+#include "numeric_csv.hpp"
 #include "plot.hpp"
 
 namespace mdp::app {
@@ -20,33 +21,10 @@ double clock_seconds(clockid_t id) {
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
-/// A CSV file as columns by header name (rows with the wrong number of cells are dropped).
-struct Csv {
-  std::vector<std::string> header;
-  std::vector<std::vector<double>> rows;
-  int col(const std::string& name) const {
-    for (std::size_t i = 0; i < header.size(); ++i)
-      if (header[i] == name) return static_cast<int>(i);
-    return -1;
-  }
-};
-
-Csv read_csv(const std::filesystem::path& file) {
-  Csv c;
+/// A training's CSV file, or an empty table when the training did not write it.
+NumericCsv read_csv_if_present(const std::filesystem::path& file) {
   std::error_code ec;
-  if (!std::filesystem::exists(file, ec)) return c;
-  std::istringstream in(read_file(file));
-  std::string line;
-  if (!std::getline(in, line)) return c;
-  std::stringstream hs(line);
-  for (std::string h; std::getline(hs, h, ',');) c.header.push_back(h);
-  while (std::getline(in, line)) {
-    std::vector<double> r;
-    std::stringstream ls(line);
-    for (std::string v; std::getline(ls, v, ',');) r.push_back(std::strtod(v.c_str(), nullptr));
-    if (r.size() == c.header.size()) c.rows.push_back(r);
-  }
-  return c;
+  return std::filesystem::exists(file, ec) ? read_numeric_csv(file) : NumericCsv{};
 }
 
 nlohmann::json num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
@@ -103,8 +81,8 @@ RunCost read_cost(const std::filesystem::path& file) {
 
 TrainRecord read_training(const std::filesystem::path& dir) {
   TrainRecord t;
-  const auto curve = read_csv(dir / "learning_curve.csv");
-  const auto timing = read_csv(dir / "timing.csv");
+  const auto curve = read_csv_if_present(dir / "learning_curve.csv");
+  const auto timing = read_csv_if_present(dir / "timing.csv");
   const int ce = curve.col("episode"), cr = curve.col("mean_reward_mean");
   if (ce < 0 || cr < 0) return t;
   const int te = timing.col("episode"), ts = timing.col("env_steps"), tc = timing.col("cpu_seconds"),
