@@ -1,5 +1,6 @@
 #pragma once
 // Running the `mdp` binary from tests and reading what it wrote.
+#include "../common/temp_dir.hpp"
 #include <stdlib.h>
 #include <sys/wait.h>
 
@@ -85,25 +86,6 @@ inline std::string trim(const std::string& s) {
   return a == std::string::npos ? std::string() : s.substr(a, b - a + 1);
 }
 
-/// A fresh temporary folder, removed at destruction.
-class TempDir {
- public:
-  explicit TempDir(const std::string& tag) {
-    std::string tmpl = (std::filesystem::temp_directory_path() / ("mdp-app-" + tag + "-XXXXXX")).string();
-    if (!::mkdtemp(tmpl.data())) throw std::runtime_error("mkdtemp failed");
-    path_ = tmpl;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    std::filesystem::remove_all(path_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  std::filesystem::path operator/(const std::string& n) const { return path_ / n; }
-  const std::filesystem::path& path() const { return path_; }
-
- private:
-  std::filesystem::path path_;
-};
+using mdp::test::TempDir;  // tests/common/temp_dir.hpp
 
 }  // namespace mdp::apptest

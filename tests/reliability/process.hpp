@@ -1,5 +1,6 @@
 #pragma once
 // Running `mdp` as a child process: to completion, or killed with SIGKILL after a delay.
+#include "../common/temp_dir.hpp"
 #include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
@@ -81,25 +82,6 @@ inline std::string slurp(const std::filesystem::path& f) {
   return ss.str();
 }
 
-/// A fresh temporary folder, removed at destruction.
-class TempDir {
- public:
-  explicit TempDir(const std::string& tag) {
-    std::string tmpl = (std::filesystem::temp_directory_path() / ("mdp-rel-" + tag + "-XXXXXX")).string();
-    if (!::mkdtemp(tmpl.data())) throw std::runtime_error("mkdtemp failed");
-    path_ = tmpl;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    std::filesystem::remove_all(path_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  std::filesystem::path operator/(const std::string& n) const { return path_ / n; }
-  const std::filesystem::path& path() const { return path_; }
-
- private:
-  std::filesystem::path path_;
-};
+using mdp::test::TempDir;  // tests/common/temp_dir.hpp
 
 }  // namespace mdp::reliability
