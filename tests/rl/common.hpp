@@ -9,6 +9,7 @@
 
 #include "mdp/plugins/all.hpp"
 #include "mdp/plugins/rl/sarsa.hpp"
+#include "mdp/plugins/rl/train.hpp"
 #include "mdp/problem.hpp"
 
 namespace mdp::rl::test {
@@ -31,6 +32,15 @@ inline std::shared_ptr<const Problem> mountain_car(std::vector<std::string> sets
 /// The sarsa-lambda settings of a problem loaded from a file (its solver section, read again).
 inline SarsaConfig solver_config(const Problem& p) {
   return SarsaConfig::read(p, ConfigNode::load_file(p.source_file()).child("solver"));
+}
+
+/// Training options of the rl tests: the seed, a learning-curve row every 10 episodes, one thread.
+inline TrainOptions train_options(std::uint64_t seed = 1) {
+  TrainOptions t;
+  t.seed = seed;
+  t.eval_every = 10;
+  t.threads = 1;
+  return t;
 }
 
 /// A fresh, empty temporary folder for one test.

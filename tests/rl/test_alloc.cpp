@@ -29,10 +29,9 @@ void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 namespace mdp::rl {
 namespace {
 
-long allocations_in_episodes(const Problem& p, double epsilon) {
-  const auto solver = p.make_solver();
-  const auto& cfg = dynamic_cast<const SarsaLambdaSolver&>(*solver).config();
-  SarsaLearner l(p, TileCoder(cfg.tiles, p.state_space(), p.actions()), cfg.settings);
+// Allocations during 5 training episodes of `l`, after one warm-up episode.
+template <class Learner>
+long allocations_in_episodes(const Problem& p, Learner& l, double epsilon) {
   Rng starts(1), rng(2);
   Episode ep = p.make_episode(3);
   std::vector<double> x0(p.state_space().size());
@@ -46,6 +45,12 @@ long allocations_in_episodes(const Problem& p, double epsilon) {
   }
   counting = false;
   return allocations.load();
+}
+
+long allocations_in_episodes(const Problem& p, double epsilon) {
+  const auto cfg = test::solver_config(p);
+  SarsaLearner l(p, TileCoder(cfg.tiles, p.state_space(), p.actions()), cfg.settings);
+  return allocations_in_episodes(p, l, epsilon);
 }
 
 TEST(NoAllocation, MountainCarEpisodes) {
@@ -60,22 +65,9 @@ TEST(NoAllocation, CabinEpisodes) {
 }
 
 long td_allocations_in_episodes(const Problem& p, TdAlgorithm a, double epsilon) {
-  const auto solver = p.make_solver();
-  const auto& cfg = dynamic_cast<const SarsaLambdaSolver&>(*solver).config();
+  const auto cfg = test::solver_config(p);
   TdLearner l(p, TileCoder(cfg.tiles, p.state_space(), p.actions()), cfg.settings, a);
-  Rng starts(1), rng(2);
-  Episode ep = p.make_episode(3);
-  std::vector<double> x0(p.state_space().size());
-  p.sample_start(starts, x0);
-  l.run_episode(ep, x0, epsilon, rng);  // warm-up
-  allocations = 0;
-  counting = true;
-  for (int k = 0; k < 5; ++k) {
-    p.sample_start(starts, x0);
-    l.run_episode(ep, x0, epsilon, rng);
-  }
-  counting = false;
-  return allocations.load();
+  return allocations_in_episodes(p, l, epsilon);
 }
 
 TEST(NoAllocation, OtherLearnersMountainCarAndCabin) {

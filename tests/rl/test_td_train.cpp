@@ -20,13 +20,7 @@
 namespace mdp::rl {
 namespace {
 
-TrainOptions opts(std::uint64_t seed = 1) {
-  TrainOptions t;
-  t.seed = seed;
-  t.eval_every = 10;
-  t.threads = 1;
-  return t;
-}
+using test::train_options;
 
 std::string bytes(const std::filesystem::path& f) { return read_file(f); }
 
@@ -53,9 +47,9 @@ TEST_P(EverySolver, SameSeedSameBytesOtherSeedOtherBytes) {
   const auto& name = GetParam();
   auto p = mc(name, {"solver.episodes=30"});
   const auto a = test::temp_dir("tdet_a" + name), b = test::temp_dir("tdet_b" + name), c = test::temp_dir("tdet_c" + name);
-  const auto r = train_to_dir(*p, a, opts(5));
-  train_to_dir(*p, b, opts(5));
-  train_to_dir(*p, c, opts(6));
+  const auto r = train_to_dir(*p, a, train_options(5));
+  train_to_dir(*p, b, train_options(5));
+  train_to_dir(*p, c, train_options(6));
   EXPECT_EQ(r.episodes, 30);
   EXPECT_EQ(bytes(a / "policy.bin"), bytes(b / "policy.bin"));
   EXPECT_EQ(bytes(a / "learning_curve.csv"), bytes(b / "learning_curve.csv"));
@@ -72,7 +66,7 @@ TEST_P(EverySolver, ResumeAfterStopAndAfterCrashIsByteIdentical) {
   auto p = mc(name, {"solver.episodes=40"});
   const auto full = test::temp_dir("tfull" + name), part = test::temp_dir("tpart" + name),
              crash = test::temp_dir("tcrash" + name);
-  auto o = opts(4);
+  auto o = train_options(4);
   o.checkpoint_every = 10;
   train_to_dir(*p, full, o);
   std::atomic<bool> stop{false};
@@ -123,7 +117,7 @@ TEST_P(EverySolver, DivergenceIsAClearError) {
   auto p = mc(name, sets);
   const auto d = test::temp_dir("tdiv" + name);
   try {
-    train_to_dir(*p, d, opts(1));
+    train_to_dir(*p, d, train_options(1));
     FAIL() << "did not diverge";
   } catch (const NumericError& e) {
     EXPECT_NE(std::string(e.what()).find(name + " diverged"), std::string::npos) << e.what();
@@ -174,14 +168,14 @@ TEST(TdSolvers, CheckpointsDoNotCrossSolvers) {
   // Same keys, other algorithm: the checkpoint is refused (the fingerprint includes the algorithm).
   const auto d = test::temp_dir("tcross");
   std::atomic<bool> stop{true};
-  auto o = opts(1);
+  auto o = train_options(1);
   o.stop = &stop;
   auto p = test::mountain_car({"solver.episodes=20"});
   train_to_dir(*p, d, o);
   ASSERT_TRUE(std::filesystem::exists(d / "checkpoint.bin"));
   for (const std::string type : {"q-lambda", "expected-sarsa"}) {
     auto q = test::mountain_car({"solver.episodes=20", "solver.type=" + type});
-    auto c = opts(1);
+    auto c = train_options(1);
     c.resume = true;
     try {
       train_to_dir(*q, d, c);
@@ -197,7 +191,7 @@ TEST(TdSolvers, VersionOneCheckpointsResume) {
   // its earlier timing rows are unknown, later ones are written.
   auto p = test::mountain_car({"solver.episodes=30"});
   const auto full = test::temp_dir("tv1full"), part = test::temp_dir("tv1part");
-  auto o = opts(2);
+  auto o = train_options(2);
   o.checkpoint_every = 10;
   train_to_dir(*p, full, o);
   auto k = o;

@@ -16,22 +16,16 @@
 namespace mdp::rl {
 namespace {
 
-TrainOptions opts(std::uint64_t seed = 1) {
-  TrainOptions t;
-  t.seed = seed;
-  t.eval_every = 10;
-  t.threads = 1;
-  return t;
-}
+using test::train_options;
 
 std::string bytes(const std::filesystem::path& f) { return read_file(f); }
 
 TEST(Train, SameSeedSameBytes) {
   auto p = test::mountain_car({"solver.episodes=40"});
   const auto a = test::temp_dir("det_a"), b = test::temp_dir("det_b"), c = test::temp_dir("det_c");
-  const auto ra = train_to_dir(*p, a, opts(5));
-  train_to_dir(*p, b, opts(5));
-  auto o = opts(6);
+  const auto ra = train_to_dir(*p, a, train_options(5));
+  train_to_dir(*p, b, train_options(5));
+  auto o = train_options(6);
   o.threads = 2;
   train_to_dir(*p, c, o);
   EXPECT_EQ(ra.episodes, 40);
@@ -49,8 +43,8 @@ TEST(Train, SameSeedSameBytes) {
 TEST(Train, ThreadCountDoesNotChangeResults) {
   auto p = test::mountain_car({"solver.episodes=20"});
   const auto a = test::temp_dir("thr_a"), b = test::temp_dir("thr_b");
-  train_to_dir(*p, a, opts(3));
-  auto o = opts(3);
+  train_to_dir(*p, a, train_options(3));
+  auto o = train_options(3);
   o.threads = 0;
   train_to_dir(*p, b, o);
   EXPECT_EQ(bytes(a / "learning_curve.csv"), bytes(b / "learning_curve.csv"));
@@ -64,10 +58,10 @@ TEST(Train, ParallelTrainingsMatchSequentialOnes) {
   for (int s = 0; s < 3; ++s) {
     seq.push_back(test::temp_dir("seq" + std::to_string(s)));
     par.push_back(test::temp_dir("par" + std::to_string(s)));
-    train_to_dir(*p, seq.back(), opts(10 + s));
+    train_to_dir(*p, seq.back(), train_options(10 + s));
   }
   std::vector<std::thread> threads;
-  for (int s = 0; s < 3; ++s) threads.emplace_back([&, s] { train_to_dir(*p, par[s], opts(10 + s)); });
+  for (int s = 0; s < 3; ++s) threads.emplace_back([&, s] { train_to_dir(*p, par[s], train_options(10 + s)); });
   for (auto& t : threads) t.join();
   for (int s = 0; s < 3; ++s) {
     EXPECT_EQ(bytes(seq[s] / "policy.bin"), bytes(par[s] / "policy.bin")) << s;
@@ -78,7 +72,7 @@ TEST(Train, ParallelTrainingsMatchSequentialOnes) {
 TEST(Train, PolicyRoundTripGivesTheSameGreedyActions) {
   auto p = test::mountain_car({"solver.episodes=60"});
   const auto d = test::temp_dir("roundtrip");
-  auto r = train_to_dir(*p, d, opts(2));
+  auto r = train_to_dir(*p, d, train_options(2));
   auto loaded = make_controller(*p, "policy:" + (d / "policy.bin").string());
   auto& g1 = dynamic_cast<GreedyPolicy&>(*r.policy);
   auto& g2 = dynamic_cast<GreedyPolicy&>(*loaded.controller);
@@ -100,7 +94,7 @@ TEST(Train, PolicyRoundTripGivesTheSameGreedyActions) {
 TEST(Train, ResumeAfterStopIsByteIdentical) {
   auto p = test::mountain_car({"solver.episodes=40"});
   const auto full = test::temp_dir("full"), part = test::temp_dir("part");
-  auto o = opts(4);
+  auto o = train_options(4);
   o.checkpoint_every = 10;
   train_to_dir(*p, full, o);
   // Stop after episode 23: a checkpoint is written at the boundary and no policy.
@@ -125,7 +119,7 @@ TEST(Train, ResumeAfterStopIsByteIdentical) {
 TEST(Train, ResumeAfterCrashIsByteIdentical) {
   auto p = test::mountain_car({"solver.episodes=40"});
   const auto full = test::temp_dir("full2"), part = test::temp_dir("crash");
-  auto o = opts(8);
+  auto o = train_options(8);
   o.checkpoint_every = 10;
   o.eval_every = 7;
   train_to_dir(*p, full, o);
@@ -145,12 +139,12 @@ TEST(Train, ResumeRefusesOtherSettings) {
   auto p = test::mountain_car({"solver.episodes=20"});
   const auto d = test::temp_dir("other");
   std::atomic<bool> stop{true};
-  auto o = opts(1);
+  auto o = train_options(1);
   o.stop = &stop;
   train_to_dir(*p, d, o);
   ASSERT_TRUE(std::filesystem::exists(d / "checkpoint.bin"));
   auto q = test::mountain_car({"solver.episodes=20", "solver.lambda=0.8"});
-  auto c = opts(1);
+  auto c = train_options(1);
   c.resume = true;
   try {
     train_to_dir(*q, d, c);
@@ -165,7 +159,7 @@ TEST(Train, ResumeRefusesOtherSettings) {
 TEST(Train, PolicyForAnotherProblemIsRefused) {
   auto p = test::mountain_car({"solver.episodes=5"});
   const auto d = test::temp_dir("another");
-  train_to_dir(*p, d, opts(1));
+  train_to_dir(*p, d, train_options(1));
   auto q = test::mountain_car({"state.0.min=-1.3"});
   try {
     make_controller(*q, "policy:" + (d / "policy.bin").string());
@@ -179,7 +173,7 @@ TEST(Train, DivergenceStopsWithAClearErrorAndWritesNoWeights) {
   auto p = test::mountain_car({"solver.episodes=50", "solver.alpha=40", "solver.traces=accumulating",
                                "solver.lambda=0.99"});
   const auto d = test::temp_dir("diverge");
-  auto o = opts(1);
+  auto o = train_options(1);
   o.checkpoint_every = 1;
   try {
     train_to_dir(*p, d, o);
