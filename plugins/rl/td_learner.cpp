@@ -20,6 +20,11 @@ constexpr double rebase_below = 1.0 / 1024.0;
 // The running action-value sums are recomputed exactly at least every this many selections (as sarsa).
 constexpr unsigned exact_every = 256;
 
+// One bit per weight: the feature is in touched_ (true online only).
+inline bool test_live(const std::uint64_t* live, std::uint32_t i) noexcept { return (live[i >> 6] >> (i & 63)) & 1; }
+inline void set_live(std::uint64_t* live, std::uint32_t i) noexcept { live[i >> 6] |= std::uint64_t{1} << (i & 63); }
+inline void clear_live(std::uint64_t* live, std::uint32_t i) noexcept { live[i >> 6] &= ~(std::uint64_t{1} << (i & 63)); }
+
 // The cached rows' part of a rebase (cu += cb D, cb *= p) or of a Watkins cut (p = 0: cb = 0), over
 // n doubles (a multiple of 8). Element-wise, no fused multiply-add (none of the targets enables
 // FMA), so every width gives the scalar loop's bits. Built for AVX-512, AVX2 and baseline x86-64.
@@ -98,7 +103,7 @@ TdLearner::TdLearner(const Problem& problem, TileCoder coder, const SarsaSetting
     : p_(problem), coder_(std::move(coder)), s_(settings), algo_(algorithm),
       needs_all_(algorithm == TdAlgorithm::q_lambda || algorithm == TdAlgorithm::expected_sarsa),
       beta_(settings.gamma * settings.lambda), u_(coder_.size(), settings.init), b_(coder_.size(), 0.0),
-      live_(coder_.size(), 0), sp_(coder_.tilings()), sp_prev_(coder_.tilings()), f_(coder_.tilings()), f_next_(coder_.tilings()),
+      live_(algorithm == TdAlgorithm::true_online_sarsa ? (coder_.size() + 63) / 64 : 0, 0), sp_(coder_.tilings()), sp_prev_(coder_.tilings()), f_(coder_.tilings()), f_next_(coder_.tilings()),
       stride_((coder_.actions() + 7) / 8 * 8), qv_(stride_, 0.0), cached_sp_(coder_.tilings()),
       cu_(coder_.tilings() * stride_, 0.0), cb_(coder_.tilings() * stride_, 0.0), su_(stride_, 0.0),
       sb_(stride_, 0.0) {
@@ -108,15 +113,18 @@ TdLearner::TdLearner(const Problem& problem, TileCoder coder, const SarsaSetting
   if (!(s_.alpha > 0) || !std::isfinite(s_.alpha)) throw Error(fmt::format("{}: alpha must be positive", name));
   if (algo_ == TdAlgorithm::true_online_sarsa) s_.accumulating = false;
   const std::size_t A = coder_.actions();
+  // Grouped by the other action, so its running sums take one add per group (visit_impl, shift_impl).
   for (std::size_t a = 0; a < A; ++a) {
     share_begin_.push_back(static_cast<std::uint32_t>(share_.size()));
-    for (std::size_t t = 0; t < coder_.tilings(); ++t) {
-      if (coder_.tiling_hashed(t)) continue;
-      const std::uint64_t* off = coder_.action_offsets(t);
-      for (std::size_t c = 0; c < A; ++c)
-        if (c != a && off[c] == off[a])
+    for (std::size_t c = 0; c < A; ++c) {
+      if (c == a) continue;
+      for (std::size_t t = 0; t < coder_.tilings(); ++t) {
+        if (coder_.tiling_hashed(t)) continue;
+        const std::uint64_t* off = coder_.action_offsets(t);
+        if (off[c] == off[a])
           share_.push_back(Share{static_cast<std::uint32_t>(t * stride_ + a), static_cast<std::uint32_t>(t * stride_ + c),
                                  static_cast<std::uint32_t>(c), static_cast<std::uint32_t>(t)});
+      }
     }
   }
   share_begin_.push_back(static_cast<std::uint32_t>(share_.size()));
@@ -177,7 +185,8 @@ double TdLearner::visit_impl(const TileCoder::Index* f, std::size_t a, double db
   double* const cb = cb_.data();
   double* const csu = su_.data();
   double* const csb = sb_.data();
-  std::uint8_t* const live = live_.data();
+  std::uint64_t* const live = live_.data();
+  const bool dutch = !live_.empty();
   TileCoder::Index* const touched = touched_.data();
   std::size_t nt = n_touched_;
   double su = 0.0, sb = 0.0;
@@ -197,8 +206,10 @@ double TdLearner::visit_impl(const TileCoder::Index* f, std::size_t a, double db
     const double w = ui + bi * D;
     const double nb = add ? bi + db : db;
     const double nu = w - nb * D;
-    if (!live[i] && nb != 0.0) {
-      live[i] = 1;
+    // b != 0 implies a live trace. Only dutch traces can return to exactly 0 while live (an
+    // increment may be negative), so only they consult the flags.
+    if (bi == 0.0 && nb != 0.0 && (!dutch || !test_live(live, i))) {
+      if (dutch) set_live(live, i);
       touched[nt++] = i;  // capacity: at most min(weights, tilings x horizon) distinct features
     }
     u[i] = nu;
@@ -212,14 +223,21 @@ double TdLearner::visit_impl(const TileCoder::Index* f, std::size_t a, double db
   }
   csu[a] += dsu;
   csb[a] += dsb;
-  // Other actions' copies of the cells just written (actions sharing a cell in some tiling).
-  for (std::uint32_t j = share_begin_[a], e = share_begin_[a + 1]; j < e; ++j) {
-    const Share& sh = share_[j];
-    const double nu = cu[sh.src], nb = cb[sh.src];
-    csu[sh.action] += nu - cu[sh.dst];
-    csb[sh.action] += nb - cb[sh.dst];
-    cu[sh.dst] = nu;
-    cb[sh.dst] = nb;
+  // Other actions' copies of the cells just written (actions sharing a cell in some tiling); one
+  // running-sum update per other action, not a chain of read-modify-writes through memory.
+  const Share* const sh = share_.data();
+  for (std::uint32_t j = share_begin_[a], e = share_begin_[a + 1]; j < e;) {
+    const std::uint32_t c = sh[j].action;
+    double gu = 0.0, gb = 0.0;
+    do {
+      const double nu = cu[sh[j].src], nb = cb[sh[j].src];
+      gu += nu - cu[sh[j].dst];
+      gb += nb - cb[sh[j].dst];
+      cu[sh[j].dst] = nu;
+      cb[sh[j].dst] = nb;
+    } while (++j < e && sh[j].action == c);
+    csu[c] += gu;
+    csb[c] += gb;
   }
   n_touched_ = nt;
   return su + D * sb;
@@ -244,30 +262,130 @@ double TdLearner::read_write(const TileCoder::Index* f, std::size_t a, double db
 }
 
 void TdLearner::shift(const TileCoder::Index* f, const std::uint64_t* sp, std::size_t a, double du) noexcept {
+  if (coder_.hashed())
+    shift_impl<true>(f, sp, a, du);
+  else
+    shift_impl<false>(f, sp, a, du);
+}
+
+template <bool Hashed>
+void TdLearner::shift_impl(const TileCoder::Index* f, const std::uint64_t* sp, std::size_t a, double du) noexcept {
   // The rows may already be those of the next state: only cells in a current row have copies.
-  const std::size_t S = stride_;
+  const std::size_t S = stride_, n = coder_.tilings();
+  double* const u = u_.data();
   double* const cu = cu_.data();
   double* const csu = su_.data();
   const std::uint64_t* const csp = cached_sp_.data();
   double dsu = 0.0;
-  for (std::size_t t = 0; t < coder_.tilings(); ++t) {
+  for (std::size_t t = 0; t < n; ++t) {
     const auto i = f[t];
-    u_[i] -= du;
-    if (!coder_.tiling_hashed(t) && csp[t] == sp[t]) {
+    const double nu = u[i] - du;
+    u[i] = nu;
+    if ((!Hashed || !coder_.tiling_hashed(t)) && csp[t] == sp[t]) {
       const std::size_t k = t * S + a;
-      const double nu = u_[i];
       dsu += nu - cu[k];
       cu[k] = nu;
     }
   }
   csu[a] += dsu;
-  for (std::uint32_t j = share_begin_[a], e = share_begin_[a + 1]; j < e; ++j) {
-    const Share& sh = share_[j];
-    if (csp[sh.tiling] != sp[sh.tiling]) continue;
-    const double nu = cu[sh.src];
-    csu[sh.action] += nu - cu[sh.dst];
-    cu[sh.dst] = nu;
+  const Share* const sh = share_.data();
+  for (std::uint32_t j = share_begin_[a], e = share_begin_[a + 1]; j < e;) {
+    const std::uint32_t c = sh[j].action;
+    double gu = 0.0;
+    do {
+      if (csp[sh[j].tiling] != sp[sh[j].tiling]) continue;
+      const double nu = cu[sh[j].src];
+      gu += nu - cu[sh[j].dst];
+      cu[sh[j].dst] = nu;
+    } while (++j < e && sh[j].action == c);
+    csu[c] += gu;
   }
+}
+
+double TdLearner::dutch_visit(const Pending& pend, const TileCoder::Index* f, std::size_t a, double db) noexcept {
+  // Dense coders only. The rows are S's; the pending correction's features are those of the
+  // previous step (S_prev, A_prev). In a tiling where both steps hit the same cell (the common
+  // case: same row, same action or one sharing its cell) the correction and the visit read and
+  // write the cell once; elsewhere the correction is shift()'s.
+  const double D = D_, du = pend.du;
+  const std::size_t S = stride_, n = coder_.tilings(), ap = pend.action;
+  const TileCoder::Index* const fp = pend.f;
+  const std::uint64_t* const spp = pend.sp;
+  const std::uint64_t* const csp = cached_sp_.data();
+  double* const u = u_.data();
+  double* const b = b_.data();
+  double* const cu = cu_.data();
+  double* const cb = cb_.data();
+  double* const csu = su_.data();
+  double* const csb = sb_.data();
+  std::uint64_t* const live = live_.data();
+  TileCoder::Index* const touched = touched_.data();
+  std::size_t nt = n_touched_;
+  double su = 0.0, sb = 0.0, dsu = 0.0, dsb = 0.0, dsp = 0.0;
+  for (std::size_t t = 0; t < n; ++t) {
+    const auto i = fp[t], j = f[t];
+    const std::size_t k = t * S + a;
+    const double old_u = cu[k], bi = cb[k];
+    double ui = old_u;
+    if (i == j) {
+      ui -= du;  // u_j - du (the copy equals u_j); A_prev's copy, if another action, is a's sharer
+    } else {
+      const double nu = u[i] - du;
+      u[i] = nu;
+      if (csp[t] == spp[t]) {  // the previous cell is in the current row (as A_prev's copy)
+        const std::size_t kp = t * S + ap;
+        dsp += nu - cu[kp];
+        cu[kp] = nu;
+      }
+    }
+    su += ui;
+    sb += bi;
+    const double w = ui + bi * D;
+    const double nb = bi + db;
+    const double nu = w - nb * D;
+    if (bi == 0.0 && nb != 0.0 && !test_live(live, j)) {  // as visit_impl
+      set_live(live, j);
+      touched[nt++] = j;
+    }
+    u[j] = nu;
+    b[j] = nb;
+    cu[k] = nu;
+    cb[k] = nb;
+    dsu += nu - old_u;
+    dsb += nb - bi;
+  }
+  csu[ap] += dsp;
+  csu[a] += dsu;
+  csb[a] += dsb;
+  const Share* const sh = share_.data();
+  // Copies of the corrected cells that are not also visited ones (those are a's below).
+  for (std::uint32_t q = share_begin_[ap], e = share_begin_[ap + 1]; q < e;) {
+    const std::uint32_t c = sh[q].action;
+    double gu = 0.0;
+    do {
+      const std::uint32_t t = sh[q].tiling;
+      if (csp[t] != spp[t] || fp[t] == f[t]) continue;
+      const double nu = cu[sh[q].src];
+      gu += nu - cu[sh[q].dst];
+      cu[sh[q].dst] = nu;
+    } while (++q < e && sh[q].action == c);
+    csu[c] += gu;
+  }
+  for (std::uint32_t q = share_begin_[a], e = share_begin_[a + 1]; q < e;) {
+    const std::uint32_t c = sh[q].action;
+    double gu = 0.0, gb = 0.0;
+    do {
+      const double nu = cu[sh[q].src], nb = cb[sh[q].src];
+      gu += nu - cu[sh[q].dst];
+      gb += nb - cb[sh[q].dst];
+      cu[sh[q].dst] = nu;
+      cb[sh[q].dst] = nb;
+    } while (++q < e && sh[q].action == c);
+    csu[c] += gu;
+    csb[c] += gb;
+  }
+  n_touched_ = nt;
+  return su + D * sb;
 }
 
 void TdLearner::refresh() noexcept {
@@ -341,11 +459,30 @@ TdLearner::Choice TdLearner::select(double epsilon, Rng& rng) noexcept {
   const double* const sb = sb_.data();
   double* const qv = qv_.data();
   const double D = D_;
-  double best = 0.0, floor = 0.0;
+  const bool expected = algo_ == TdAlgorithm::expected_sarsa;
+  double best = 0.0, floor = 0.0, sum_all = 0.0;
   std::size_t arg_best = 0;
   auto all_values = [&] {
     ++stats_.greedy;
-    for (std::size_t a = 0; a < S; ++a) qv[a] = su[a] + D * sb[a];  // Q(s, a)
+    if (expected) {
+      // Q(s, a), and Expected Sarsa's sum over all actions in four chains in the same pass (a
+      // 60-add chain would cost more than the rest of the target).
+      double s4[4] = {0.0, 0.0, 0.0, 0.0};
+      std::size_t a = 0;
+      for (; a + 4 <= A; a += 4)
+        for (std::size_t k = 0; k < 4; ++k) {
+          qv[a + k] = su[a + k] + D * sb[a + k];
+          s4[k] += qv[a + k];
+        }
+      for (; a < A; ++a) {
+        qv[a] = su[a] + D * sb[a];
+        s4[0] += qv[a];
+      }
+      for (; a < S; ++a) qv[a] = su[a] + D * sb[a];
+      sum_all = (s4[0] + s4[1]) + (s4[2] + s4[3]);
+    } else {
+      for (std::size_t a = 0; a < S; ++a) qv[a] = su[a] + D * sb[a];  // Q(s, a)
+    }
     // The maximum (exact in any order) and where it is, in four independent chains.
     double m[4] = {qv[0], qv[0], qv[0], qv[0]};
     std::size_t im[4] = {0, 0, 0, 0};
@@ -370,7 +507,14 @@ TdLearner::Choice TdLearner::select(double epsilon, Rng& rng) noexcept {
       }
     floor = best - tie_tolerance * (1.0 + std::fabs(best));
   };
+  // The size of the greedy set (Expected Sarsa needs it at every step; the others only to break ties).
+  std::size_t ties = 0;
+  auto count_ties = [&] {
+    for (std::size_t a = 0; a < A; ++a)
+      if (qv[a] >= floor) ++ties;  // almost always only at arg_best: predictable
+  };
   if (needs_all_) all_values();
+  if (expected) count_ties();
   Choice c{};
   if (epsilon > 0.0 && rng.uniform() < epsilon) {
     c.action = static_cast<std::size_t>(rng.below(A));
@@ -379,9 +523,8 @@ TdLearner::Choice TdLearner::select(double epsilon, Rng& rng) noexcept {
   } else {
     if (!needs_all_) all_values();
     // Uniformly random tie-breaking among the actions within rounding noise of the best.
-    std::size_t arg = arg_best, ties = 0;
-    for (std::size_t a = 0; a < A; ++a)
-      if (qv[a] >= floor) ++ties;  // almost always only at arg_best: predictable
+    std::size_t arg = arg_best;
+    if (!expected) count_ties();
     if (ties > 1) {
       auto k = rng.below(ties);
       for (std::size_t a = 0; a < A; ++a)
@@ -401,23 +544,14 @@ TdLearner::Choice TdLearner::select(double epsilon, Rng& rng) noexcept {
       break;
     case TdAlgorithm::expected_sarsa: {
       // The greedy mean: almost always one action (then it is the maximum), else summed in index order.
-      std::size_t n_g = 0;
-      for (std::size_t a = 0; a < A; ++a) n_g += qv[a] >= floor;
       double mean_g = best;
-      if (n_g > 1) {
+      if (ties > 1) {
         double sum_g = 0.0;
         for (std::size_t a = 0; a < A; ++a)
           if (qv[a] >= floor) sum_g += qv[a];
-        mean_g = sum_g / static_cast<double>(n_g);
+        mean_g = sum_g / static_cast<double>(ties);
       }
       if (epsilon > 0.0) {
-        // Mean over all actions in four chains (a 60-add chain would cost more than the rest of the target).
-        double s4[4] = {0.0, 0.0, 0.0, 0.0};
-        std::size_t a4 = 0;
-        for (; a4 + 4 <= A; a4 += 4)
-          for (std::size_t k = 0; k < 4; ++k) s4[k] += qv[a4 + k];
-        for (; a4 < A; ++a4) s4[0] += qv[a4];
-        const double sum_all = (s4[0] + s4[1]) + (s4[2] + s4[3]);
         c.target = (1.0 - epsilon) * mean_g + epsilon * (sum_all / static_cast<double>(A));
       } else {
         c.target = mean_g;
@@ -439,7 +573,7 @@ void TdLearner::rebase() noexcept {
     u_[i] += b_[i] * D;
     b_[i] *= p;
     if (b_[i] != 0.0) touched_[keep++] = i;
-    else live_[i] = 0;
+    else if (!live_.empty()) clear_live(live_.data(), i);
   }
   n_touched_ = keep;
   // Same operations on the cached copies (cells without a trace have b = 0 and do not change).
@@ -459,7 +593,7 @@ void TdLearner::cut() {
     const auto i = touched_[k];
     u_[i] += b_[i] * D;
     b_[i] = 0.0;
-    live_[i] = 0;
+    if (!live_.empty()) clear_live(live_.data(), i);
     if (!(std::fabs(u_[i]) <= s_.max_abs)) diverged("a weight", u_[i]);
   }
   update_rows(cu_.data(), cb_.data(), cu_.size(), D, 0.0, true);
@@ -479,7 +613,7 @@ void TdLearner::fold() {
     const auto i = touched_[k];
     u_[i] += b_[i] * D;
     b_[i] = 0.0;
-    live_[i] = 0;
+    if (!live_.empty()) clear_live(live_.data(), i);
     if (!(std::fabs(u_[i]) <= s_.max_abs)) diverged("a weight", u_[i]);
   }
   n_touched_ = 0;
@@ -493,6 +627,15 @@ double TdLearner::run_episode(Episode& ep, std::span<const double> x0, double ep
   if (ep.terminated) return 0.0;
   const double gamma = s_.gamma, alpha = s_.alpha;
   const bool dutch = algo_ == TdAlgorithm::true_online_sarsa;
+  // True online on a dense coder defers each step's correction -alpha (Q - Q_old) x to the next
+  // step's visit (nothing reads w in between but a rebase, which applies it first).
+  const bool fuse = dutch && !coder_.hashed();
+  Pending pend{};
+  bool pending = false;
+  auto flush = [&] {
+    if (pending) shift(pend.f, pend.sp, pend.action, pend.du);
+    pending = false;
+  };
   double ret = 0.0, q_old = 0.0;
   D_ = 0.0;
   p_t_ = 1.0;
@@ -505,7 +648,12 @@ double TdLearner::run_episode(Episode& ep, std::span<const double> x0, double ep
     // holds this step's decay, so alpha beta z_old.x = p * sum_b). A visit leaves w unchanged.
     // The rows are S's (refreshed when A was selected).
     double q;
-    if (dutch) {
+    if (fuse) {
+      // z.x from the running b sum of A, so Q(S, A) is read in the visit's pass.
+      const double db = alpha * (1.0 - p_t_ * sb_[a]) / p_t_;
+      q = pending ? dutch_visit(pend, f_.data(), a, db) : visit_impl<true, false>(f_.data(), a, db, true);
+      pending = false;
+    } else if (dutch) {
       double sum_b = 0.0;
       q = read(f_.data(), a, sum_b);
       write(f_.data(), a, alpha * (1.0 - p_t_ * sum_b) / p_t_, true);
@@ -544,7 +692,14 @@ double TdLearner::run_episode(Episode& ep, std::span<const double> x0, double ep
     if (!(std::fabs(delta) <= s_.max_abs)) diverged("the TD error", delta);
     if (dutch) {
       // w += alpha (delta + Q - Q_old) z - alpha (Q - Q_old) x, after Q(S', A') was read with the old w.
-      shift(f_.data(), have_next ? sp_prev_.data() : sp_.data(), a, alpha * (q - q_old));
+      const double du = alpha * (q - q_old);
+      const std::uint64_t* const sp_s = have_next ? sp_prev_.data() : sp_.data();
+      if (fuse && !end) {
+        pend = Pending{f_.data(), sp_s, a, du};  // f_ and sp_prev_ stay untouched until then
+        pending = true;
+      } else {
+        shift(f_.data(), sp_s, a, du);
+      }
       D_ += (delta + q - q_old) * p_t_;
       q_old = c.q;
     } else {
@@ -555,7 +710,10 @@ double TdLearner::run_episode(Episode& ep, std::span<const double> x0, double ep
       cut();  // Watkins: an exploratory action cuts every trace
     } else {
       p_t_ *= beta_;
-      if (p_t_ < rebase_below) rebase();
+      if (p_t_ < rebase_below) {
+        flush();
+        rebase();
+      }
     }
     a = c.action;
     std::swap(f_, f_next_);

@@ -74,6 +74,19 @@ class TdLearner {
   void write(const TileCoder::Index* f, std::size_t a, double db, bool add) noexcept;
   // w_i -= du on every feature of f (action a at state parts sp, which may differ from the rows').
   void shift(const TileCoder::Index* f, const std::uint64_t* sp, std::size_t a, double du) noexcept;
+  // A true-online correction w -= du on the features f of (S, action), deferred to the next visit
+  // (sp: S's state parts). The pointers are f_next_ and sp_prev_ at that visit.
+  struct Pending {
+    const TileCoder::Index* f;
+    const std::uint64_t* sp;
+    std::size_t action;
+    double du;
+  };
+  // The pending correction and the dutch visit of (S, a) with b += db (dense coders), in one pass;
+  // returns Q(S, a) with the correction applied.
+  double dutch_visit(const Pending& pend, const TileCoder::Index* f, std::size_t a, double db) noexcept;
+  template <bool Hashed>
+  void shift_impl(const TileCoder::Index* f, const std::uint64_t* sp, std::size_t a, double du) noexcept;
   void rebase() noexcept;
   void cut();                                // Watkins: u += b D, b = 0 over live traces mid-episode
   void fold();                               // the same at the end of an episode
@@ -87,7 +100,9 @@ class TdLearner {
   bool needs_all_ = false;                   // target needs every action's value at every step
   double beta_;
   std::vector<double> u_, b_;
-  std::vector<std::uint8_t> live_;           // feature is in touched_
+  // True online only: one bit per feature, set while it is in touched_ (its b may return to
+  // exactly 0 while live; the other algorithms' b != 0 exactly when the feature is in touched_).
+  std::vector<std::uint64_t> live_;
   std::vector<TileCoder::Index> touched_;    // [0, n_touched_): features with a live trace
   std::size_t n_touched_ = 0;
   double D_ = 0.0, p_t_ = 1.0;
@@ -106,7 +121,7 @@ class TdLearner {
   bool sums_valid_ = false;
   unsigned since_exact_ = 0;
   // Per action a: the cached copies of a's cells held by other actions sharing the cell in a dense
-  // tiling ([share_begin_[a], share_begin_[a + 1]) of share_).
+  // tiling ([share_begin_[a], share_begin_[a + 1]) of share_, grouped by the other action).
   struct Share {
     std::uint32_t src, dst;     // cu_ index of a's copy and of the other action's copy
     std::uint32_t action;       // the other action
