@@ -20,4 +20,28 @@ void block_sums(const double* cu, std::size_t tilings, std::size_t stride, doubl
 void regather_row(const double* ub, const double* bb, const std::uint64_t* off, std::size_t n, double* cu, double* cb,
                   double* su, double* sb) noexcept;
 
+/// max(q[0], ..., q[n - 1]) (n >= 1), in four independent chains (the maximum is exact in any order).
+inline double max_value(const double* q, std::size_t n) noexcept {
+  double m[4] = {q[0], q[0], q[0], q[0]};
+  std::size_t a = 0;
+  for (; a + 4 <= n; a += 4)
+    for (std::size_t k = 0; k < 4; ++k) m[k] = q[a + k] > m[k] ? q[a + k] : m[k];
+  for (; a < n; ++a) m[0] = q[a] > m[0] ? q[a] : m[0];
+  const double x = m[0] > m[1] ? m[0] : m[1], y = m[2] > m[3] ? m[2] : m[3];
+  return x > y ? x : y;
+}
+
+/// The number of q[a] >= floor (a < n) in `count`; returns the last such a (0 if none). One
+/// branch-free pass: with count == 1 that is the argmax, so no index is tracked while maximising.
+inline std::size_t count_at_least(const double* q, std::size_t n, double floor, std::size_t& count) noexcept {
+  std::size_t c = 0, last = 0;
+  for (std::size_t a = 0; a < n; ++a) {
+    const bool in = q[a] >= floor;
+    c += in;
+    last = in ? a : last;
+  }
+  count = c;
+  return last;
+}
+
 }  // namespace mdp::rl::detail

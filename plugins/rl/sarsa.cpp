@@ -235,34 +235,12 @@ std::size_t SarsaLearner::select(const std::uint64_t* sp, double epsilon, Rng& r
     ++stats_.greedy;
     double* const qa = qa_.data();
     for (std::size_t a = 0; a < S; ++a) qa[a] = su[a] + D * sb[a];  // Q(s, a)
-    // The maximum (exact in any order) and where it is, in four independent chains.
-    double m[4] = {qa[0], qa[0], qa[0], qa[0]};
-    std::size_t im[4] = {0, 0, 0, 0};
-    std::size_t a4 = 0;
-    for (; a4 + 4 <= A; a4 += 4)
-      for (std::size_t k = 0; k < 4; ++k)
-        if (qa[a4 + k] > m[k]) {
-          m[k] = qa[a4 + k];
-          im[k] = a4 + k;
-        }
-    for (; a4 < A; ++a4)
-      if (qa[a4] > m[0]) {
-        m[0] = qa[a4];
-        im[0] = a4;
-      }
-    double best = m[0];
-    arg = im[0];
-    for (std::size_t k = 1; k < 4; ++k)
-      if (m[k] > best) {
-        best = m[k];
-        arg = im[k];
-      }
+    const double best = detail::max_value(qa, A);
     // Uniformly random tie-breaking among the actions within rounding noise of the best (ties are
     // common while weights are still 0; the lazy representation's rounding must not decide).
     const double floor = best - tie_tolerance * (1.0 + std::fabs(best));
     std::size_t ties = 0;
-    for (std::size_t a = 0; a < A; ++a)
-      if (qa[a] >= floor) ++ties;  // almost always only at arg: predictable
+    arg = detail::count_at_least(qa, A, floor, ties);  // the only one when ties == 1
     if (ties > 1) {
       auto k = rng.below(ties);
       for (std::size_t a = 0; a < A; ++a)

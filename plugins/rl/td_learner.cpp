@@ -483,36 +483,12 @@ TdLearner::Choice TdLearner::select(double epsilon, Rng& rng) noexcept {
     } else {
       for (std::size_t a = 0; a < S; ++a) qv[a] = su[a] + D * sb[a];  // Q(s, a)
     }
-    // The maximum (exact in any order) and where it is, in four independent chains.
-    double m[4] = {qv[0], qv[0], qv[0], qv[0]};
-    std::size_t im[4] = {0, 0, 0, 0};
-    std::size_t a4 = 0;
-    for (; a4 + 4 <= A; a4 += 4)
-      for (std::size_t k = 0; k < 4; ++k)
-        if (qv[a4 + k] > m[k]) {
-          m[k] = qv[a4 + k];
-          im[k] = a4 + k;
-        }
-    for (; a4 < A; ++a4)
-      if (qv[a4] > m[0]) {
-        m[0] = qv[a4];
-        im[0] = a4;
-      }
-    best = m[0];
-    arg_best = im[0];
-    for (std::size_t k = 1; k < 4; ++k)
-      if (m[k] > best) {
-        best = m[k];
-        arg_best = im[k];
-      }
+    best = detail::max_value(qv, A);
     floor = best - tie_tolerance * (1.0 + std::fabs(best));
   };
   // The size of the greedy set (Expected Sarsa needs it at every step; the others only to break ties).
   std::size_t ties = 0;
-  auto count_ties = [&] {
-    for (std::size_t a = 0; a < A; ++a)
-      if (qv[a] >= floor) ++ties;  // almost always only at arg_best: predictable
-  };
+  auto count_ties = [&] { arg_best = detail::count_at_least(qv, A, floor, ties); };  // the argmax when ties == 1
   if (needs_all_) all_values();
   if (expected) count_ties();
   Choice c{};
@@ -523,8 +499,8 @@ TdLearner::Choice TdLearner::select(double epsilon, Rng& rng) noexcept {
   } else {
     if (!needs_all_) all_values();
     // Uniformly random tie-breaking among the actions within rounding noise of the best.
-    std::size_t arg = arg_best;
     if (!expected) count_ties();
+    std::size_t arg = arg_best;
     if (ties > 1) {
       auto k = rng.below(ties);
       for (std::size_t a = 0; a < A; ++a)
