@@ -42,7 +42,8 @@ SarsaLearner::SarsaLearner(const Problem& problem, TileCoder coder, const SarsaS
   if (!(s_.alpha > 0) || !std::isfinite(s_.alpha)) throw Error("sarsa: alpha must be positive");
   // Features with a live trace are distinct, so at most size(); and at most tilings per step.
   const auto per_episode = static_cast<std::uint64_t>(problem.horizon() + 1) * coder_.tilings();
-  touched_.resize(static_cast<std::size_t>(std::min<std::uint64_t>(coder_.size(), per_episode)));
+  // One spare slot: a visit stores every feature at touched_[n_touched_] and counts only new ones.
+  touched_.resize(static_cast<std::size_t>(std::min<std::uint64_t>(coder_.size(), per_episode)) + 1);
 }
 
 void SarsaLearner::set_weights(std::span<const double> w) {
@@ -111,7 +112,10 @@ double SarsaLearner::visit_impl(const TileCoder::Index* f, std::size_t a) noexce
       sb += bi;
     }
     const double w = ui + bi * D;
-    if (bi == 0.0) touched[nt++] = i;  // capacity: at most min(weights, tilings x horizon) distinct features
+    // A new trace (b was 0) joins the list; branch-free, since whether it is new is unpredictable.
+    // Capacity: at most min(weights, tilings x horizon) distinct features, plus the spare slot.
+    touched[nt] = i;
+    nt += bi == 0.0;
     const double nb = acc ? bi + c : c;
     const double nu = w - nb * D;
     b[i] = nb;

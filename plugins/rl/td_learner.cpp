@@ -130,7 +130,8 @@ TdLearner::TdLearner(const Problem& problem, TileCoder coder, const SarsaSetting
   share_begin_.push_back(static_cast<std::uint32_t>(share_.size()));
   // Live traces are distinct features, at most tilings per step of an episode.
   const auto per_episode = static_cast<std::uint64_t>(problem.horizon() + 1) * coder_.tilings();
-  touched_.resize(static_cast<std::size_t>(std::min<std::uint64_t>(coder_.size(), per_episode)));
+  // One spare slot: visits store every feature at touched_[n_touched_] and count only new ones.
+  touched_.resize(static_cast<std::size_t>(std::min<std::uint64_t>(coder_.size(), per_episode)) + 1);
   invalidate();
 }
 
@@ -206,11 +207,15 @@ double TdLearner::visit_impl(const TileCoder::Index* f, std::size_t a, double db
     const double w = ui + bi * D;
     const double nb = add ? bi + db : db;
     const double nu = w - nb * D;
-    // b != 0 implies a live trace. Only dutch traces can return to exactly 0 while live (an
-    // increment may be negative), so only they consult the flags.
-    if (bi == 0.0 && nb != 0.0 && (!dutch || !test_live(live, i))) {
-      if (dutch) set_live(live, i);
-      touched[nt++] = i;  // capacity: at most min(weights, tilings x horizon) distinct features
+    // A new trace (b was 0) joins the list. b != 0 implies a live trace; only dutch traces can
+    // return to exactly 0 while live (an increment may be negative), so only they consult the flags.
+    // Capacity: at most min(weights, tilings x horizon) distinct features, plus the spare slot.
+    if (!dutch) {
+      touched[nt] = i;  // branch-free: whether the trace is new is unpredictable
+      nt += bi == 0.0 && nb != 0.0;
+    } else if (bi == 0.0 && nb != 0.0 && !test_live(live, i)) {
+      set_live(live, i);
+      touched[nt++] = i;
     }
     u[i] = nu;
     b[i] = nb;
@@ -343,10 +348,11 @@ double TdLearner::dutch_visit(const Pending& pend, const TileCoder::Index* f, st
     const double w = ui + bi * D;
     const double nb = bi + db;
     const double nu = w - nb * D;
-    if (bi == 0.0 && nb != 0.0 && !test_live(live, j)) {  // as visit_impl
-      set_live(live, j);
-      touched[nt++] = j;
-    }
+    // As visit_impl, branch-free (whether the trace is new is unpredictable).
+    const bool fresh = (bi == 0.0) & (nb != 0.0) & !test_live(live, j);
+    live[j >> 6] |= std::uint64_t{fresh} << (j & 63);
+    touched[nt] = j;
+    nt += fresh;
     u[j] = nu;
     b[j] = nb;
     cu[k] = nu;
