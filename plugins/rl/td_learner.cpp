@@ -364,8 +364,9 @@ double TdLearner::dutch_visit(const Pending& pend, const TileCoder::Index* f, st
   csu[a] += dsu;
   csb[a] += dsb;
   const Share* const sh = share_.data();
-  // Copies of the corrected cells that are not also visited ones (those are a's below).
-  for (std::uint32_t q = share_begin_[ap], e = share_begin_[ap + 1]; q < e;) {
+  // Copies of the corrected cells that are not also visited ones (those are a's below). With the
+  // same action there are none: in a tiling whose row is unchanged the cell is the visited one.
+  for (std::uint32_t q = share_begin_[ap], e = ap == a ? q : share_begin_[ap + 1]; q < e;) {
     const std::uint32_t c = sh[q].action;
     double gu = 0.0;
     do {
