@@ -16,6 +16,7 @@
 #include "mdp/optim/tune.hpp"
 #include "mdp/parallel.hpp"
 #include "mdp/plugins/dp.hpp"
+#include "mdp/plugins/rl/sarsa.hpp"
 #include "mdp/plugins/rl/train.hpp"
 #include "mdp/progress.hpp"
 #include "compare_solvers.hpp"
@@ -502,10 +503,27 @@ void run_compare(Context& ctx, const CompareOptions& o) {
       dat += fmt::format(" {}_mean {}_lo {}_hi", col, col, col);
     }
     dat += "\n";
-    double eps_switch = -1;
+    // The ε switch where the schedule puts it (the curve's rows only bracket it between two
+    // evaluations); the last row before the change when the solver section does not say.
+    double eps_switch = -1, eps_switch_row = -1;
     const int ecol = c0.col("epsilon");
+    try {
+      const auto sn = P->config().resolved["solver"];
+      rl::SarsaConfig sc;
+      if (sn && sn["episodes"]) {
+        sc.episodes = sn["episodes"].as<long>();
+        if (sn["epsilon_until"]) sc.epsilon_until = sn["epsilon_until"].as<double>();
+        if (sn["epsilon_until_episode"]) sc.epsilon_until_episode = sn["epsilon_until_episode"].as<long>();
+        eps_switch = static_cast<double>(sc.epsilon_switch());
+      }
+    } catch (const std::exception&) {
+    }
     for (std::size_t r = 0; r < c0.rows.size(); ++r) {
-      if (ecol >= 0 && r > 0 && eps_switch < 0 && c0.rows[r][ecol] != c0.rows[r - 1][ecol]) eps_switch = c0.rows[r - 1][0];
+      if (ecol >= 0 && r > 0 && eps_switch_row < 0 && c0.rows[r][ecol] != c0.rows[r - 1][ecol]) {
+        eps_switch_row = c0.rows[r - 1][0];
+        // Drawn only where the curve shows the change, at the schedule's episode when it agrees.
+        if (!(eps_switch >= eps_switch_row && eps_switch <= c0.rows[r][0])) eps_switch = eps_switch_row;
+      }
       dat += fmt::format("{}", c0.rows[r][0]);
       for (const auto& [col, label] : panels) {
         std::vector<double> v;
@@ -517,6 +535,7 @@ void run_compare(Context& ctx, const CompareOptions& o) {
       }
       dat += "\n";
     }
+    if (eps_switch_row < 0) eps_switch = -1;  // no change of ε in the curve
     write_atomic(plots / "learning_curve.dat", dat);
     std::string body = fmt::format("set multiplot layout {},1 title 'Sarsa(λ) learning curve on the test scenarios ({} seeds)'\n",
                                    panels.size(), o.seeds);

@@ -275,6 +275,10 @@ TEST(Compare, QuickRunWritesEveryOutputWellFormed) {
   std::vector<std::string> plots{"learning_curve", "cooldown", "warmup", "solver_benchmark"};
   if (B.alpha) plots.push_back("alpha");
   for (const auto& p : plots) expect_plot(out / "plots", p);
+  // The ε switch is marked where the schedule puts it (epsilon_until 0.95 of the episodes), not at
+  // the evaluation row before it.
+  const auto gp = slurp(out / "plots" / "learning_curve.gp");
+  EXPECT_NE(gp.find(fmt::format("set arrow 1 from {}, graph 0", std::lround(0.95 * B.episodes))), std::string::npos) << gp;
   if (B.alpha) {
     const auto a = parse_json(out / "alpha.json");
     EXPECT_EQ(a.size(), 7u);
