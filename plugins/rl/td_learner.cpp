@@ -228,8 +228,18 @@ double TdLearner::visit_impl(const TileCoder::Index* f, std::size_t a, double db
   }
   csu[a] += dsu;
   csb[a] += dsb;
-  // Other actions' copies of the cells just written (actions sharing a cell in some tiling); one
-  // running-sum update per other action, not a chain of read-modify-writes through memory.
+  copy_to_sharers(a);
+  n_touched_ = nt;
+  return su + D * sb;
+}
+
+void TdLearner::copy_to_sharers(std::size_t a) noexcept {
+  // Other actions' copies of a's cells (actions sharing a cell in some tiling); one running-sum
+  // update per other action, not a chain of read-modify-writes through memory.
+  double* const cu = cu_.data();
+  double* const cb = cb_.data();
+  double* const csu = su_.data();
+  double* const csb = sb_.data();
   const Share* const sh = share_.data();
   for (std::uint32_t j = share_begin_[a], e = share_begin_[a + 1]; j < e;) {
     const std::uint32_t c = sh[j].action;
@@ -244,8 +254,6 @@ double TdLearner::visit_impl(const TileCoder::Index* f, std::size_t a, double db
     csu[c] += gu;
     csb[c] += gb;
   }
-  n_touched_ = nt;
-  return su + D * sb;
 }
 
 void TdLearner::write(const TileCoder::Index* f, std::size_t a, double db, bool add) noexcept {
@@ -378,19 +386,7 @@ double TdLearner::dutch_visit(const Pending& pend, const TileCoder::Index* f, st
     } while (++q < e && sh[q].action == c);
     csu[c] += gu;
   }
-  for (std::uint32_t q = share_begin_[a], e = share_begin_[a + 1]; q < e;) {
-    const std::uint32_t c = sh[q].action;
-    double gu = 0.0, gb = 0.0;
-    do {
-      const double nu = cu[sh[q].src], nb = cb[sh[q].src];
-      gu += nu - cu[sh[q].dst];
-      gb += nb - cb[sh[q].dst];
-      cu[sh[q].dst] = nu;
-      cb[sh[q].dst] = nb;
-    } while (++q < e && sh[q].action == c);
-    csu[c] += gu;
-    csb[c] += gb;
-  }
+  copy_to_sharers(a);
   n_touched_ = nt;
   return su + D * sb;
 }

@@ -71,6 +71,7 @@ class TdLearner {
   template <bool Read, bool Hashed>
   double visit_impl(const TileCoder::Index* f, std::size_t a, double db, bool add) noexcept;
   double read_write(const TileCoder::Index* f, std::size_t a, double db, bool add) noexcept;
+  void copy_to_sharers(std::size_t a) noexcept;  // a's cells (u, b) to the actions sharing them
   void write(const TileCoder::Index* f, std::size_t a, double db, bool add) noexcept;
   // w_i -= du on every feature of f (action a at state parts sp, which may differ from the rows').
   void shift(const TileCoder::Index* f, const std::uint64_t* sp, std::size_t a, double du) noexcept;
