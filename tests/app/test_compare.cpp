@@ -5,6 +5,7 @@
 #include <cmath>
 #include <map>
 #include <set>
+#include <sstream>
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
@@ -276,9 +277,27 @@ TEST(Compare, QuickRunWritesEveryOutputWellFormed) {
   if (B.alpha) plots.push_back("alpha");
   for (const auto& p : plots) expect_plot(out / "plots", p);
   // The ε switch is marked where the schedule puts it (epsilon_until 0.95 of the episodes), not at
-  // the evaluation row before it.
-  const auto gp = slurp(out / "plots" / "learning_curve.gp");
-  EXPECT_NE(gp.find(fmt::format("set arrow 1 from {}, graph 0", std::lround(0.95 * B.episodes))), std::string::npos) << gp;
+  // the evaluation row before it, and only when the curve shows ε changing (with few episodes it
+  // may have a single row).
+  {
+    const auto gp = slurp(out / "plots" / "learning_curve.gp");
+    std::istringstream csv(slurp(out / "rl" / "seed1" / "learning_curve.csv"));
+    std::string line;
+    std::getline(csv, line);
+    ASSERT_EQ(line.rfind("episode,epsilon,", 0), 0u) << line;
+    std::set<std::string> eps;
+    while (std::getline(csv, line))
+      if (!line.empty()) eps.insert(split(line, ',').at(1));
+    const auto arrow = fmt::format("set arrow 1 from {}, graph 0", std::lround(0.95 * B.episodes));
+    if (eps.size() > 1) {
+      EXPECT_NE(gp.find(arrow), std::string::npos) << gp;
+    } else {
+      EXPECT_EQ(gp.find("set arrow 1"), std::string::npos) << gp;
+    }
+    if (!sanitized()) {
+      EXPECT_GT(eps.size(), 1u);  // the Release budget's curve does show it
+    }
+  }
   if (B.alpha) {
     const auto a = parse_json(out / "alpha.json");
     EXPECT_EQ(a.size(), 7u);

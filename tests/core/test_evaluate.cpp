@@ -3,11 +3,13 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <mutex>
 #include <set>
 #include <stdexcept>
+#include <thread>
 
 #include "mdp/controllers.hpp"
 #include "mdp/evaluate.hpp"
@@ -108,18 +110,26 @@ TEST(ParallelFor, EachIndexExactlyOnce) {
 }
 
 TEST(ParallelFor, ExceptionsReachTheCallerAndStopTheWork) {
+  // The other items sleep, so the throwing worker gets the CPU and the test does not race it: with
+  // the work abandoned, a few dozen items run; without, all 2,000 (0.1 s on 4 threads). Trivial
+  // items could all finish while a sanitizer build is still unwinding the exception.
+  constexpr int n = 2000;
   for (int threads : {1, 4}) {
     std::atomic<int> calls{0};
     try {
-      parallel_for(100000, threads, [&](std::size_t i, int) {
+      parallel_for(n, threads, [&](std::size_t i, int) {
         calls.fetch_add(1);
         if (i == 37) throw NumericError("scenario 37 diverged");
+        std::this_thread::sleep_for(std::chrono::microseconds(200));
       });
       ADD_FAILURE() << "no exception";
     } catch (const NumericError& e) {
       EXPECT_STREQ(e.what(), "scenario 37 diverged");
     }
-    EXPECT_LT(calls.load(), 100000) << threads;  // the remaining work was abandoned
+    EXPECT_LT(calls.load(), n) << threads;  // the remaining work was abandoned
+    if (threads == 1) {
+      EXPECT_EQ(calls.load(), 38);  // in order: the items up to and including the throwing one
+    }
   }
   // The first of several exceptions wins; the type survives.
   EXPECT_THROW(parallel_for(50, 4, [](std::size_t i, int) { if (i % 2) throw std::out_of_range("odd"); }),
