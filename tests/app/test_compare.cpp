@@ -292,7 +292,7 @@ TEST(Compare, QuickRunWritesEveryOutputWellFormed) {
     if (eps.size() > 1) {
       EXPECT_NE(gp.find(arrow), std::string::npos) << gp;
     } else {
-      EXPECT_EQ(gp.find("set arrow 1"), std::string::npos) << gp;
+      EXPECT_EQ(gp.find("set arrow 1 from"), std::string::npos) << gp;  // ("unset arrow 1" is always there)
     }
     if (!sanitized()) {
       EXPECT_GT(eps.size(), 1u);  // the Release budget's curve does show it
