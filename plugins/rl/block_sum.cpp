@@ -142,6 +142,69 @@ void regather_row(const double* ub, const double* bb, const std::uint64_t* off, 
   f(ub, bb, off, n, cu, cb, su, sb);
 }
 
+void refresh_rows(const Rows& r, const std::uint64_t* sp, bool& sums_valid, unsigned& since_exact,
+                  long& regathers) noexcept {
+  constexpr unsigned exact_every = 256;
+  const TileCoder& coder = r.coder;
+  const std::size_t A = coder.actions(), n = coder.tilings(), S = r.stride;
+  double* const su = r.su;
+  double* const sb = r.sb;
+  const double* const u = r.u;
+  const double* const b = r.b;
+  std::uint64_t* const csp = r.cached_sp;
+  if (!sums_valid) {
+    for (std::size_t t = 0; t < n; ++t) {
+      double* cu = r.cu + t * S;
+      double* cb = r.cb + t * S;
+      if (coder.tiling_hashed(t)) {
+        for (std::size_t a = 0; a < A; ++a) {
+          const auto i = coder.feature(t, sp[t], a);
+          cu[a] = u[i];
+          cb[a] = b[i];
+        }
+        continue;
+      }
+      ++regathers;
+      csp[t] = sp[t];
+      const double* ub = u + sp[t];
+      const double* bb = b + sp[t];
+      const std::uint64_t* off = coder.action_offsets(t);
+      for (std::size_t a = 0; a < A; ++a) {
+        cu[a] = ub[off[a]];
+        cb[a] = bb[off[a]];
+      }
+    }
+    block_sums(r.cu, r.cb, n, S, su, sb);
+    sums_valid = true;
+    since_exact = 0;
+    return;
+  }
+  const bool any_hashed = coder.hashed();
+  for (std::size_t t = 0; t < n; ++t) {
+    if (!any_hashed && csp[t] == sp[t]) continue;  // the common case: this tiling's row is current
+    double* cu = r.cu + t * S;
+    double* cb = r.cb + t * S;
+    if (any_hashed && coder.tiling_hashed(t)) {
+      for (std::size_t a = 0; a < A; ++a) {
+        const auto i = coder.feature(t, sp[t], a);
+        const double nu = u[i], nb = b[i];
+        su[a] += nu - cu[a];
+        sb[a] += nb - cb[a];
+        cu[a] = nu;
+        cb[a] = nb;
+      }
+    } else if (csp[t] != sp[t]) {
+      ++regathers;
+      csp[t] = sp[t];
+      regather_row(u + sp[t], b + sp[t], coder.action_offsets(t), A, cu, cb, su, sb);
+    }
+  }
+  if (++since_exact >= exact_every) {
+    block_sums(r.cu, r.cb, n, S, su, sb);
+    since_exact = 0;
+  }
+}
+
 void block_sums(const double* cu, const double* cb, std::size_t tilings, std::size_t stride, double* qa,
                 double* qb) noexcept {
   static const Fn f = pick<true>();  // chosen once; immutable afterwards

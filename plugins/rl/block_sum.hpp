@@ -3,6 +3,8 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "mdp/plugins/rl/tile_coder.hpp"
+
 namespace mdp::rl::detail {
 
 /// qa[j] = sum_t cu[t * stride + j] and qb[j] likewise, for j < stride (a multiple of 8), summed in
@@ -19,6 +21,29 @@ void block_sums(const double* cu, std::size_t tilings, std::size_t stride, doubl
 /// time), else scalar; the arithmetic is element-wise, so every version gives the same bits.
 void regather_row(const double* ub, const double* bb, const std::uint64_t* off, std::size_t n, double* cu, double* cb,
                   double* su, double* sb) noexcept;
+
+/// The learners' cached rows (sarsa.hpp, td_learner.hpp): per tiling t, row t of cu/cb (stride
+/// doubles) holds the (u, b) of every action's cell at state part cached_sp[t]; su/sb are the
+/// running per-action sums of the rows.
+struct Rows {
+  const TileCoder& coder;
+  const double* u;
+  const double* b;
+  std::size_t stride;
+  std::uint64_t* cached_sp;
+  double* cu;
+  double* cb;
+  double* su;
+  double* sb;
+};
+
+/// Makes the rows those of state parts sp. Without valid sums (episode start, new weights) every
+/// row is gathered and summed exactly in tiling order; otherwise dense rows whose state part
+/// changed are regathered (hashed ones always) and the sums move by the differences, recomputed
+/// exactly at least every 256 calls so their drift stays bounded for any lambda. `regathers`
+/// counts the dense rows gathered.
+void refresh_rows(const Rows& r, const std::uint64_t* sp, bool& sums_valid, unsigned& since_exact,
+                  long& regathers) noexcept;
 
 /// max(q[0], ..., q[n - 1]) (n >= 1), in four independent chains (the maximum is exact in any order).
 inline double max_value(const double* q, std::size_t n) noexcept {

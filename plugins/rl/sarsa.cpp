@@ -13,8 +13,6 @@ namespace mdp::rl {
 namespace {
 // Rebase when p drops below this: bounds the cancellation in u = w - b D to about 10 bits.
 constexpr double rebase_below = 1.0 / 1024.0;
-// The running action-value sums are recomputed exactly at least every this many selections.
-constexpr unsigned exact_every = 256;
 }  // namespace
 
 SarsaLearner::SarsaLearner(const Problem& problem, TileCoder coder, const SarsaSettings& settings)
@@ -161,68 +159,9 @@ double SarsaLearner::read_visit(const TileCoder::Index* f, std::size_t a) noexce
 }
 
 void SarsaLearner::refresh(const std::uint64_t* sp) noexcept {
-  const std::size_t A = coder_.actions(), n = coder_.tilings(), S = stride_;
-  double* const su = su_.data();
-  double* const sb = sb_.data();
-  const double* const u = u_.data();
-  const double* const b = b_.data();
-  if (!sums_valid_) {
-    // Episode start (or after new weights): gather every row and sum them exactly, in tiling order.
-    for (std::size_t t = 0; t < n; ++t) {
-      double* cu = cu_.data() + t * S;
-      double* cb = cb_.data() + t * S;
-      if (coder_.tiling_hashed(t)) {
-        for (std::size_t a = 0; a < A; ++a) {
-          const auto i = coder_.feature(t, sp[t], a);
-          cu[a] = u[i];
-          cb[a] = b[i];
-        }
-        continue;
-      }
-      ++stats_.regathers;
-      cached_sp_[t] = sp[t];
-      const double* ub = u + sp[t];
-      const double* bb = b + sp[t];
-      const std::uint64_t* off = coder_.action_offsets(t);
-      for (std::size_t a = 0; a < A; ++a) {
-        cu[a] = ub[off[a]];
-        cb[a] = bb[off[a]];
-      }
-    }
-    detail::block_sums(cu_.data(), cb_.data(), n, S, su, sb);
-    sums_valid_ = true;
-    since_exact_ = 0;
-    return;
-  }
-  // Rows whose state part changed are gathered again; the sums move by the differences.
-  const bool any_hashed = coder_.hashed();
-  std::uint64_t* const csp = cached_sp_.data();
-  for (std::size_t t = 0; t < n; ++t) {
-    if (!any_hashed && csp[t] == sp[t]) continue;  // the common case: this tiling's row is current
-    double* cu = cu_.data() + t * S;
-    double* cb = cb_.data() + t * S;
-    if (any_hashed && coder_.tiling_hashed(t)) {
-      for (std::size_t a = 0; a < A; ++a) {
-        const auto i = coder_.feature(t, sp[t], a);
-        const double nu = u[i], nb = b[i];
-        su[a] += nu - cu[a];
-        sb[a] += nb - cb[a];
-        cu[a] = nu;
-        cb[a] = nb;
-      }
-    } else if (cached_sp_[t] != sp[t]) {
-      ++stats_.regathers;
-      cached_sp_[t] = sp[t];
-      const double* ub = u + sp[t];
-      const double* bb = b + sp[t];
-      detail::regather_row(ub, bb, coder_.action_offsets(t), A, cu, cb, su, sb);
-    }
-  }
-  // Exact sums again now and then (rebases do it too), so the drift stays bounded for any lambda.
-  if (++since_exact_ >= exact_every) {
-    detail::block_sums(cu_.data(), cb_.data(), n, S, su, sb);
-    since_exact_ = 0;
-  }
+  detail::refresh_rows({coder_, u_.data(), b_.data(), stride_, cached_sp_.data(), cu_.data(), cb_.data(), su_.data(),
+                        sb_.data()},
+                       sp, sums_valid_, since_exact_, stats_.regathers);
 }
 
 std::size_t SarsaLearner::select(const std::uint64_t* sp, double epsilon, Rng& rng, double& q_out) noexcept {

@@ -12,7 +12,7 @@ namespace mdp::test {
 class TempDir {
  public:
   /// Creates TMPDIR/mdp-<tag>-XXXXXX.
-  explicit TempDir(const std::string& tag) {
+  explicit TempDir(const std::string& tag = "test") {
     std::string tmpl = (std::filesystem::temp_directory_path() / ("mdp-" + tag + "-XXXXXX")).string();
     if (!::mkdtemp(tmpl.data())) throw std::runtime_error("mkdtemp failed");
     path_ = tmpl;

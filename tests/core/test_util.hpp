@@ -11,6 +11,7 @@
 
 #include <gtest/gtest.h>
 
+#include "../common/temp_dir.hpp"
 #include "mdp/error.hpp"
 #include "mdp/io.hpp"
 
@@ -63,27 +64,6 @@ inline RunResult run(const std::string& command) {
 
 /// `mdp ARGS` (the binary under test), output captured.
 inline RunResult run_mdp(const std::string& args) { return run(std::string("'") + MDP_BINARY + "' " + args); }
-
-/// A fresh, empty directory under the system temporary directory (removed at destruction).
-class TempDir {
- public:
-  TempDir() {
-    std::string tmpl = (std::filesystem::temp_directory_path() / "mdp-test-XXXXXX").string();
-    if (!::mkdtemp(tmpl.data())) throw std::runtime_error("mkdtemp failed");
-    path_ = tmpl;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    std::filesystem::remove_all(path_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  const std::filesystem::path& path() const { return path_; }
-  std::filesystem::path operator/(const std::string& name) const { return path_ / name; }
-
- private:
-  std::filesystem::path path_;
-};
 
 /// Workload scale: tests shrink their loops under the sanitizers (MDP_SANITIZED=1).
 inline bool sanitized() {
