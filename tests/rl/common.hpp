@@ -1,5 +1,6 @@
 #pragma once
 // Shared helpers of the rl tests.
+#include <cstdlib>
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -49,6 +50,20 @@ inline std::filesystem::path temp_dir(const std::string& name) {
   std::filesystem::remove_all(d);
   std::filesystem::create_directories(d);
   return d;
+}
+
+/// Runs `mdp train ARGS --out DIR` (stderr to DIR/err.txt) in the background, sends it one SIGINT
+/// once training has begun (DIR/resolved.yaml exists; the handler is installed before it is
+/// written) and returns std::system's status. The signal goes to mdp itself: `timeout` would pass
+/// it on twice (to mdp and to its process group), and a second Ctrl-C ends the program at once,
+/// before the checkpoint. A watchdog kills mdp after 300 s.
+inline int interrupt_training(const std::string& args, const std::filesystem::path& dir) {
+  const std::string resolved = (dir / "resolved.yaml").string();
+  const std::string cmd = std::string("( '") + MDP_BINARY + "' train " + args + " --out '" + dir.string() + "' 2> '" +
+                          (dir / "err.txt").string() + "' & pid=$!; (sleep 300; kill -KILL $pid) >/dev/null 2>&1 & w=$!; " +
+                          "while [ ! -f '" + resolved + "' ] && kill -0 $pid 2>/dev/null; do sleep 0.05; done; " +
+                          "sleep 0.3; kill -INT $pid; wait $pid; rc=$?; kill $w 2>/dev/null; exit $rc )";
+  return std::system(cmd.c_str());
 }
 
 }  // namespace mdp::rl::test

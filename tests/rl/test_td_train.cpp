@@ -243,12 +243,9 @@ TEST(TdSolvers, TrainCommandWithEachSolver) {
 
 TEST(TdSolvers, CtrlCWritesACheckpoint) {
   const auto d = test::temp_dir("tsigint");
-  const std::string mdp = MDP_BINARY, yaml = std::string(MDP_SOURCE_DIR) + "/examples/mountaincar/mountaincar.yaml";
-  const std::string args = " --set solver.type=true-online-sarsa --set solver.traces=dutch --threads 1 --quiet";
-  const std::string cmd = "( timeout 300 " + mdp + " train " + yaml + args + " --episodes 2000000 --out " + d.string() +
-                          " 2> " + (d / "err.txt").string() + " & pid=$!; while [ ! -f " + (d / "resolved.yaml").string() +
-                          " ]; do sleep 0.05; done; sleep 0.3; kill -INT $pid; wait $pid; exit $? )";
-  const int rc = std::system(cmd.c_str());
+  const std::string yaml = std::string(MDP_SOURCE_DIR) + "/examples/mountaincar/mountaincar.yaml";
+  const int rc = test::interrupt_training(
+      yaml + " --set solver.type=true-online-sarsa --set solver.traces=dutch --threads 1 --quiet --episodes 2000000", d);
   ASSERT_TRUE(WIFEXITED(rc));
   EXPECT_EQ(WEXITSTATUS(rc), 130) << bytes(d / "err.txt");
   const auto ck = parse_checkpoint(bytes(d / "checkpoint.bin"), "ck", 9 * 9 * 3 * 8);

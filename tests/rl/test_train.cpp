@@ -221,13 +221,8 @@ TEST(TrainCommand, TrainsAndTheResultLoadsInSimulate) {
 
 TEST(TrainCommand, CtrlCWritesACheckpointAndExits) {
   const auto d = test::temp_dir("sigint");
-  const std::string mdp = MDP_BINARY, yaml = std::string(MDP_SOURCE_DIR) + "/examples/mountaincar/mountaincar.yaml";
-  // Interrupt once training has begun (resolved.yaml is written after the handler is installed).
-  const std::string cmd = "( timeout 300 " + mdp + " train " + yaml + " --episodes 2000000 --threads 1 --quiet --out " +
-                          d.string() + " 2> " + (d / "err.txt").string() + " & pid=$!; while [ ! -f " +
-                          (d / "resolved.yaml").string() + " ]; do sleep 0.05; done; sleep 0.3; kill -INT $pid; " +
-                          "wait $pid; exit $? )";
-  const int rc = std::system(cmd.c_str());
+  const std::string yaml = std::string(MDP_SOURCE_DIR) + "/examples/mountaincar/mountaincar.yaml";
+  const int rc = test::interrupt_training(yaml + " --episodes 2000000 --threads 1 --quiet", d);
   ASSERT_TRUE(WIFEXITED(rc));
   EXPECT_EQ(WEXITSTATUS(rc), 130) << bytes(d / "err.txt");
   EXPECT_TRUE(std::filesystem::exists(d / "checkpoint.bin"));
