@@ -25,7 +25,7 @@ struct BenchConfig {
 
 struct BenchRun {
   long steps = 0;
-  double seconds = 0.0;       ///< thread CPU time
+  double seconds = 0.0;  ///< thread CPU time
   double wall_seconds = 0.0;
   double checksum = 0.0;  ///< printed so the loop cannot be optimised away
 };
@@ -63,7 +63,8 @@ BenchRun transition_loop(const BenchConfig& c, bool random) {
     T.step(x, a, xn, info, step_rng);
     x.swap(xn);
   }
-  return {c.steps, cpu_seconds() - t0.cpu, std::chrono::duration<double>(Clock::now() - t0.wall).count(), x[0] + (info.empty() ? 0.0 : info[0])};
+  return {c.steps, cpu_seconds() - t0.cpu, std::chrono::duration<double>(Clock::now() - t0.wall).count(),
+          x[0] + (info.empty() ? 0.0 : info[0])};
 }
 
 /// Problem::step: transition, checks, out-of-bounds, reward; episodes restart over the test set.
@@ -103,16 +104,20 @@ BenchRun sarsa_loop(const BenchConfig& c) {
     p.sample_start(starts, x0);
     sum += learner.run_episode(ep, x0, cfg.epsilon, explore);
   }
-  return {learner.stats().steps, cpu_seconds() - t0.cpu, std::chrono::duration<double>(Clock::now() - t0.wall).count(), sum};
+  return {learner.stats().steps, cpu_seconds() - t0.cpu, std::chrono::duration<double>(Clock::now() - t0.wall).count(),
+          sum};
 }
 
 std::vector<BenchSection> bench_sections() {
   return {
-      {"transition-fixed", "Transition::step, one fixed action", [](const BenchConfig& c) { return transition_loop(c, false); }},
-      {"transition-random", "Transition::step, uniform random actions", [](const BenchConfig& c) { return transition_loop(c, true); }},
+      {"transition-fixed", "Transition::step, one fixed action",
+       [](const BenchConfig& c) { return transition_loop(c, false); }},
+      {"transition-random", "Transition::step, uniform random actions",
+       [](const BenchConfig& c) { return transition_loop(c, true); }},
       {"problem-fixed", "Problem::step (transition + reward + checks), fixed action",
        [](const BenchConfig& c) { return problem_loop(c, false); }},
-      {"problem-random", "Problem::step, uniform random actions", [](const BenchConfig& c) { return problem_loop(c, true); }},
+      {"problem-random", "Problem::step, uniform random actions",
+       [](const BenchConfig& c) { return problem_loop(c, true); }},
       {"sarsa-learn", "sarsa-lambda learning step (act + learn + simulate), the solver's epsilon", sarsa_loop},
   };
 }
@@ -130,9 +135,11 @@ void add_bench_command(CLI::App& app, Context& ctx) {
   auto o = std::make_shared<Opts>();
   auto* cmd = app.add_subcommand("bench", "steps per second of the problem's inner loops (one core)");
   add_problem_options(*cmd, o->problem);
-  cmd->add_option("--steps", o->steps, "steps per timed run (default 2e7)")->check(CLI::Range(1L, std::numeric_limits<long>::max()));
+  cmd->add_option("--steps", o->steps, "steps per timed run (default 2e7)")
+      ->check(CLI::Range(1L, std::numeric_limits<long>::max()));
   cmd->add_option("--action", o->action, "fixed action index (default: the problem's initial_action)");
-  cmd->add_option("--repeat", o->repeat, "timed runs per section; the fastest is reported (default 3)")->check(CLI::Range(1, 1000));
+  cmd->add_option("--repeat", o->repeat, "timed runs per section; the fastest is reported (default 3)")
+      ->check(CLI::Range(1, 1000));
   cmd->add_option("--only", o->only, "run only these sections (repeatable)");
   cmd->callback([&ctx, o] {
     auto p = load_problem(ctx, o->problem);
@@ -146,10 +153,12 @@ void add_bench_command(CLI::App& app, Context& ctx) {
         throw Error(fmt::format("--only {}: no such section", name));
     std::string act;
     const auto av = p->actions().values(action);
-    for (std::size_t d = 0; d < av.size(); ++d) act += fmt::format("{}{}={}", d ? "," : "", p->actions().dim(d).name, av[d]);
-    fmt::print("problem {}  fixed action {} ({})  {} steps x {} runs, best reported\n", p->name(), action, act, o->steps,
-               o->repeat);
-    fmt::print("{:<20} {:>14} {:>10} {:>14}  {}\n", "section", "steps/s (cpu)", "ns/step", "steps/s (wall)", "checksum");
+    for (std::size_t d = 0; d < av.size(); ++d)
+      act += fmt::format("{}{}={}", d ? "," : "", p->actions().dim(d).name, av[d]);
+    fmt::print("problem {}  fixed action {} ({})  {} steps x {} runs, best reported\n", p->name(), action, act,
+               o->steps, o->repeat);
+    fmt::print("{:<20} {:>14} {:>10} {:>14}  {}\n", "section", "steps/s (cpu)", "ns/step", "steps/s (wall)",
+               "checksum");
     for (const auto& s : sections) {
       if (!o->only.empty() && std::find(o->only.begin(), o->only.end(), s.name) == o->only.end()) continue;
       BenchRun best;

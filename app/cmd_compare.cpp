@@ -18,7 +18,8 @@ namespace mdp::app {
 
 void add_compare_command(CLI::App& app, Context& ctx) {
   auto o = std::make_shared<CompareOptions>();
-  auto* cmd = app.add_subcommand("compare", "the paper's experiment: train RL, tune the baselines, evaluate, tables and plots");
+  auto* cmd =
+      app.add_subcommand("compare", "the paper's experiment: train RL, tune the baselines, evaluate, tables and plots");
   cmd->add_option("problem", o->problem_file, "problem file (YAML)")->required();
   cmd->add_option("--out", o->out, "output folder")->required();
   cmd->add_flag("--front", o->front, "also train RL for log10 w = 3 ... 4.5 and plot the energy-comfort front");

@@ -19,14 +19,16 @@ void add_evaluate_command(CLI::App& app, Context& ctx) {
     int threads = 0;
   };
   auto o = std::make_shared<Opts>();
-  auto* cmd = app.add_subcommand("evaluate", "evaluate controllers on the test scenario set: table, JSON, per-scenario CSV");
+  auto* cmd =
+      app.add_subcommand("evaluate", "evaluate controllers on the test scenario set: table, JSON, per-scenario CSV");
   add_problem_options(*cmd, o->problem);
   cmd->add_option("--controller", o->controllers,
                   "constant:NAME=VALUE,..., policy:FILE, NAME or NAME@FILE.yaml (repeatable); default: all named");
   cmd->add_option("--json", o->json, "write the summary as JSON");
   cmd->add_option("--csv", o->csv, "write one row per controller and scenario");
   cmd->add_option("--threads", o->threads, "worker threads (0: all cores); results do not depend on it");
-  cmd->add_option("--scenarios", o->set, "scenario set: test (default) or train")->check(CLI::IsMember({"test", "train"}));
+  cmd->add_option("--scenarios", o->set, "scenario set: test (default) or train")
+      ->check(CLI::IsMember({"test", "train"}));
   cmd->callback([&ctx, o] {
     auto p = load_problem(ctx, o->problem);
     check_overrides(*p);

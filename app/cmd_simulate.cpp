@@ -23,8 +23,9 @@ std::vector<double> parse_start(const Problem& p, const std::string& spec) {
     const auto eq = item.find('=');
     if (eq == std::string::npos) throw Error(fmt::format("--start {}: expected NAME=VALUE, got '{}'", spec, item));
     auto i = S.find(item.substr(0, eq));
-    if (!i) throw Error(fmt::format("--start {}: '{}' is not a state variable (state: {})", spec, item.substr(0, eq),
-                                    fmt::join(S.names(), ", ")));
+    if (!i)
+      throw Error(fmt::format("--start {}: '{}' is not a state variable (state: {})", spec, item.substr(0, eq),
+                              fmt::join(S.names(), ", ")));
     try {
       std::size_t used = 0;
       x[*i] = std::stod(item.substr(eq + 1), &used);
@@ -51,8 +52,10 @@ void add_simulate_command(CLI::App& app, Context& ctx) {
   auto o = std::make_shared<Opts>();
   auto* cmd = app.add_subcommand("simulate", "run one episode and write one CSV row per step");
   add_problem_options(*cmd, o->problem);
-  cmd->add_option("--controller", o->controller, "constant:NAME=VALUE,..., policy:FILE, NAME or NAME@FILE.yaml")->required();
-  auto* sc = cmd->add_option("--scenario", o->scenario, "index into the test scenario set")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--controller", o->controller, "constant:NAME=VALUE,..., policy:FILE, NAME or NAME@FILE.yaml")
+      ->required();
+  auto* sc =
+      cmd->add_option("--scenario", o->scenario, "index into the test scenario set")->check(CLI::NonNegativeNumber);
   auto* st = cmd->add_option("--start", o->start, "start state NAME=VALUE,...");
   sc->excludes(st);
   cmd->add_option("--steps", o->steps, "steps to run (default: the horizon)")->check(CLI::NonNegativeNumber);

@@ -17,7 +17,8 @@ void add_sweep_command(CLI::App& app, Context& ctx) {
   auto o = std::make_shared<Opts>();
   auto* cmd = app.add_subcommand("sweep", "train and evaluate at every point of a grid of settings, for several seeds");
   cmd->add_option("problem", o->spec.problem_file, "problem file (YAML)")->required();
-  cmd->add_option("--grid", o->grids, "key=v1,v2,... or key=start:stop:step (repeatable: Cartesian product)")->required();
+  cmd->add_option("--grid", o->grids, "key=v1,v2,... or key=start:stop:step (repeatable: Cartesian product)")
+      ->required();
   cmd->add_option("--seeds", o->spec.seeds, "seeds per point (seeds 1..N)")->check(CLI::Range(1, 1000));
   cmd->add_option("--seed", o->spec.seed_base, "first seed");
   cmd->add_option("--solver", o->spec.solver, "solver (default: the problem's)");
@@ -44,7 +45,8 @@ void add_sweep_command(CLI::App& app, Context& ctx) {
     auto results = run_sweep(ctx, o->spec);
     if (mpi::rank() != 0) return;  // rank 0 gathered the results and wrote the outputs
     fmt::print("{}", read_file(o->spec.out / "table.md"));
-    fmt::print("wrote {}/sweep.json, sweep.csv, table.md, timing.json ({} jobs)\n", o->spec.out.string(), results.size());
+    fmt::print("wrote {}/sweep.json, sweep.csv, table.md, timing.json ({} jobs)\n", o->spec.out.string(),
+               results.size());
   });
 }
 

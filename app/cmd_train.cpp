@@ -36,8 +36,9 @@ void add_train_command(CLI::App& app, Context& ctx) {
     bool quiet = false;
   };
   auto o = std::make_shared<Opts>();
-  auto* cmd = app.add_subcommand("train", "train a policy with the problem's solver; writes DIR/policy.bin, "
-                                          "DIR/learning_curve.csv, DIR/resolved.yaml and checkpoints");
+  auto* cmd = app.add_subcommand("train",
+                                 "train a policy with the problem's solver; writes DIR/policy.bin, "
+                                 "DIR/learning_curve.csv, DIR/resolved.yaml and checkpoints");
   add_problem_options(*cmd, o->problem);
   cmd->add_option("--solver", o->solver, "solver type (default: the problem's solver section)");
   cmd->add_option("--episodes", o->episodes, "training episodes (shortcut for --set solver.episodes=N)")
@@ -92,8 +93,9 @@ void add_train_command(CLI::App& app, Context& ctx) {
     if (bar) bar->finish(last_status);
     const double rate = result.seconds > 0 ? static_cast<double>(result.env_steps) / result.seconds : 0.0;
     if (result.interrupted) {
-      fmt::print(stderr, "interrupted after {} episodes; checkpoint written to {}/checkpoint.bin\n"
-                         "continue with: mdp train {} --resume {} (same --seed and --set values)\n",
+      fmt::print(stderr,
+                 "interrupted after {} episodes; checkpoint written to {}/checkpoint.bin\n"
+                 "continue with: mdp train {} --resume {} (same --seed and --set values)\n",
                  result.episodes, out, o->problem.file, out);
       std::fflush(stderr);
       std::exit(130);

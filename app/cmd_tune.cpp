@@ -22,16 +22,21 @@ void add_tune_command(CLI::App& app, Context& ctx) {
   auto* cmd = app.add_subcommand("tune", "tune a named controller's parameters with NLopt on the training scenarios");
   add_problem_options(*cmd, o->problem);
   cmd->add_option("--controller", o->controller, "a controller declared under controllers: in the problem")->required();
-  cmd->add_option("--out", o->out, "parameter file to write (use as --controller NAME@FILE.yaml); required unless --parameters");
+  cmd->add_option("--out", o->out,
+                  "parameter file to write (use as --controller NAME@FILE.yaml); required unless --parameters");
   cmd->add_flag("--parameters", o->list, "print the controller's parameters (default, bounds) and exit");
-  cmd->add_option("--algorithm", o->tune.global, "NLopt global stage: GN_CRS2_LM, GN_DIRECT_L, GN_ESCH, GN_ISRES, ... or none")
+  cmd->add_option("--algorithm", o->tune.global,
+                  "NLopt global stage: GN_CRS2_LM, GN_DIRECT_L, GN_ESCH, GN_ISRES, ... or none")
       ->capture_default_str();
-  cmd->add_option("--local", o->tune.local, "NLopt local stage from the best point: LN_SBPLX, LN_BOBYQA, LN_NELDERMEAD, ... or none")
+  cmd->add_option("--local", o->tune.local,
+                  "NLopt local stage from the best point: LN_SBPLX, LN_BOBYQA, LN_NELDERMEAD, ... or none")
       ->capture_default_str();
-  cmd->add_option("--max-evals", o->tune.max_evals, "objective evaluations in all (the defaults' included)")->capture_default_str();
+  cmd->add_option("--max-evals", o->tune.max_evals, "objective evaluations in all (the defaults' included)")
+      ->capture_default_str();
   cmd->add_option("--max-seconds", o->tune.max_seconds, "wall-clock budget, 0: none (results then depend on speed)")
       ->capture_default_str();
-  cmd->add_option("--global-share", o->tune.global_share, "share of the evaluations for the global stage")->capture_default_str();
+  cmd->add_option("--global-share", o->tune.global_share, "share of the evaluations for the global stage")
+      ->capture_default_str();
   cmd->add_option("--seed", o->tune.seed, "NLopt seed")->capture_default_str();
   cmd->add_option("--threads", o->tune.threads, "threads per evaluation (0: all cores); results do not depend on it");
   cmd->add_option("--train-scenarios", o->tune.train_scenarios, "use the first N training scenarios (0: all)");
@@ -54,8 +59,8 @@ void add_tune_command(CLI::App& app, Context& ctx) {
     const auto r = optim::tune_controller(*p, *c, o->controller, opts);
     bar.finish(r.stopped_by);
     optim::write_tuned_file(o->out, r, opts);
-    fmt::print("{}: {} evaluations in {:.1f} s (stopped by {}), {} training scenarios\n", o->controller, r.evals, r.seconds,
-               r.stopped_by, r.train_scenarios);
+    fmt::print("{}: {} evaluations in {:.1f} s (stopped by {}), {} training scenarios\n", o->controller, r.evals,
+               r.seconds, r.stopped_by, r.train_scenarios);
     fmt::print("training mean reward {:.6g} -> {:.6g}\n", r.train_before, r.train_after);
     for (std::size_t i = 0; i < r.best.size(); ++i)
       fmt::print("  {:<18} {:>10.4g} -> {:<10.4g} [{}, {}]\n", r.best[i].name, r.defaults[i].value, r.best[i].value,

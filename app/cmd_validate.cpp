@@ -21,7 +21,8 @@ void add_validate_command(CLI::App& app, Context& ctx) {
       fmt::print("          {:<10} {{{}}} {}\n", d.name, fmt::join(d.values, ", "), d.unit);
     fmt::print("step      dt = {} s, horizon = {} steps, discount = {}\n", p->dt(), p->horizon(), p->discount());
     fmt::print("reward    terms: {}; worst per step {:.6g}\n", fmt::join(p->term_names(), ", "), p->reward().worst());
-    if (p->has_out_of_bounds()) fmt::print("bounds    illegal states absorb with penalty {:.6g} per step\n", p->out_of_bounds_penalty());
+    if (p->has_out_of_bounds())
+      fmt::print("bounds    illegal states absorb with penalty {:.6g} per step\n", p->out_of_bounds_penalty());
     fmt::print("info      {}\n", fmt::join(p->info_names(), ", "));
     fmt::print("sensors   {}\n", fmt::join(p->sensor_names(), ", "));
     std::vector<std::string> m;

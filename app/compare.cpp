@@ -10,6 +10,7 @@
 
 #include <fmt/format.h>
 
+#include "compare_solvers.hpp"
 #include "mdp/controllers.hpp"
 #include "mdp/evaluate.hpp"
 #include "mdp/io.hpp"
@@ -19,7 +20,6 @@
 #include "mdp/plugins/rl/sarsa.hpp"
 #include "mdp/plugins/rl/train.hpp"
 #include "mdp/progress.hpp"
-#include "compare_solvers.hpp"
 #include "numeric_csv.hpp"
 #include "plot.hpp"
 #include "report.hpp"
@@ -118,7 +118,8 @@ void run_compare(Context& ctx, const CompareOptions& o) {
   std::vector<Override> ov;
   for (const auto& s : sets) ov.push_back(parse_override(s));
   auto P = Problem::load(o.problem_file, ctx.registry, std::move(ov));
-  if (P->solver_type().empty()) throw Error(fmt::format("{}: compare needs a 'solver' section to train RL", o.problem_file));
+  if (P->solver_type().empty())
+    throw Error(fmt::format("{}: compare needs a 'solver' section to train RL", o.problem_file));
   P->make_solver();
   check_overrides(*P);
   write_atomic(o.out / "resolved.yaml", P->resolved_yaml());
@@ -130,10 +131,10 @@ void run_compare(Context& ctx, const CompareOptions& o) {
 
   // --- 0. The solver benchmark's solvers (--solvers), each checked before anything runs ----------
   struct BenchSolver {
-    std::string name, kind;                    ///< kind: learning, tuning or oracle
-    std::shared_ptr<const Problem> problem;    ///< learning: the problem with solver.type = name
-    std::vector<std::filesystem::path> dirs;   ///< learning: one training folder per seed
-    bool shares_rl = false;                    ///< the problem's own solver: the `rl` trainings serve
+    std::string name, kind;                   ///< kind: learning, tuning or oracle
+    std::shared_ptr<const Problem> problem;   ///< learning: the problem with solver.type = name
+    std::vector<std::filesystem::path> dirs;  ///< learning: one training folder per seed
+    bool shares_rl = false;                   ///< the problem's own solver: the `rl` trainings serve
   };
   std::vector<BenchSolver> bench;
   std::map<std::string, std::vector<std::string>> solver_sets;  // --solver-set NAME:key=value
@@ -226,7 +227,8 @@ void run_compare(Context& ctx, const CompareOptions& o) {
   for (const auto& b : bench)
     if (b.kind == "learning" && !b.shares_rl)
       for (int k = 0; k < o.seeds; ++k)
-        work.push_back(training(fmt::format("{}-seed{}", b.name, k + 1), b.problem, b.dirs[static_cast<std::size_t>(k)], k));
+        work.push_back(
+            training(fmt::format("{}-seed{}", b.name, k + 1), b.problem, b.dirs[static_cast<std::size_t>(k)], k));
   std::map<std::string, std::filesystem::path> tuned;
   if (o.tune) {
     for (const auto& n : names) {
@@ -355,7 +357,9 @@ void run_compare(Context& ctx, const CompareOptions& o) {
     auto*& b = r.controller.find("@tuned") != std::string::npos ? slot.second : slot.first;
     if (!b || r.at("mean_reward").mean > b->at("mean_reward").mean) b = &r;
   }
-  std::string improvement = "| family | best untuned | R_b | (R_rl − R_b)/|R_b| | best tuned | R_b | (R_rl − R_b)/|R_b| |\n|---|---|---|---|---|---|---|\n";
+  std::string improvement =
+      "| family | best untuned | R_b | (R_rl − R_b)/|R_b| | best tuned | R_b | (R_rl − R_b)/|R_b| "
+      "|\n|---|---|---|---|---|---|---|\n";
   nlohmann::json ij = nlohmann::json::object();
   for (const auto& [fam, b] : best) {
     auto cell = [&](const EvalSummary* e) -> std::pair<std::string, std::string> {
@@ -367,8 +371,8 @@ void run_compare(Context& ctx, const CompareOptions& o) {
     };
     auto [u1, u2] = cell(b.first);
     auto [t1, t2] = cell(b.second);
-    improvement += fmt::format("| {} | {} | {} | {} | {} | {} | {} |\n", fam, b.first ? b.first->controller : "—", u1, u2,
-                               b.second ? b.second->controller : "—", t1, t2);
+    improvement += fmt::format("| {} | {} | {} | {} | {} | {} | {} |\n", fam, b.first ? b.first->controller : "—", u1,
+                               u2, b.second ? b.second->controller : "—", t1, t2);
   }
   j["rl_improvement"] = ij;
   j["timing_seconds"] = {{"train_and_tune", train_seconds}, {"optimal", optimal_seconds}};
@@ -405,7 +409,8 @@ void run_compare(Context& ctx, const CompareOptions& o) {
       e.cost.env_steps = e.total.env_steps >= 0 ? e.total.env_steps / n_cost : -1;
       e.cost.episodes = e.total.episodes >= 0 ? e.total.episodes / n_cost : -1;
       e.reward = aggregate(e.seed_rewards);
-      if (b.shares_rl) e.note = "the problem's own solver: the same trainings (rl/seed<k>) and figures as the `rl` rows.";
+      if (b.shares_rl)
+        e.note = "the problem's own solver: the same trainings (rl/seed<k>) and figures as the `rl` rows.";
     } else if (b.kind == "tuning") {
       e.total.wall_seconds = e.total.cpu_seconds = 0;
       e.total.env_steps = e.total.evaluations = 0;
@@ -463,12 +468,14 @@ void run_compare(Context& ctx, const CompareOptions& o) {
     }
   }();
   std::string md = fmt::format("# {} — results on the {} test scenarios\n\n", P->name(), P->test_scenarios().size());
-  md += "Mean ± 95 % confidence interval over the test scenarios (for `rl`: the per-scenario mean over seeds).\n"
-        "Average reward is the mean per-step reward; the paper's column is on another scale (below −1), so compare\n"
-        "with the paper through comfort, power and the ordering of the controllers.\n\n";
+  md +=
+      "Mean ± 95 % confidence interval over the test scenarios (for `rl`: the per-scenario mean over seeds).\n"
+      "Average reward is the mean per-step reward; the paper's column is on another scale (below −1), so compare\n"
+      "with the paper through comfort, power and the ordering of the controllers.\n\n";
   if (cabin) {
-    md += fmt::format("| agent | average reward | % time in comfort | average HVAC power (kW) |{}\n|---|---|---|---|{}\n",
-                      opt_row ? " normalised score |" : "", opt_row ? "---|" : "");
+    md +=
+        fmt::format("| agent | average reward | % time in comfort | average HVAC power (kW) |{}\n|---|---|---|---|{}\n",
+                    opt_row ? " normalised score |" : "", opt_row ? "---|" : "");
     for (const auto* r : sorted) {
       md += fmt::format("| {} | {} | {} | {} |", r->controller, fmt_ci(r->at("mean_reward")),
                         fmt_ci(r->at("comfort_fraction"), 100.0), fmt_ci(r->at("mean_hvac_power_kw")));
@@ -481,9 +488,10 @@ void run_compare(Context& ctx, const CompareOptions& o) {
   }
   md += "\nRelative improvement of RL over the best controller of each family, `(R_rl − R_b)/|R_b|`:\n\n" + improvement;
   if (opt_row)
-    md += fmt::format("\n`optimal` is the dynamic-programming oracle's rollout (a lower bound on the optimum); its grid "
-                      "estimates {:.4f}. Normalised score: (R − R_worst)/(R_optimal − R_worst), R_worst = {:.4f}.\n",
-                      optimal_grid, worst);
+    md += fmt::format(
+        "\n`optimal` is the dynamic-programming oracle's rollout (a lower bound on the optimum); its grid "
+        "estimates {:.4f}. Normalised score: (R − R_worst)/(R_optimal − R_worst), R_worst = {:.4f}.\n",
+        optimal_grid, worst);
   write_atomic(o.out / "table.md", md);
 
   // --- 4. Plots -------------------------------------------------------------------------------
@@ -492,10 +500,12 @@ void run_compare(Context& ctx, const CompareOptions& o) {
   {
     // 1. learning curve: per seed and mean, with a band of ±1.96 sd over seeds, the ε switch marked.
     std::vector<NumericCsv> curves;
-    for (int k = 0; k < o.seeds; ++k) curves.push_back(read_numeric_csv(o.out / "rl" / fmt::format("seed{}", k + 1) / "learning_curve.csv"));
+    for (int k = 0; k < o.seeds; ++k)
+      curves.push_back(read_numeric_csv(o.out / "rl" / fmt::format("seed{}", k + 1) / "learning_curve.csv"));
     const auto& c0 = curves.front();
     std::vector<std::pair<std::string, std::string>> panels{{"mean_reward_mean", "mean reward per step"}};
-    if (c0.col("comfort_fraction_mean") >= 0) panels.emplace_back("comfort_fraction_mean", "time in comfort (fraction)");
+    if (c0.col("comfort_fraction_mean") >= 0)
+      panels.emplace_back("comfort_fraction_mean", "time in comfort (fraction)");
     if (c0.col("mean_hvac_power_kw_mean") >= 0) panels.emplace_back("mean_hvac_power_kw_mean", "mean HVAC power (kW)");
     std::string dat = "# episode";
     for (const auto& [col, label] : panels) {
@@ -516,8 +526,7 @@ void run_compare(Context& ctx, const CompareOptions& o) {
         if (sn["epsilon_until_episode"]) sc.epsilon_until_episode = sn["epsilon_until_episode"].as<long>();
         eps_switch = static_cast<double>(sc.epsilon_switch());
       }
-    } catch (const std::exception&) {
-    }
+    } catch (const std::exception&) {}
     for (std::size_t r = 0; r < c0.rows.size(); ++r) {
       if (ecol >= 0 && r > 0 && eps_switch_row < 0 && c0.rows[r][ecol] != c0.rows[r - 1][ecol]) {
         eps_switch_row = c0.rows[r - 1][0];
@@ -537,19 +546,24 @@ void run_compare(Context& ctx, const CompareOptions& o) {
     }
     if (eps_switch_row < 0) eps_switch = -1;  // no change of ε in the curve
     write_atomic(plots / "learning_curve.dat", dat);
-    std::string body = fmt::format("set multiplot layout {},1 title 'Sarsa(λ) learning curve on the test scenarios ({} seeds)'\n",
-                                   panels.size(), o.seeds);
+    std::string body =
+        fmt::format("set multiplot layout {},1 title 'Sarsa(λ) learning curve on the test scenarios ({} seeds)'\n",
+                    panels.size(), o.seeds);
     const int per = o.seeds + 3;
     for (std::size_t pi = 0; pi < panels.size(); ++pi) {
       const int base = 2 + static_cast<int>(pi) * per;
       body += fmt::format("set xlabel 'episode'\nset ylabel {}\n", gp_quote(panels[pi].second));
-      body += eps_switch > 0 ? fmt::format("set arrow 1 from {0}, graph 0 to {0}, graph 1 nohead dt 2 lc rgb '#aa0000'\n"
-                                           "set label 1 'ε → 0' at {0}, graph 0.92 offset 0.5,0 tc rgb '#aa0000'\n", eps_switch)
+      body += eps_switch > 0 ? fmt::format(
+                                   "set arrow 1 from {0}, graph 0 to {0}, graph 1 nohead dt 2 lc rgb '#aa0000'\n"
+                                   "set label 1 'ε → 0' at {0}, graph 0.92 offset 0.5,0 tc rgb '#aa0000'\n",
+                                   eps_switch)
                              : std::string();
-      body += fmt::format("plot 'learning_curve.dat' using 1:{}:{} with filledcurves lc rgb '#c6dbef' title 'mean ± 1.96 sd'",
-                          base + o.seeds + 1, base + o.seeds + 2);
+      body += fmt::format(
+          "plot 'learning_curve.dat' using 1:{}:{} with filledcurves lc rgb '#c6dbef' title 'mean ± 1.96 sd'",
+          base + o.seeds + 1, base + o.seeds + 2);
       for (int k = 0; k < o.seeds; ++k)
-        body += fmt::format(", '' using 1:{} with lines lw 1 lc rgb '#9ecae1' dt {} title 'seed {}'", base + k, k + 2, k + 1);
+        body += fmt::format(", '' using 1:{} with lines lw 1 lc rgb '#9ecae1' dt {} title 'seed {}'", base + k, k + 2,
+                            k + 1);
       body += fmt::format(", '' using 1:{} with lines lw 2.5 lc rgb '#08519c' title 'mean'\n", base + o.seeds);
       body += "unset arrow 1\nunset label 1\n";
     }
@@ -559,13 +573,18 @@ void run_compare(Context& ctx, const CompareOptions& o) {
   // 2. cool-down and warm-up: T_e against time for RL, the best of each family and the oracle.
   const auto& S = P->state_space();
   const bool has_cabin_state = S.find("T_c") && S.find("T_m") && S.find("T_amb");
-  const bool has_te = std::find(P->reward_info_names().begin(), P->reward_info_names().end(), "T_e") != P->reward_info_names().end();
+  const bool has_te =
+      std::find(P->reward_info_names().begin(), P->reward_info_names().end(), "T_e") != P->reward_info_names().end();
   if (has_cabin_state && has_te) {
     std::vector<std::pair<std::string, std::vector<double>>> starts;
     std::vector<double> cool(S.size()), warm(S.size());
     for (std::size_t i = 0; i < S.size(); ++i) cool[i] = warm[i] = std::clamp(20.0, S[i].min, S[i].max);
-    cool[*S.find("T_c")] = 45; cool[*S.find("T_m")] = 45; cool[*S.find("T_amb")] = 20;
-    warm[*S.find("T_c")] = 5; warm[*S.find("T_m")] = 5; warm[*S.find("T_amb")] = 5;
+    cool[*S.find("T_c")] = 45;
+    cool[*S.find("T_m")] = 45;
+    cool[*S.find("T_amb")] = 20;
+    warm[*S.find("T_c")] = 5;
+    warm[*S.find("T_m")] = 5;
+    warm[*S.find("T_amb")] = 5;
     starts.emplace_back("cooldown", cool);
     starts.emplace_back("warmup", warm);
     std::size_t best_seed = 0;
@@ -578,14 +597,14 @@ void run_compare(Context& ctx, const CompareOptions& o) {
       if (b.second && (!e || b.second->at("mean_reward").mean > e->at("mean_reward").mean)) e = b.second;
       if (!e) continue;
       const auto base = e->controller.substr(0, e->controller.find('@'));
-      who.emplace_back(e->controller, e->controller.find("@tuned") != std::string::npos ? base + "@" + tuned[base].string() : base);
+      who.emplace_back(e->controller,
+                       e->controller.find("@tuned") != std::string::npos ? base + "@" + tuned[base].string() : base);
     }
     double lo = 23, hi = 25;
     try {
       auto band = P->config().resolved["reward"]["comfort_band"];
       if (band && band.IsSequence() && band.size() == 2) lo = band[0].as<double>(), hi = band[1].as<double>();
-    } catch (const std::exception&) {
-    }
+    } catch (const std::exception&) {}
     for (const auto& [label, x0] : starts) {
       std::vector<Trajectory> trs;
       for (const auto& [name, spec] : who) {
@@ -604,7 +623,8 @@ void run_compare(Context& ctx, const CompareOptions& o) {
       write_atomic(plots / (label + ".dat"), dat);
       std::string body = fmt::format(
           "set title {}\nset xlabel 'time (min)'\nset ylabel 'equivalent temperature T_e (°C)'\n"
-          "set object 1 rect from graph 0, first {} to graph 1, first {} fc rgb '#d9f0d3' fs solid 0.6 noborder behind\n"
+          "set object 1 rect from graph 0, first {} to graph 1, first {} fc rgb '#d9f0d3' fs solid 0.6 noborder "
+          "behind\n"
           "plot ",
           gp_quote(fmt::format("{}: cabin {:g} °C, interior {:g} °C, ambient {:g} °C (comfort band shaded)",
                                label == "cooldown" ? "Cool-down" : "Warm-up", x0[*S.find("T_c")], x0[*S.find("T_m")],
@@ -649,15 +669,18 @@ void run_compare(Context& ctx, const CompareOptions& o) {
       }
       const auto g = aggregate(per_alpha[a]);
       dat += fmt::format("{} {} {}\n", a, g.mean, g.ci95);
-      aj.push_back({{"alpha", std::stod(a)}, {"mean_reward", g.mean}, {"ci95", g.ci95}, {"seeds", per_alpha[a].size()}});
+      aj.push_back(
+          {{"alpha", std::stod(a)}, {"mean_reward", g.mean}, {"ci95", g.ci95}, {"seeds", per_alpha[a].size()}});
     }
     write_atomic(plots / "alpha.dat", dat);
     write_json((o.out / "alpha.json").string(), aj);
-    render_plot(plots, "alpha",
-                fmt::format("set title 'Learning-rate sensitivity: mean test reward over episodes {}–{} ({} seeds, 95 % CI)'\n"
-                            "set logscale x\nset offsets graph 0.05, graph 0.05, 0, 0\nset xlabel 'learning rate α'\nset ylabel 'mean reward per step'\nset key off\n"
-                            "plot 'alpha.dat' using 1:2:3 with yerrorlines lw 2 pt 7 lc rgb '#08519c'\n",
-                            E / 2, E, s.seeds));
+    render_plot(
+        plots, "alpha",
+        fmt::format("set title 'Learning-rate sensitivity: mean test reward over episodes {}–{} ({} seeds, 95 % CI)'\n"
+                    "set logscale x\nset offsets graph 0.05, graph 0.05, 0, 0\nset xlabel 'learning rate α'\nset "
+                    "ylabel 'mean reward per step'\nset key off\n"
+                    "plot 'alpha.dat' using 1:2:3 with yerrorlines lw 2 pt 7 lc rgb '#08519c'\n",
+                    E / 2, E, s.seeds));
   }
   // 4. energy-comfort front: RL for log10 w = 3 ... 4.5, controllers as labelled points.
   if (o.front && has_cabin_state) {
@@ -671,12 +694,15 @@ void run_compare(Context& ctx, const CompareOptions& o) {
     s.threads = threads;
     s.out = o.out / "front";
     auto pts = summarise(run_sweep(ctx, s));
-    struct Pt { double power, comfort; std::string label; };
+    struct Pt {
+      double power, comfort;
+      std::string label;
+    };
     std::vector<Pt> rl;
     for (const auto& p : pts)
       if (p.figures.count("comfort_fraction") && p.figures.count("mean_hvac_power_kw"))
         rl.push_back({p.figures.at("mean_hvac_power_kw").mean, 100 * p.figures.at("comfort_fraction").mean,
-                    fmt::format("10^{{{:.1f}}}", std::log10(std::stod(p.settings.at("reward.energy_weight"))))});
+                      fmt::format("10^{{{:.1f}}}", std::log10(std::stod(p.settings.at("reward.energy_weight"))))});
     std::sort(rl.begin(), rl.end(), [](const Pt& a, const Pt& b) { return a.power < b.power; });
     std::string dat = "# RL: power_kw comfort_pct label\n";
     for (const auto& p : rl) dat += fmt::format("{} {} \"{}\"\n", p.power, p.comfort, p.label);
@@ -690,18 +716,20 @@ void run_compare(Context& ctx, const CompareOptions& o) {
     dat += "\n\n# controllers\n";
     for (const auto& r : rows) {
       if (r.controller.rfind("rl", 0) == 0 || learned.count(r.controller)) continue;
-      dat += fmt::format("{} {} \"{}\"\n", r.at("mean_hvac_power_kw").mean, 100 * r.at("comfort_fraction").mean, r.controller);
+      dat += fmt::format("{} {} \"{}\"\n", r.at("mean_hvac_power_kw").mean, 100 * r.at("comfort_fraction").mean,
+                         r.controller);
     }
     write_atomic(plots / "front.dat", dat);
-    render_plot(plots, "front",
-                "set title 'Energy–comfort trade-off on the test scenarios'\nset xlabel 'mean HVAC power (kW)'\n"
-                "set ylabel 'time in comfort (%)'\n"
-                "plot 'front.dat' index 0 using 1:2 with points pt 7 ps 1.2 lc rgb '#08519c' title 'RL, log_{10} w = 3 … 4.5', "
-                "'' index 0 using 1:2:3 with labels offset 0,1 font ',8' notitle, "
-                "'' index 1 using 1:2 with lines lw 2 lc rgb 'black' title 'Pareto front (RL)', "
-                "'' index 2 using 1:2 with points pt 5 ps 1 lc rgb '#cb181d' title 'hand-coded (untuned, @tuned)', "
-                "'' index 2 using 1:2:3 with labels offset 0,-1 font ',7' tc rgb '#cb181d' noenhanced notitle\n",
-                1100, 750);
+    render_plot(
+        plots, "front",
+        "set title 'Energy–comfort trade-off on the test scenarios'\nset xlabel 'mean HVAC power (kW)'\n"
+        "set ylabel 'time in comfort (%)'\n"
+        "plot 'front.dat' index 0 using 1:2 with points pt 7 ps 1.2 lc rgb '#08519c' title 'RL, log_{10} w = 3 … 4.5', "
+        "'' index 0 using 1:2:3 with labels offset 0,1 font ',8' notitle, "
+        "'' index 1 using 1:2 with lines lw 2 lc rgb 'black' title 'Pareto front (RL)', "
+        "'' index 2 using 1:2 with points pt 5 ps 1 lc rgb '#cb181d' title 'hand-coded (untuned, @tuned)', "
+        "'' index 2 using 1:2:3 with labels offset 0,-1 font ',7' tc rgb '#cb181d' noenhanced notitle\n",
+        1100, 750);
   }
 
   // 5. solver benchmark: test reward against training CPU time and environment steps.

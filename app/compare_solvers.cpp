@@ -28,7 +28,9 @@ NumericCsv read_csv_if_present(const std::filesystem::path& file) {
 }
 
 nlohmann::json num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
-nlohmann::json count(double v) { return v >= 0 ? nlohmann::json(static_cast<long long>(std::llround(v))) : nlohmann::json(nullptr); }
+nlohmann::json count(double v) {
+  return v >= 0 ? nlohmann::json(static_cast<long long>(std::llround(v))) : nlohmann::json(nullptr);
+}
 
 std::string cell(double v, const char* f = "{:.3g}") {
   return std::isfinite(v) ? fmt::format(fmt::runtime(f), v) : std::string("—");
@@ -56,11 +58,16 @@ double thread_cpu_seconds() { return clock_seconds(CLOCK_THREAD_CPUTIME_ID); }
 double process_cpu_seconds() { return clock_seconds(CLOCK_PROCESS_CPUTIME_ID); }
 
 nlohmann::json cost_json(const RunCost& c) {
-  return {{"wall_seconds", num(c.wall_seconds)}, {"cpu_seconds", num(c.cpu_seconds)}, {"env_steps", count(c.env_steps)},
-          {"episodes", count(c.episodes)}, {"evaluations", count(c.evaluations)}};
+  return {{"wall_seconds", num(c.wall_seconds)},
+          {"cpu_seconds", num(c.cpu_seconds)},
+          {"env_steps", count(c.env_steps)},
+          {"episodes", count(c.episodes)},
+          {"evaluations", count(c.evaluations)}};
 }
 
-void write_cost(const std::filesystem::path& file, const RunCost& c) { write_atomic(file, cost_json(c).dump(2) + "\n"); }
+void write_cost(const std::filesystem::path& file, const RunCost& c) {
+  write_atomic(file, cost_json(c).dump(2) + "\n");
+}
 
 RunCost read_cost(const std::filesystem::path& file) {
   RunCost c;
@@ -136,7 +143,8 @@ nlohmann::json bench_json(const std::vector<BenchEntry>& entries) {
     j["normalised_score"] = num(e.score);
     if (e.summary) {
       nlohmann::json f = nlohmann::json::object();
-      for (std::size_t i = 0; i < e.summary->figure_names.size(); ++i) f[e.summary->figure_names[i]] = num(e.summary->aggregates[i].mean);
+      for (std::size_t i = 0; i < e.summary->figure_names.size(); ++i)
+        f[e.summary->figure_names[i]] = num(e.summary->aggregates[i].mean);
       j["figures"] = f;
     }
     j["cost"] = cost_json(e.cost);
@@ -168,11 +176,13 @@ std::string bench_markdown(const std::vector<BenchEntry>& entries, const std::st
     for (const auto& r : e.runs) estimated = estimated || !r.measured;
   }
   std::string md = fmt::format("# {} — solver benchmark on the {} test scenarios\n\n", problem_name, test_scenarios);
-  md += "Reward: mean per-step test reward; for a learning solver the mean over seeds of each seed's test mean, ± 95 % CI "
-        "over the seeds; for `nlopt-tune` (the best tuned hand-coded controller) and `dynamic-programming` (the oracle) "
-        "± 95 % CI over the test scenarios. Normalised score: (R − R_worst)/(R_optimal − R_worst). Costs: per seed for a "
-        "learning solver (learning-curve evaluations included), the best controller's own tuning for `nlopt-tune`, the "
-        "solve and rollout for the oracle.\n\n";
+  md +=
+      "Reward: mean per-step test reward; for a learning solver the mean over seeds of each seed's test mean, ± 95 % "
+      "CI "
+      "over the seeds; for `nlopt-tune` (the best tuned hand-coded controller) and `dynamic-programming` (the oracle) "
+      "± 95 % CI over the test scenarios. Normalised score: (R − R_worst)/(R_optimal − R_worst). Costs: per seed for a "
+      "learning solver (learning-curve evaluations included), the best controller's own tuning for `nlopt-tune`, the "
+      "solve and rollout for the oracle.\n\n";
   md += "| solver | row | seeds | test reward | normalised score |";
   std::string rule = "|---|---|---|---|---|";
   if (comfort) md += " comfort |", rule += "---|";
@@ -184,23 +194,26 @@ std::string bench_markdown(const std::vector<BenchEntry>& entries, const std::st
     md += fmt::format("| {} | {} | {} | {} ± {} | {} |", e.name, e.row,
                       e.kind == "learning" ? fmt::format("{}", e.seed_rewards.size()) : std::string("—"),
                       cell(e.reward.mean, "{:.4f}"), cell(e.reward.ci95, "{:.2g}"), cell(e.score, "{:.3f}"));
-    if (comfort) md += fmt::format(" {} |", std::isfinite(figure_or_nan(e.summary, "comfort_fraction"))
-                                               ? fmt::format("{:.1f} %", 100 * figure_or_nan(e.summary, "comfort_fraction"))
-                                               : std::string("—"));
+    if (comfort)
+      md += fmt::format(" {} |", std::isfinite(figure_or_nan(e.summary, "comfort_fraction"))
+                                     ? fmt::format("{:.1f} %", 100 * figure_or_nan(e.summary, "comfort_fraction"))
+                                     : std::string("—"));
     if (power) md += fmt::format(" {} |", cell(figure_or_nan(e.summary, "mean_hvac_power_kw"), "{:.2f}"));
     md += fmt::format(" {} | {} | {} |\n", cell(e.cost.wall_seconds, "{:.1f}"), cell(e.cost.cpu_seconds, "{:.1f}"),
                       cell_count(e.cost.env_steps));
   }
   for (const auto& e : entries) {
     if (e.kind == "tuning" && std::isfinite(e.total.cpu_seconds))
-      md += fmt::format("\n`nlopt-tune`: tuning every controller took {:.1f} s CPU, {} environment steps in all.", e.total.cpu_seconds,
-                        cell_count(e.total.env_steps));
+      md += fmt::format("\n`nlopt-tune`: tuning every controller took {:.1f} s CPU, {} environment steps in all.",
+                        e.total.cpu_seconds, cell_count(e.total.env_steps));
     if (!e.note.empty()) md += fmt::format("\n`{}`: {}", e.name, e.note);
   }
   if (estimated)
-    md += "\n\nSome trainings have no `timing.csv`: their per-point costs in the plot are the run's totals in proportion "
-          "to the episodes done (an estimate).";
-  md += "\n\nPlot: `plots/solver_benchmark.png` (test reward against training CPU time and against environment steps).\n";
+    md +=
+        "\n\nSome trainings have no `timing.csv`: their per-point costs in the plot are the run's totals in proportion "
+        "to the episodes done (an estimate).";
+  md +=
+      "\n\nPlot: `plots/solver_benchmark.png` (test reward against training CPU time and against environment steps).\n";
   return md;
 }
 
@@ -223,8 +236,8 @@ void bench_plot(const std::filesystem::path& plots, const std::vector<BenchEntry
     std::size_t n = e.runs.front().curve.size();
     for (const auto& r : e.runs) n = std::min(n, r.curve.size());
     if (n == 0) continue;
-    dat += fmt::format("# {}: episode cpu_seconds env_steps mean_reward lo hi wall_seconds (mean over {} seeds)\n", e.name,
-                       e.runs.size());
+    dat += fmt::format("# {}: episode cpu_seconds env_steps mean_reward lo hi wall_seconds (mean over {} seeds)\n",
+                       e.name, e.runs.size());
     for (std::size_t i = 0; i < n; ++i) {
       std::vector<double> y;
       double cpu = 0, steps = 0, wall = 0;
@@ -242,14 +255,15 @@ void bench_plot(const std::filesystem::path& plots, const std::vector<BenchEntry
     dat += "\n\n";
     learners.push_back(e.name);
   }
-  const bool tuned_point = tuned && std::isfinite(tuned->cost.cpu_seconds) && tuned->cost.cpu_seconds > 0 && tuned->cost.env_steps > 0;
+  const bool tuned_point =
+      tuned && std::isfinite(tuned->cost.cpu_seconds) && tuned->cost.cpu_seconds > 0 && tuned->cost.env_steps > 0;
   if (tuned_point) {
     extend(tuned->cost.cpu_seconds, cpu_lo, cpu_hi);
     extend(tuned->cost.env_steps, steps_lo, steps_hi);
   }
   if (tuned_point)
-    dat += fmt::format("# nlopt-tune ({}): cpu_seconds env_steps mean_reward\n{} {} {}\n\n\n", tuned->row, tuned->cost.cpu_seconds,
-                       tuned->cost.env_steps, tuned->reward.mean);
+    dat += fmt::format("# nlopt-tune ({}): cpu_seconds env_steps mean_reward\n{} {} {}\n\n\n", tuned->row,
+                       tuned->cost.cpu_seconds, tuned->cost.env_steps, tuned->reward.mean);
   if (learners.empty() && !tuned_point) dat += "# nothing to plot\n0 0 0\n";
   write_atomic(plots / "solver_benchmark.dat", dat);
 
@@ -265,11 +279,14 @@ void bench_plot(const std::filesystem::path& plots, const std::vector<BenchEntry
       first = false;
     };
     for (std::size_t i = 0; i < learners.size(); ++i)
-      add(fmt::format("'solver_benchmark.dat' index {} using {}:4:5:6 with yerrorlines lw 2 pt 7 ps 0.6 lc rgb '{}' title {} noenhanced", i,
-                      xcol, colours[i % 8], gp_quote(learners[i])));
+      add(
+          fmt::format("'solver_benchmark.dat' index {} using {}:4:5:6 with yerrorlines lw 2 pt 7 ps 0.6 lc rgb '{}' "
+                      "title {} noenhanced",
+                      i, xcol, colours[i % 8], gp_quote(learners[i])));
     if (tuned_point)
-      add(fmt::format("'solver_benchmark.dat' index {} using {}:3 with points pt 5 ps 1.5 lc rgb '#cb181d' title {} noenhanced",
-                      learners.size(), tuned_col, gp_quote("nlopt-tune: " + tuned->row + " (its tuning)")));
+      add(fmt::format(
+          "'solver_benchmark.dat' index {} using {}:3 with points pt 5 ps 1.5 lc rgb '#cb181d' title {} noenhanced",
+          learners.size(), tuned_col, gp_quote("nlopt-tune: " + tuned->row + " (its tuning)")));
     if (tuned && std::isfinite(tuned->reward.mean))
       add(fmt::format("{} with lines dt 2 lw 2 lc rgb '#cb181d' title {} noenhanced", tuned->reward.mean,
                       gp_quote("best tuned: " + tuned->row)));
@@ -278,7 +295,9 @@ void bench_plot(const std::filesystem::path& plots, const std::vector<BenchEntry
     if (first) add("0 with lines notitle");
     return b + p + "\n";
   };
-  std::string body = "set multiplot layout 2,1 title 'Solver benchmark: test mean reward against training cost (mean over seeds, 95 % CI)'\n";
+  std::string body =
+      "set multiplot layout 2,1 title 'Solver benchmark: test mean reward against training cost (mean over seeds, 95 % "
+      "CI)'\n";
   body += learners.empty() && !tuned_point ? "set xrange [0:1]\n" : "set logscale x\nset format x '10^{%L}'\n";
   body += "set lmargin at screen 0.08\nset rmargin at screen 0.62\n";  // both panels the same width
   body += panel("training CPU time (s)", 2, 1, cpu_lo, cpu_hi, true);

@@ -47,16 +47,16 @@ TrainRecord read_training(const std::filesystem::path& dir);
 
 /// One benchmark entry: a learning solver over seeds, the tuned baselines, or the oracle.
 struct BenchEntry {
-  std::string name;                 ///< as listed in --solvers
-  std::string kind;                 ///< "learning", "tuning" or "oracle"
-  std::string row;                  ///< the results row it reports
+  std::string name;                      ///< as listed in --solvers
+  std::string kind;                      ///< "learning", "tuning" or "oracle"
+  std::string row;                       ///< the results row it reports
   const EvalSummary* summary = nullptr;  ///< that row
-  Aggregate reward;                 ///< learning: over the seeds' test means; else over test scenarios
-  std::vector<double> seed_rewards;  ///< learning: each seed's test mean reward
+  Aggregate reward;                      ///< learning: over the seeds' test means; else over test scenarios
+  std::vector<double> seed_rewards;      ///< learning: each seed's test mean reward
   double score = std::numeric_limits<double>::quiet_NaN();  ///< normalised; NaN without the oracle
-  RunCost cost;                     ///< learning: mean per seed; tuning: that controller's tuning
-  RunCost total;                    ///< learning: all seeds; tuning: every controller tuned
-  std::vector<TrainRecord> runs;    ///< learning: per seed
+  RunCost cost;                   ///< learning: mean per seed; tuning: that controller's tuning
+  RunCost total;                  ///< learning: all seeds; tuning: every controller tuned
+  std::vector<TrainRecord> runs;  ///< learning: per seed
   std::string note;
 };
 

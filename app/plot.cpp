@@ -21,8 +21,8 @@ bool render_plot(const std::filesystem::path& dir, const std::string& name, cons
       "set border lw 1.2\nset style line 100 lc rgb '#888888'\n";
   std::string script;
   script += fmt::format("# gnuplot script written by mdp; run: cd {} && gnuplot {}.gp\n", dir.string(), name);
-  script += fmt::format("set terminal pngcairo size {},{} enhanced font 'DejaVu Sans,11'\nset output '{}.png'\n",
-                        width, height, name);
+  script += fmt::format("set terminal pngcairo size {},{} enhanced font 'DejaVu Sans,11'\nset output '{}.png'\n", width,
+                        height, name);
   script += style + body + "\nunset output\n";
   script += fmt::format("set terminal svg size {},{} dynamic enhanced font 'DejaVu Sans,11'\nset output '{}.svg'\n",
                         width, height, name);

@@ -42,7 +42,10 @@ double parse_number(const std::string& spec, const std::string& s) {
 
 std::string safe_label(const std::string& s) {
   std::string out;
-  for (char c : s) out += (std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-' || c == '_' || c == '=' || c == ',') ? c : '_';
+  for (char c : s)
+    out += (std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-' || c == '_' || c == '=' || c == ',')
+               ? c
+               : '_';
   return out;
 }
 
@@ -58,7 +61,8 @@ GridAxis parse_grid(const std::string& spec) {
     auto parts = split(rhs, ':');
     if (parts.size() != 3) throw Error(fmt::format("--grid {}: a range is start:stop:step", spec));
     const double a = parse_number(spec, parts[0]), b = parse_number(spec, parts[1]), st = parse_number(spec, parts[2]);
-    if (st == 0 || (b - a) / st < 0) throw Error(fmt::format("--grid {}: step {} does not go from {} to {}", spec, st, a, b));
+    if (st == 0 || (b - a) / st < 0)
+      throw Error(fmt::format("--grid {}: step {} does not go from {} to {}", spec, st, a, b));
     const auto n = static_cast<long>(std::floor((b - a) / st + 1e-9));
     if (n > 100000) throw Error(fmt::format("--grid {}: {} points is too many", spec, n + 1));
     for (long i = 0; i <= n; ++i) axis.values.push_back(fmt::format("{:.12g}", a + static_cast<double>(i) * st));
@@ -163,7 +167,7 @@ JobResult run_job(Context& ctx, const SweepSpec& spec, const Job& job, int solve
     // A diverging setting is a result of the sweep (e.g. too large a learning rate), not a crash.
     r.diverged = true;
     nlohmann::json j{{"point", job.point_label}, {"settings", job.settings}, {"seed", job.seed},
-                     {"diverged", true}, {"error", e.what()}, {"figures", nlohmann::json::object()}};
+                     {"diverged", true},         {"error", e.what()},        {"figures", nlohmann::json::object()}};
     write_atomic(done, j.dump(2) + "\n");
     r.figures = nlohmann::json::object();
     return r;
@@ -173,8 +177,12 @@ JobResult run_job(Context& ctx, const SweepSpec& spec, const Job& job, int solve
   r.figures = figures_json(eval);
   r.train_seconds = res.seconds;
   r.env_steps = res.env_steps;
-  nlohmann::json j{{"point", job.point_label}, {"settings", job.settings}, {"seed", job.seed},
-                   {"figures", r.figures}, {"train_seconds", res.seconds}, {"env_steps", res.env_steps},
+  nlohmann::json j{{"point", job.point_label},
+                   {"settings", job.settings},
+                   {"seed", job.seed},
+                   {"figures", r.figures},
+                   {"train_seconds", res.seconds},
+                   {"env_steps", res.env_steps},
                    {"policy", res.policy_file.string()}};
   write_atomic(done, j.dump(2) + "\n");
   return r;

@@ -26,14 +26,14 @@ GridAxis parse_grid(const std::string& spec);
 
 struct SweepSpec {
   std::string problem_file;
-  std::vector<std::string> sets;      ///< --set for every job
-  std::vector<GridAxis> grid;         ///< Cartesian product
+  std::vector<std::string> sets;  ///< --set for every job
+  std::vector<GridAxis> grid;     ///< Cartesian product
   int seeds = 1;
   std::uint64_t seed_base = 1;
-  std::string solver;                 ///< --solver (empty: the problem's)
+  std::string solver;  ///< --solver (empty: the problem's)
   long eval_every = 0;
   long checkpoint_every = 0;
-  int threads = 0;                    ///< concurrent jobs; <= 0: all cores
+  int threads = 0;  ///< concurrent jobs; <= 0: all cores
   std::filesystem::path out;
   bool progress = true;
 };

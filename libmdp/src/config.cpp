@@ -32,9 +32,7 @@ std::vector<std::string> split_path(std::string_view path) {
   return out;
 }
 
-bool is_index(const std::string& s) {
-  return !s.empty() && s.find_first_not_of("0123456789") == std::string::npos;
-}
+bool is_index(const std::string& s) { return !s.empty() && s.find_first_not_of("0123456789") == std::string::npos; }
 
 // yaml-cpp silently keeps duplicate keys; reject them, anywhere in the document. The walk is also
 // where nesting depth and size are bounded: an alias may point at its own ancestor (a cycle) or
@@ -81,9 +79,9 @@ void check_text(const std::string& text, const std::string& file) {
                                   ConfigLimits::max_bytes));
   const int max_indent = 4 * ConfigLimits::max_depth;
   int line = 1, col = 1, flow = 0;
-  char quote = 0;           // ' or " while inside a quoted scalar
+  char quote = 0;  // ' or " while inside a quoted scalar
   bool comment = false;
-  bool line_start = true;   // still in the indentation/indicators at the start of a line
+  bool line_start = true;  // still in the indentation/indicators at the start of a line
   char prev = '\n';
   for (std::size_t i = 0; i < text.size(); ++i) {
     const char c = text[i];
@@ -122,8 +120,8 @@ void check_text(const std::string& text, const std::string& file) {
         const bool indicator = (c == '-' || c == '?' || c == ':') && (next == ' ' || next == '\t' || next == '\n');
         if (c != ' ' && c != '\t' && !indicator) line_start = false;
         if (col > max_indent)
-          throw ConfigError(fmt::format("{}:{}:{}: indented more than {} columns (nesting too deep)", file, line, col,
-                                        max_indent));
+          throw ConfigError(
+              fmt::format("{}:{}:{}: indented more than {} columns (nesting too deep)", file, line, col, max_indent));
       }
       if (c == '#' && (prev == ' ' || prev == '\t' || prev == '\n')) {
         comment = true;
@@ -131,8 +129,8 @@ void check_text(const std::string& text, const std::string& file) {
         quote = c;
       } else if ((c == '[' || c == '{') && (flow > 0 || after_space)) {
         if (++flow > ConfigLimits::max_depth)
-          throw ConfigError(fmt::format("{}:{}:{}: nested more than {} levels deep", file, line, col,
-                                        ConfigLimits::max_depth));
+          throw ConfigError(
+              fmt::format("{}:{}:{}: nested more than {} levels deep", file, line, col, ConfigLimits::max_depth));
       } else if ((c == ']' || c == '}') && flow > 0) {
         --flow;
       }
@@ -215,9 +213,7 @@ std::string did_you_mean(std::string_view name, const std::vector<std::string>& 
   return suggest(name, candidates);
 }
 
-std::string Range::describe() const {
-  return fmt::format("{}{}, {}]", min_open ? "(" : "[", min, max);
-}
+std::string Range::describe() const { return fmt::format("{}{}, {}]", min_open ? "(" : "[", min, max); }
 
 Override parse_override(std::string_view assignment) {
   const auto eq = assignment.find('=');
@@ -242,7 +238,9 @@ Override parse_override(std::string_view assignment) {
 }
 
 ConfigNode::ConfigNode(YAML::Node node, std::string path, std::shared_ptr<ConfigDocument> doc)
-    : node_(std::move(node)), path_(std::move(path)), doc_(std::move(doc)),
+    : node_(std::move(node)),
+      path_(std::move(path)),
+      doc_(std::move(doc)),
       asked_(std::make_shared<std::set<std::string>>()) {}
 
 ConfigNode ConfigNode::load_string(const std::string& text, const std::string& display_name,
@@ -286,7 +284,8 @@ ConfigNode ConfigNode::load_string(const std::string& text, const std::string& d
 ConfigNode ConfigNode::load_file(const std::filesystem::path& file, std::vector<Override> overrides) {
   std::error_code ec;
   if (!std::filesystem::exists(file, ec)) throw ConfigError(fmt::format("{}: no such file", file.string()));
-  if (!std::filesystem::is_regular_file(file, ec)) throw ConfigError(fmt::format("{}: not a regular file", file.string()));
+  if (!std::filesystem::is_regular_file(file, ec))
+    throw ConfigError(fmt::format("{}: not a regular file", file.string()));
   std::ifstream in(file, std::ios::binary);
   if (!in) throw ConfigError(fmt::format("{}: cannot open file", file.string()));
   std::stringstream ss;
@@ -331,7 +330,8 @@ ConfigNode::Lookup ConfigNode::lookup(std::string_view key) const {
         // A key written without a value is not "use the default": say so (at the key: an empty
         // value's own position is wherever the next token starts).
         if (it->second.IsNull())
-          fail_at(Lookup{it->first, origin_, true}, key, "has no value (give one, or leave the key out to use the default)");
+          fail_at(Lookup{it->first, origin_, true}, key,
+                  "has no value (give one, or leave the key out to use the default)");
         return l;
       }
     }
@@ -465,7 +465,8 @@ std::int64_t ConfigNode::integer(std::string_view key, Range range) const {
   auto l = lookup(key);
   if (!l.found) missing(key, "key");
   const double v = to_number(l, key, range);
-  if (v != std::floor(v) || std::fabs(v) > 9.0e15) fail_at(l, key, fmt::format("expected an integer, got {}", l.node.Scalar()));
+  if (v != std::floor(v) || std::fabs(v) > 9.0e15)
+    fail_at(l, key, fmt::format("expected an integer, got {}", l.node.Scalar()));
   const auto i = static_cast<std::int64_t>(v);
   record(key, YAML::Node(i));
   return i;
@@ -621,7 +622,8 @@ std::vector<ConfigNode> ConfigNode::list(std::string_view key, bool allow_empty)
   for (std::size_t i = 0; i < l.node.size(); ++i) {
     const std::string element = fmt::format("{}.{}", key, i);
     if (!l.node[i].IsMap())
-      fail_at(Lookup{l.node[i], l.override_, true}, element, fmt::format("expected a map of keys, got {}", scalar_text(l.node[i])));
+      fail_at(Lookup{l.node[i], l.override_, true}, element,
+              fmt::format("expected a map of keys, got {}", scalar_text(l.node[i])));
     ConfigNode c(l.node[i], key_path(element), doc_);
     c.origin_ = l.override_;
     c.anchor_ = l.node[i].Mark();

@@ -23,8 +23,9 @@ std::size_t parse_constant(const Problem& p, const std::string& spec, const std:
     if (eq == std::string::npos) throw Error(fmt::format("--controller {}: expected NAME=VALUE, got '{}'", spec, item));
     const std::string name = item.substr(0, eq);
     auto d = A.find_dim(name);
-    if (!d) throw Error(fmt::format("--controller {}: '{}' is not an action dimension (actions: {})", spec, name,
-                                    fmt::join(A.names(), ", ")));
+    if (!d)
+      throw Error(fmt::format("--controller {}: '{}' is not an action dimension (actions: {})", spec, name,
+                              fmt::join(A.names(), ", ")));
     double x = 0;
     try {
       std::size_t used = 0;

@@ -49,7 +49,8 @@ class UniformStart final : public StartDistribution {
         Rule rule;
         for (int j = 0; j < 2; ++j) {
           auto i = ctx.state.find(vars[static_cast<std::size_t>(j)]);
-          if (!i) r.fail("abs_difference", fmt::format("'{}' is not a state variable", vars[static_cast<std::size_t>(j)]));
+          if (!i)
+            r.fail("abs_difference", fmt::format("'{}' is not a state variable", vars[static_cast<std::size_t>(j)]));
           rule.idx[j] = *i;
         }
         rule.limit = r.number("greater_than", Range::at_least(0));
@@ -62,7 +63,8 @@ class UniformStart final : public StartDistribution {
     // Unknown keys first: a misspelt 'fixed' would otherwise surface as a missing range.
     node.finish();
     for (std::size_t i = 0; i < set.size(); ++i)
-      if (!set[i]) node.fail("ranges", fmt::format("no range or fixed value for state variable '{}'", ctx.state[i].name));
+      if (!set[i])
+        node.fail("ranges", fmt::format("no range or fixed value for state variable '{}'", ctx.state[i].name));
   }
   void sample(Rng& rng, std::span<double> x) const override {
     for (std::int64_t tries = 0; tries < max_tries_; ++tries) {
@@ -137,15 +139,16 @@ void register_core_plugins(Registry& r) {
                [](const BuildContext& c, const ConfigNode& n) { return std::make_unique<StateSensor>(c, n); });
   r.add_sensor("mean", "weighted mean of state variables",
                [](const BuildContext& c, const ConfigNode& n) { return std::make_unique<MeanSensor>(c, n); });
-  r.add_controller("constant", "one fixed action: action: {dim: value, ...}", [](const Problem& p, const ConfigNode& n) {
-    auto a = n.child("action");
-    std::vector<double> v(p.actions().dim_count());
-    for (std::size_t d = 0; d < v.size(); ++d) v[d] = a.number(p.actions().dim(d).name);
-    a.finish();
-    auto idx = p.actions().find(v);
-    if (!idx) n.fail("action", "is not in the action set");
-    return std::make_unique<ConstantController>(*idx);
-  });
+  r.add_controller("constant", "one fixed action: action: {dim: value, ...}",
+                   [](const Problem& p, const ConfigNode& n) {
+                     auto a = n.child("action");
+                     std::vector<double> v(p.actions().dim_count());
+                     for (std::size_t d = 0; d < v.size(); ++d) v[d] = a.number(p.actions().dim(d).name);
+                     a.finish();
+                     auto idx = p.actions().find(v);
+                     if (!idx) n.fail("action", "is not in the action set");
+                     return std::make_unique<ConstantController>(*idx);
+                   });
 }
 
 }  // namespace mdp

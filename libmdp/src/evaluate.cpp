@@ -4,8 +4,8 @@
 #include <cmath>
 #include <limits>
 
-#include <boost/math/distributions/students_t.hpp>
 #include <fmt/format.h>
+#include <boost/math/distributions/students_t.hpp>
 
 #include "mdp/parallel.hpp"
 
@@ -52,16 +52,24 @@ EpisodeFigures run_episode(const Problem& p, Controller& c, Episode& ep, std::sp
       switch (metrics[k].kind) {
         case K::mean:
         case K::sum:
-        case K::integral: acc[k] += v; break;
+        case K::integral:
+          acc[k] += v;
+          break;
         case K::first_time:
           if (!seen[k] && v > 0.5) {
             seen[k] = true;
             acc[k] = steps * p.dt();
           }
           break;
-        case K::final: acc[k] = v; break;
-        case K::max: acc[k] = std::max(acc[k], v); break;
-        case K::min: acc[k] = std::min(acc[k], v); break;
+        case K::final:
+          acc[k] = v;
+          break;
+        case K::max:
+          acc[k] = std::max(acc[k], v);
+          break;
+        case K::min:
+          acc[k] = std::min(acc[k], v);
+          break;
       }
     }
     if (observer) (*observer)(ep, out);
@@ -76,12 +84,17 @@ EpisodeFigures run_episode(const Problem& p, Controller& c, Episode& ep, std::sp
   for (std::size_t k = 0; k < metrics.size(); ++k) {
     double v = acc[k];
     switch (metrics[k].kind) {
-      case K::mean: v /= n; break;
-      case K::integral: v *= p.dt(); break;
+      case K::mean:
+        v /= n;
+        break;
+      case K::integral:
+        v *= p.dt();
+        break;
       case K::first_time:
         if (!seen[k]) v = limit * p.dt();  // never reached: counts as the whole episode
         break;
-      default: break;
+      default:
+        break;
     }
     f.values.push_back(v * metrics[k].scale);
   }
@@ -99,7 +112,8 @@ Aggregate aggregate(std::span<const double> v) {
   for (double x : v) ss += (x - a.mean) * (x - a.mean);
   a.stddev = std::sqrt(ss / static_cast<double>(v.size() - 1));
   boost::math::students_t t(static_cast<double>(v.size() - 1));
-  a.ci95 = boost::math::quantile(boost::math::complement(t, 0.025)) * a.stddev / std::sqrt(static_cast<double>(v.size()));
+  a.ci95 =
+      boost::math::quantile(boost::math::complement(t, 0.025)) * a.stddev / std::sqrt(static_cast<double>(v.size()));
   return a;
 }
 

@@ -9,8 +9,8 @@
 #include <fstream>
 #include <sstream>
 
-#include <boost/crc.hpp>
 #include <fmt/format.h>
+#include <boost/crc.hpp>
 
 namespace mdp {
 

@@ -27,8 +27,8 @@ StateSpace read_state(const ConfigNode& root) {
   return StateSpace(std::move(dims));
 }
 
-constexpr double kMaxActions = 1e6;        // actions in the enumerated set
-constexpr double kMaxScenarios = 1e6;      // start states in one scenario set (drawn at load)
+constexpr double kMaxActions = 1e6;    // actions in the enumerated set
+constexpr double kMaxScenarios = 1e6;  // start states in one scenario set (drawn at load)
 
 ActionSet read_actions(const ConfigNode& root) {
   std::vector<ActionDimension> dims;
@@ -144,14 +144,16 @@ std::shared_ptr<const Problem> Problem::build(ConfigNode root, Registry& registr
     auto oob = root.child("out_of_bounds");
     for (const auto& v : oob.strings("variables")) {
       auto i = p->state_.find(v);
-      if (!i) oob.fail("variables", fmt::format("'{}' is not a state variable{}", v, did_you_mean(v, p->state_.names())));
+      if (!i)
+        oob.fail("variables", fmt::format("'{}' is not a state variable{}", v, did_you_mean(v, p->state_.names())));
       p->oob_dims_.push_back(*i);
     }
     if (p->oob_dims_.empty()) oob.fail("variables", "name at least one state variable");
     const std::string pen = oob.string("penalty", "worst");
     p->oob_penalty_ = pen == "worst" ? p->reward_->worst() : oob.number("penalty");
     if (!std::isfinite(p->oob_penalty_))
-      oob.fail("penalty", fmt::format("the reward's worst step value is {} (not finite); give a number", p->oob_penalty_));
+      oob.fail("penalty",
+               fmt::format("the reward's worst step value is {} (not finite); give a number", p->oob_penalty_));
     oob.finish();
     p->term_names_.push_back("out_of_bounds");
   }
@@ -184,10 +186,12 @@ std::shared_ptr<const Problem> Problem::build(ConfigNode root, Registry& registr
     };
     std::vector<std::string> terms;
     for (const auto& t : p->term_names_) terms.push_back("r_" + t);
-    if (!(s.signal == "reward" ? (s.source = 5, true)
-                               : find_in(p->state_.names(), 0) || find_in(p->actions_.names(), 1) ||
-                                     find_in(p->info_names_, 2) || find_in(p->reward_info_names_, 3) || find_in(terms, 4)))
-      m.fail("signal", fmt::format("unknown signal '{}' (state, action, info, reward info, r_<term> or reward)", s.signal));
+    if (!(s.signal == "reward"
+              ? (s.source = 5, true)
+              : find_in(p->state_.names(), 0) || find_in(p->actions_.names(), 1) || find_in(p->info_names_, 2) ||
+                    find_in(p->reward_info_names_, 3) || find_in(terms, 4)))
+      m.fail("signal",
+             fmt::format("unknown signal '{}' (state, action, info, reward info, r_<term> or reward)", s.signal));
     m.finish();
     p->metrics_.push_back(s);
   }
@@ -307,12 +311,13 @@ void Problem::non_finite(const Episode& ep, const char* what, const std::string&
   std::string act;
   for (std::size_t d = 0; d < actions_.dim_count(); ++d)
     act += fmt::format("{}{}={}", d ? "," : "", actions_.dim(d).name, ep.action[d]);
-  throw NumericError(fmt::format("step {}: {} '{}' became {} (action {}) — non-finite values are never used", ep.t, what,
-                                 name, v, act));
+  throw NumericError(fmt::format("step {}: {} '{}' became {} (action {}) — non-finite values are never used", ep.t,
+                                 what, name, v, act));
 }
 
 StepOutcome Problem::step(Episode& ep, std::size_t a) const {
-  if (a >= actions_.size()) throw Error(fmt::format("action index {} is outside the action set (size {})", a, actions_.size()));
+  if (a >= actions_.size())
+    throw Error(fmt::format("action index {} is outside the action set (size {})", a, actions_.size()));
   if (ep.terminated) throw Error(fmt::format("step {}: the episode has terminated; reset it first", ep.t));
   const auto av = actions_.values(a);
   std::copy(av.begin(), av.end(), ep.action.begin());
@@ -346,7 +351,8 @@ StepOutcome Problem::step(Episode& ep, std::size_t a) const {
       out.absorbed = true;
     } else {
       const std::size_t nterms = term_names_.size() - (oob_dims_.empty() ? 0 : 1);  // no allocation per step
-      out.reward = reward_->evaluate(ep.prev, av, ep.x, ep.info, std::span<double>(ep.terms.data(), nterms), ep.reward_info);
+      out.reward =
+          reward_->evaluate(ep.prev, av, ep.x, ep.info, std::span<double>(ep.terms.data(), nterms), ep.reward_info);
       if (!oob_dims_.empty()) ep.terms.back() = 0.0;
       if (!std::isfinite(out.reward)) non_finite(ep, "reward", "reward", out.reward);
       for (std::size_t i = 0; i < nterms; ++i)
@@ -375,12 +381,18 @@ Observation Problem::observe(Episode& ep) const {
 
 double Problem::signal(const Episode& ep, const MetricSpec& m) const {
   switch (m.source) {
-    case 0: return ep.x[m.index];
-    case 1: return ep.action[m.index];
-    case 2: return ep.info[m.index];
-    case 3: return ep.reward_info[m.index];
-    case 4: return ep.terms[m.index];
-    default: return ep.reward;
+    case 0:
+      return ep.x[m.index];
+    case 1:
+      return ep.action[m.index];
+    case 2:
+      return ep.info[m.index];
+    case 3:
+      return ep.reward_info[m.index];
+    case 4:
+      return ep.terms[m.index];
+    default:
+      return ep.reward;
   }
 }
 

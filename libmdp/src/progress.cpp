@@ -9,8 +9,12 @@
 namespace mdp {
 
 Progress::Progress(std::string label, long total, bool enabled)
-    : label_(std::move(label)), total_(total), enabled_(enabled), tty_(::isatty(STDERR_FILENO) != 0),
-      start_(std::chrono::steady_clock::now()), last_(start_) {}
+    : label_(std::move(label)),
+      total_(total),
+      enabled_(enabled),
+      tty_(::isatty(STDERR_FILENO) != 0),
+      start_(std::chrono::steady_clock::now()),
+      last_(start_) {}
 
 Progress::~Progress() {
   if (!finished_ && enabled_ && tty_) std::fputs("\n", stderr);
@@ -48,8 +52,8 @@ void Progress::draw(long done, bool final) {
     fmt::print(stderr, "\r{} [{}] {}/{} {:.0f}/s ETA {:.0f}s {}\033[K{}", label_, bar, done, total_, rate, eta, status_,
                final ? "\n" : "");
   } else {
-    fmt::print(stderr, "{}: {}/{} ({:.0f}%) {:.0f}/s elapsed {:.0f}s ETA {:.0f}s {}\n", label_, done, total_, frac * 100,
-               rate, el, eta, status_);
+    fmt::print(stderr, "{}: {}/{} ({:.0f}%) {:.0f}/s elapsed {:.0f}s ETA {:.0f}s {}\n", label_, done, total_,
+               frac * 100, rate, el, eta, status_);
   }
   std::fflush(stderr);
 }

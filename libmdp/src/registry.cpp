@@ -40,21 +40,46 @@ auto build(const Map& map, const char* kind, const ConfigNode& node, Args&&... a
 
 }  // namespace
 
-void Registry::add_transition(const std::string& n, std::string d, ModelFactory<Transition> f) { add(transitions_, "transition", n, std::move(d), std::move(f)); }
-void Registry::add_reward(const std::string& n, std::string d, ModelFactory<Reward> f) { add(rewards_, "reward", n, std::move(d), std::move(f)); }
-void Registry::add_sensor(const std::string& n, std::string d, ModelFactory<Sensor> f) { add(sensors_, "sensor", n, std::move(d), std::move(f)); }
-void Registry::add_start(const std::string& n, std::string d, ModelFactory<StartDistribution> f) { add(starts_, "start distribution", n, std::move(d), std::move(f)); }
-void Registry::add_controller(const std::string& n, std::string d, ProblemFactory<Controller> f) { add(controllers_, "controller", n, std::move(d), std::move(f)); }
-void Registry::add_solver(const std::string& n, std::string d, ProblemFactory<Solver> f) { add(solvers_, "solver", n, std::move(d), std::move(f)); }
-void Registry::add_policy_loader(const std::string& magic, std::string d, PolicyLoader f) { add(policy_loaders_, "policy format", magic, std::move(d), std::move(f)); }
+void Registry::add_transition(const std::string& n, std::string d, ModelFactory<Transition> f) {
+  add(transitions_, "transition", n, std::move(d), std::move(f));
+}
+void Registry::add_reward(const std::string& n, std::string d, ModelFactory<Reward> f) {
+  add(rewards_, "reward", n, std::move(d), std::move(f));
+}
+void Registry::add_sensor(const std::string& n, std::string d, ModelFactory<Sensor> f) {
+  add(sensors_, "sensor", n, std::move(d), std::move(f));
+}
+void Registry::add_start(const std::string& n, std::string d, ModelFactory<StartDistribution> f) {
+  add(starts_, "start distribution", n, std::move(d), std::move(f));
+}
+void Registry::add_controller(const std::string& n, std::string d, ProblemFactory<Controller> f) {
+  add(controllers_, "controller", n, std::move(d), std::move(f));
+}
+void Registry::add_solver(const std::string& n, std::string d, ProblemFactory<Solver> f) {
+  add(solvers_, "solver", n, std::move(d), std::move(f));
+}
+void Registry::add_policy_loader(const std::string& magic, std::string d, PolicyLoader f) {
+  add(policy_loaders_, "policy format", magic, std::move(d), std::move(f));
+}
 
-std::unique_ptr<Transition> Registry::make_transition(const BuildContext& c, const ConfigNode& n) const { return build(transitions_, "transition", n, c); }
-std::unique_ptr<Reward> Registry::make_reward(const BuildContext& c, const ConfigNode& n) const { return build(rewards_, "reward", n, c); }
-std::unique_ptr<Sensor> Registry::make_sensor(const BuildContext& c, const ConfigNode& n) const { return build(sensors_, "sensor", n, c); }
-std::unique_ptr<StartDistribution> Registry::make_start(const BuildContext& c, const ConfigNode& n) const { return build(starts_, "start distribution", n, c); }
-std::unique_ptr<Controller> Registry::make_controller(const Problem& p, const ConfigNode& n) const { return build(controllers_, "controller", n, p); }
+std::unique_ptr<Transition> Registry::make_transition(const BuildContext& c, const ConfigNode& n) const {
+  return build(transitions_, "transition", n, c);
+}
+std::unique_ptr<Reward> Registry::make_reward(const BuildContext& c, const ConfigNode& n) const {
+  return build(rewards_, "reward", n, c);
+}
+std::unique_ptr<Sensor> Registry::make_sensor(const BuildContext& c, const ConfigNode& n) const {
+  return build(sensors_, "sensor", n, c);
+}
+std::unique_ptr<StartDistribution> Registry::make_start(const BuildContext& c, const ConfigNode& n) const {
+  return build(starts_, "start distribution", n, c);
+}
+std::unique_ptr<Controller> Registry::make_controller(const Problem& p, const ConfigNode& n) const {
+  return build(controllers_, "controller", n, p);
+}
 
-std::unique_ptr<Solver> Registry::make_solver(const Problem& p, const ConfigNode& node, const std::string& type_override) const {
+std::unique_ptr<Solver> Registry::make_solver(const Problem& p, const ConfigNode& node,
+                                              const std::string& type_override) const {
   if (type_override.empty()) return build(solvers_, "solver", node, p);
   auto it = solvers_.find(type_override);
   if (it == solvers_.end()) {

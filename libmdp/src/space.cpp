@@ -15,7 +15,8 @@ StateSpace::StateSpace(std::vector<Dimension> dims) : dims_(std::move(dims)) {
   for (const auto& d : dims_) {
     if (d.name.empty()) throw Error("state dimension with an empty name");
     if (!seen.insert(d.name).second) throw Error(fmt::format("duplicate state dimension '{}'", d.name));
-    if (!(d.min < d.max)) throw Error(fmt::format("state dimension '{}': min {} must be below max {}", d.name, d.min, d.max));
+    if (!(d.min < d.max))
+      throw Error(fmt::format("state dimension '{}': min {} must be below max {}", d.name, d.min, d.max));
   }
 }
 

@@ -32,8 +32,7 @@ void BM_ZohStepPaperCabin(benchmark::State& state) {
     benchmark::DoNotOptimize(x);
   }
   state.SetItemsProcessed(static_cast<int64_t>(state.iterations()));
-  state.counters["steps/s"] = benchmark::Counter(static_cast<double>(state.iterations()),
-                                                 benchmark::Counter::kIsRate);
+  state.counters["steps/s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_ZohStepPaperCabin);
 
@@ -53,8 +52,7 @@ void BM_ZohStepWithInputsAndEt(benchmark::State& state) {
     benchmark::DoNotOptimize(qh);
     benchmark::DoNotOptimize(x);
   }
-  state.counters["steps/s"] = benchmark::Counter(static_cast<double>(state.iterations()),
-                                                 benchmark::Counter::kIsRate);
+  state.counters["steps/s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_ZohStepWithInputsAndEt);
 
@@ -68,8 +66,7 @@ void BM_Rk4PaperCabin(benchmark::State& state) {
     x = rk4_integrate(net, x, u, 2.0, 1);
     benchmark::DoNotOptimize(x);
   }
-  state.counters["steps/s"] = benchmark::Counter(static_cast<double>(state.iterations()),
-                                                 benchmark::Counter::kIsRate);
+  state.counters["steps/s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_Rk4PaperCabin);
 

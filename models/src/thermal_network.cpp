@@ -58,9 +58,7 @@ struct PortData {
 
 struct PositiveConductance {
   const Graph* g = nullptr;
-  bool operator()(const boost::graph_traits<Graph>::edge_descriptor& e) const {
-    return (*g)[e].conductance > 0.0;
-  }
+  bool operator()(const boost::graph_traits<Graph>::edge_descriptor& e) const { return (*g)[e].conductance > 0.0; }
 };
 
 using NameMap = std::map<std::string, std::size_t, std::less<>>;
@@ -86,8 +84,7 @@ ThermalNetworkSpec& ThermalNetworkSpec::add_boundary_node(std::string name) {
   nodes.push_back(NodeSpec{std::move(name), NodeKind::Boundary, 0.0});
   return *this;
 }
-ThermalNetworkSpec& ThermalNetworkSpec::add_conductance(std::string node_a, std::string node_b,
-                                                        double conductance) {
+ThermalNetworkSpec& ThermalNetworkSpec::add_conductance(std::string node_a, std::string node_b, double conductance) {
   conductances.push_back(ConductanceSpec{std::move(node_a), std::move(node_b), conductance});
   return *this;
 }
@@ -95,10 +92,9 @@ ThermalNetworkSpec& ThermalNetworkSpec::add_heat_source(std::string node, double
   heat_sources.push_back(HeatSourceSpec{std::move(node), power});
   return *this;
 }
-ThermalNetworkSpec& ThermalNetworkSpec::add_port(std::string name, std::string node,
-                                                 std::string fresh_node, std::string return_node) {
-  ports.push_back(SupplyPortSpec{std::move(name), std::move(node), std::move(fresh_node),
-                                 std::move(return_node)});
+ThermalNetworkSpec& ThermalNetworkSpec::add_port(std::string name, std::string node, std::string fresh_node,
+                                                 std::string return_node) {
+  ports.push_back(SupplyPortSpec{std::move(name), std::move(node), std::move(fresh_node), std::move(return_node)});
   return *this;
 }
 
@@ -141,8 +137,8 @@ struct ThermalNetwork::Impl {
         fail("port '", port_names[p], "': flow must be finite and >= 0 (got ", flows[p], ")");
   }
 
-  double heat_pump_power(std::size_t p, double flow, double vent, double recirculation,
-                         const double* x, const Inputs& u) const noexcept {
+  double heat_pump_power(std::size_t p, double flow, double vent, double recirculation, const double* x,
+                         const Inputs& u) const noexcept {
     const PortData& pd = ports[p];
     const double I = spec.air.fan_conductance(flow);
     const double t_ret = pd.ret.temperature(x, u);
@@ -245,8 +241,7 @@ ThermalNetwork::ThermalNetwork(ThermalNetworkSpec spec_in) {
     const std::string what = "port '" + ps.name + "'";
     if (impl->port_by_name.count(ps.name) != 0) fail("duplicate port name '", ps.name, "'");
     const Vertex v = vertex_of(ps.node, what);
-    if (g[v].kind != NodeKind::Dynamic)
-      fail(what, ": supply node '", ps.node, "' is a boundary node");
+    if (g[v].kind != NodeKind::Dynamic) fail(what, ": supply node '", ps.node, "' is a boundary node");
     PortData pd;
     pd.node = g[v].index;
     pd.ret = impl->ref(ps.return_node.empty() ? v : vertex_of(ps.return_node, what));
@@ -315,15 +310,13 @@ void ThermalNetwork::check_inputs(const Inputs& u) const {
   if (u.boundary_temperatures.size() != m.nb())
     fail("expected ", m.nb(), " boundary temperatures, got ", u.boundary_temperatures.size());
   for (std::size_t j = 0; j < m.nb(); ++j)
-    if (!finite(u.boundary_temperatures[j]))
-      fail("boundary temperature of '", m.bnd_names[j], "' is not finite");
+    if (!finite(u.boundary_temperatures[j])) fail("boundary temperature of '", m.bnd_names[j], "' is not finite");
   if (u.ports.size() != m.np()) fail("expected ", m.np(), " port inputs, got ", u.ports.size());
   for (std::size_t p = 0; p < m.np(); ++p) {
     const PortInput& pi = u.ports[p];
     if (!finite(pi.flow) || pi.flow < 0.0)
       fail("port '", m.port_names[p], "': flow must be finite and >= 0 (got ", pi.flow, ")");
-    if (!finite(pi.vent_temperature))
-      fail("port '", m.port_names[p], "': vent temperature is not finite");
+    if (!finite(pi.vent_temperature)) fail("port '", m.port_names[p], "': vent temperature is not finite");
     if (!(pi.recirculation >= 0.0 && pi.recirculation <= 1.0))
       fail("port '", m.port_names[p], "': recirculation must be in [0,1] (got ", pi.recirculation, ")");
   }
@@ -338,12 +331,12 @@ void ThermalNetwork::check_state(std::span<const double> x) const {
 Matrix ThermalNetwork::A(std::span<const double> flows) const {
   const Impl& m = *impl_;
   m.check_flows(flows);
-  const Eigen::VectorXd cinv = Eigen::Map<const Eigen::VectorXd>(m.inv_capacity.data(),
-                                                                  static_cast<Eigen::Index>(m.n()));
+  const Eigen::VectorXd cinv =
+      Eigen::Map<const Eigen::VectorXd>(m.inv_capacity.data(), static_cast<Eigen::Index>(m.n()));
   const Eigen::MatrixXd a = -(cinv.asDiagonal() * m.loss_matrix(flows));
   Matrix out(m.n(), m.n());
-  Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
-      out.data.data(), a.rows(), a.cols()) = a;
+  Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(out.data.data(), a.rows(),
+                                                                                     a.cols()) = a;
   return out;
 }
 
@@ -351,8 +344,7 @@ namespace {
 Eigen::VectorXd assemble_b(const ThermalNetwork::Impl& m, const Inputs& u) {
   const auto n = static_cast<Eigen::Index>(m.n());
   Eigen::VectorXd q = Eigen::Map<const Eigen::VectorXd>(m.source.data(), n);
-  q += m.Bb * Eigen::Map<const Eigen::VectorXd>(u.boundary_temperatures.data(),
-                                                static_cast<Eigen::Index>(m.nb()));
+  q += m.Bb * Eigen::Map<const Eigen::VectorXd>(u.boundary_temperatures.data(), static_cast<Eigen::Index>(m.nb()));
   for (std::size_t p = 0; p < m.np(); ++p)
     q(static_cast<Eigen::Index>(m.ports[p].node)) +=
         m.spec.air.fan_conductance(u.ports[p].flow) * u.ports[p].vent_temperature;
@@ -374,8 +366,7 @@ std::vector<double> ThermalNetwork::steady_state(const Inputs& u) const {
   // A x = -b  <=>  L x = C b  with L = -C A symmetric positive definite.
   const Eigen::MatrixXd L = m.loss_matrix(flows);
   const auto n = static_cast<Eigen::Index>(m.n());
-  const Eigen::VectorXd rhs =
-      assemble_b(m, u).cwiseProduct(Eigen::Map<const Eigen::VectorXd>(m.capacity.data(), n));
+  const Eigen::VectorXd rhs = assemble_b(m, u).cwiseProduct(Eigen::Map<const Eigen::VectorXd>(m.capacity.data(), n));
   const Eigen::LDLT<Eigen::MatrixXd> ldlt(L);
   if (ldlt.info() != Eigen::Success || !ldlt.isPositive()) fail("steady state: singular system");
   const Eigen::VectorXd x = ldlt.solve(rhs);
@@ -386,8 +377,7 @@ std::vector<double> ThermalNetwork::time_constants(std::span<const double> flows
   const Impl& m = *impl_;
   m.check_flows(flows);
   const auto n = static_cast<Eigen::Index>(m.n());
-  const Eigen::VectorXd s =
-      Eigen::Map<const Eigen::VectorXd>(m.inv_capacity.data(), n).cwiseSqrt();
+  const Eigen::VectorXd s = Eigen::Map<const Eigen::VectorXd>(m.inv_capacity.data(), n).cwiseSqrt();
   // A = -C^-1 L is similar to -C^-1/2 L C^-1/2 (symmetric).
   const Eigen::MatrixXd S = s.asDiagonal() * m.loss_matrix(flows) * s.asDiagonal();
   const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(S, Eigen::EigenvaluesOnly);
@@ -427,16 +417,14 @@ std::vector<double> ThermalNetwork::derivative(std::span<const double> x, const 
   return d;
 }
 
-double ThermalNetwork::heat_pump_power(std::size_t port, std::span<const double> x,
-                                       const Inputs& u) const {
+double ThermalNetwork::heat_pump_power(std::size_t port, std::span<const double> x, const Inputs& u) const {
   if (port >= impl_->np()) fail("port index ", port, " out of range (", impl_->np(), " ports)");
   check_state(x);
   check_inputs(u);
   return heat_pump_power_unchecked(port, x.data(), u);
 }
 
-double ThermalNetwork::heat_pump_power_unchecked(std::size_t port, const double* x,
-                                                 const Inputs& u) const noexcept {
+double ThermalNetwork::heat_pump_power_unchecked(std::size_t port, const double* x, const Inputs& u) const noexcept {
   const PortInput& pi = u.ports[port];
   return impl_->heat_pump_power(port, pi.flow, pi.vent_temperature, pi.recirculation, x, u);
 }
@@ -444,8 +432,7 @@ double ThermalNetwork::heat_pump_power_unchecked(std::size_t port, const double*
 // ---------------------------------------------------------------------------------------------
 // ZohStepper
 
-ZohStepper::ZohStepper(ThermalNetwork network, double dt,
-                       const std::vector<std::vector<double>>& flow_vectors)
+ZohStepper::ZohStepper(ThermalNetwork network, double dt, const std::vector<std::vector<double>>& flow_vectors)
     : network_(std::move(network)), dt_(dt) {
   const ThermalNetwork::Impl& m = *network_.impl_;
   if (!finite(dt) || dt <= 0.0) fail("ZohStepper: dt must be finite and > 0 (got ", dt, ")");
@@ -516,8 +503,7 @@ std::span<const double> ZohStepper::flows(std::size_t k) const {
 std::optional<std::size_t> ZohStepper::find_flow_index(std::span<const double> f) const {
   if (f.size() != np_) return std::nullopt;
   for (std::size_t k = 0; k < flow_count_; ++k)
-    if (std::equal(f.begin(), f.end(), flows_.begin() + static_cast<std::ptrdiff_t>(k * np_)))
-      return k;
+    if (std::equal(f.begin(), f.end(), flows_.begin() + static_cast<std::ptrdiff_t>(k * np_))) return k;
   return std::nullopt;
 }
 
@@ -533,8 +519,8 @@ constexpr std::size_t kRuntime = ~std::size_t{0};
 /// out = M [x; tb; vent; 1] for an N x (N + nb + np + 1) row-major block. NB / NP are the
 /// boundary and port counts when known at compile time, kRuntime otherwise.
 template <std::size_t N, std::size_t NB, std::size_t NP, class Vent>
-inline void apply_fixed(const double* M, std::size_t nb_rt, std::size_t np_rt, const double* x,
-                        const double* tb, const Vent& vent, double* out) noexcept {
+inline void apply_fixed(const double* M, std::size_t nb_rt, std::size_t np_rt, const double* x, const double* tb,
+                        const Vent& vent, double* out) noexcept {
   const std::size_t nb = NB == kRuntime ? nb_rt : NB;
   const std::size_t np = NP == kRuntime ? np_rt : NP;
   const std::size_t stride = N + nb + np + 1;
@@ -565,9 +551,8 @@ inline void apply_fixed(const double* M, std::size_t nb_rt, std::size_t np_rt, c
 }
 
 template <class Vent>
-inline void apply_generic(const double* M, std::size_t n, std::size_t stride, std::size_t nb,
-                          std::size_t np, const double* x, const double* tb, const Vent& vent,
-                          double* out) noexcept {
+inline void apply_generic(const double* M, std::size_t n, std::size_t stride, std::size_t nb, std::size_t np,
+                          const double* x, const double* tb, const Vent& vent, double* out) noexcept {
   constexpr std::size_t kStack = 64;
   double stack[kStack];
   thread_local std::vector<double> heap;  // only for n > 64
@@ -590,18 +575,23 @@ inline void apply_generic(const double* M, std::size_t n, std::size_t stride, st
 }
 
 template <class Vent>
-inline void apply(const double* M, std::size_t n, std::size_t stride, std::size_t nb, std::size_t np,
-                  const double* x, const double* tb, const Vent& vent, double* out) noexcept {
+inline void apply(const double* M, std::size_t n, std::size_t stride, std::size_t nb, std::size_t np, const double* x,
+                  const double* tb, const Vent& vent, double* out) noexcept {
   // Fully unrolled fast paths for the paper cabin (2 states, 1 boundary, 1 port) and the
   // two-zone cabin (3 states, 1 boundary, 2 ports).
   if (n == 2 && nb == 1 && np == 1) return apply_fixed<2, 1, 1>(M, nb, np, x, tb, vent, out);
   if (n == 3 && nb == 1 && np == 2) return apply_fixed<3, 1, 2>(M, nb, np, x, tb, vent, out);
   switch (n) {
-    case 1: return apply_fixed<1, kRuntime, kRuntime>(M, nb, np, x, tb, vent, out);
-    case 2: return apply_fixed<2, kRuntime, kRuntime>(M, nb, np, x, tb, vent, out);
-    case 3: return apply_fixed<3, kRuntime, kRuntime>(M, nb, np, x, tb, vent, out);
-    case 4: return apply_fixed<4, kRuntime, kRuntime>(M, nb, np, x, tb, vent, out);
-    default: return apply_generic(M, n, stride, nb, np, x, tb, vent, out);
+    case 1:
+      return apply_fixed<1, kRuntime, kRuntime>(M, nb, np, x, tb, vent, out);
+    case 2:
+      return apply_fixed<2, kRuntime, kRuntime>(M, nb, np, x, tb, vent, out);
+    case 3:
+      return apply_fixed<3, kRuntime, kRuntime>(M, nb, np, x, tb, vent, out);
+    case 4:
+      return apply_fixed<4, kRuntime, kRuntime>(M, nb, np, x, tb, vent, out);
+    default:
+      return apply_generic(M, n, stride, nb, np, x, tb, vent, out);
   }
 }
 
@@ -609,33 +599,33 @@ inline void apply(const double* M, std::size_t n, std::size_t stride, std::size_
 
 void ZohStepper::step(std::size_t k, const double* x, const double* tb, const double* vent,
                       double* x_next) const noexcept {
-  apply(step_coef_.data() + k * n_ * stride_, n_, stride_, nb_, np_, x, tb,
-        [vent](std::size_t p) { return vent[p]; }, x_next);
+  apply(
+      step_coef_.data() + k * n_ * stride_, n_, stride_, nb_, np_, x, tb, [vent](std::size_t p) { return vent[p]; },
+      x_next);
 }
 
 void ZohStepper::step(std::size_t k, const double* x, const Inputs& u, double* x_next) const noexcept {
   const PortInput* ports = u.ports.data();
-  apply(step_coef_.data() + k * n_ * stride_, n_, stride_, nb_, np_, x,
-        u.boundary_temperatures.data(),
-        [ports](std::size_t p) { return ports[p].vent_temperature; }, x_next);
+  apply(
+      step_coef_.data() + k * n_ * stride_, n_, stride_, nb_, np_, x, u.boundary_temperatures.data(),
+      [ports](std::size_t p) { return ports[p].vent_temperature; }, x_next);
 }
 
 void ZohStepper::mean_state(std::size_t k, const double* x, const double* tb, const double* vent,
                             double* x_mean) const noexcept {
-  apply(mean_coef_.data() + k * n_ * stride_, n_, stride_, nb_, np_, x, tb,
-        [vent](std::size_t p) { return vent[p]; }, x_mean);
+  apply(
+      mean_coef_.data() + k * n_ * stride_, n_, stride_, nb_, np_, x, tb, [vent](std::size_t p) { return vent[p]; },
+      x_mean);
 }
 
-void ZohStepper::mean_state(std::size_t k, const double* x, const Inputs& u,
-                            double* x_mean) const noexcept {
+void ZohStepper::mean_state(std::size_t k, const double* x, const Inputs& u, double* x_mean) const noexcept {
   const PortInput* ports = u.ports.data();
-  apply(mean_coef_.data() + k * n_ * stride_, n_, stride_, nb_, np_, x,
-        u.boundary_temperatures.data(),
-        [ports](std::size_t p) { return ports[p].vent_temperature; }, x_mean);
+  apply(
+      mean_coef_.data() + k * n_ * stride_, n_, stride_, nb_, np_, x, u.boundary_temperatures.data(),
+      [ports](std::size_t p) { return ports[p].vent_temperature; }, x_mean);
 }
 
-void ZohStepper::node_heat_over_step(std::size_t k, const double* x, const Inputs& u,
-                                     double* heat) const {
+void ZohStepper::node_heat_over_step(std::size_t k, const double* x, const Inputs& u, double* heat) const {
   if (k >= flow_count_) fail("ZohStepper: flow index ", k, " out of range (", flow_count_, ")");
   network_.check_inputs(u);
   std::vector<double> xm(n_);
@@ -647,16 +637,15 @@ void ZohStepper::node_heat_over_step(std::size_t k, const double* x, const Input
   for (std::size_t i = 0; i < n_; ++i) heat[i] *= dt_;
 }
 
-double ZohStepper::heat_pump_energy_over_step(std::size_t k, std::size_t port, const double* x,
-                                              const Inputs& u) const {
+double ZohStepper::heat_pump_energy_over_step(std::size_t k, std::size_t port, const double* x, const Inputs& u) const {
   if (k >= flow_count_) fail("ZohStepper: flow index ", k, " out of range (", flow_count_, ")");
   if (port >= np_) fail("port index ", port, " out of range (", np_, " ports)");
   network_.check_inputs(u);
   std::vector<double> xm(n_);
   mean_state(k, x, u, xm.data());
   const PortInput& pi = u.ports[port];
-  return dt_ * network_.impl_->heat_pump_power(port, flows_[k * np_ + port], pi.vent_temperature,
-                                               pi.recirculation, xm.data(), u);
+  return dt_ * network_.impl_->heat_pump_power(port, flows_[k * np_ + port], pi.vent_temperature, pi.recirculation,
+                                               xm.data(), u);
 }
 
 namespace {
@@ -683,8 +672,8 @@ Matrix ZohStepper::Hd(std::size_t k) const {
 
 // ---------------------------------------------------------------------------------------------
 
-std::vector<double> rk4_integrate(const ThermalNetwork& network, std::span<const double> x0,
-                                  const Inputs& u, double dt, int substeps) {
+std::vector<double> rk4_integrate(const ThermalNetwork& network, std::span<const double> x0, const Inputs& u, double dt,
+                                  int substeps) {
   network.check_state(x0);
   network.check_inputs(u);
   if (substeps < 1) fail("rk4_integrate: substeps must be >= 1");

@@ -23,8 +23,10 @@ class TuneSolver final : public Solver {
     algos.push_back("none");
     o_.global = node.choice("algorithm", algos, o_.global);
     o_.local = node.choice("local", algos, o_.local);
-    if (o_.global != "none" && o_.global.rfind("GN_", 0) != 0) node.fail("algorithm", "expected a global (GN_*) algorithm or none");
-    if (o_.local != "none" && o_.local.rfind("LN_", 0) != 0) node.fail("local", "expected a local (LN_*) algorithm or none");
+    if (o_.global != "none" && o_.global.rfind("GN_", 0) != 0)
+      node.fail("algorithm", "expected a global (GN_*) algorithm or none");
+    if (o_.local != "none" && o_.local.rfind("LN_", 0) != 0)
+      node.fail("local", "expected a local (LN_*) algorithm or none");
     if (o_.global == "none" && o_.local == "none") node.fail("local", "algorithm and local cannot both be none");
     o_.max_evals = node.integer("max_evals", o_.max_evals, Range{1, 1e9});
     o_.max_seconds = node.number("max_seconds", 0.0, Range::at_least(0));
@@ -49,7 +51,9 @@ class TuneSolver final : public Solver {
     o.threads = so.threads;
     o.stop = hooks.stop;
     if (hooks.progress)
-      o.progress = [&](long done, long total, double best) { hooks.progress(done, total, fmt::format("best {:.6g}", best)); };
+      o.progress = [&](long done, long total, double best) {
+        hooks.progress(done, total, fmt::format("best {:.6g}", best));
+      };
     const auto r = tune_controller(p, controller_, o);
     SolveResult out;
     out.policy = p.make_named_controller(controller_);
@@ -74,7 +78,8 @@ class TuneSolver final : public Solver {
 }  // namespace
 
 void register_plugins(Registry& r) {
-  r.add_solver("nlopt-tune", "NLopt tuning of a named controller's parameters on the training scenarios (controller: NAME)",
+  r.add_solver("nlopt-tune",
+               "NLopt tuning of a named controller's parameters on the training scenarios (controller: NAME)",
                [](const Problem& p, const ConfigNode& n) { return std::make_unique<TuneSolver>(p, n); });
 }
 

@@ -28,8 +28,8 @@ nlopt_algorithm parse_algorithm(const std::string& name, const char* prefix, con
     std::vector<std::string> ok;
     for (const auto& n : algorithm_names())
       if (n.rfind(prefix, 0) == 0) ok.push_back(n);
-    throw Error(fmt::format("{} algorithm '{}' is not a derivative-free NLopt algorithm (use one of: {}, none)", what, name,
-                            fmt::join(ok, ", ")));
+    throw Error(fmt::format("{} algorithm '{}' is not a derivative-free NLopt algorithm (use one of: {}, none)", what,
+                            name, fmt::join(ok, ", ")));
   }
   return a;
 }
@@ -43,9 +43,9 @@ struct Run {
   std::string name;
   const TuneOptions& opt;
   std::vector<std::vector<double>> scenarios;
-  std::vector<std::size_t> free;   ///< indices of tuned parameters
-  std::vector<double> values;      ///< full parameter vector being evaluated
-  std::vector<double> lo, hi;      ///< bounds of the free parameters
+  std::vector<std::size_t> free;  ///< indices of tuned parameters
+  std::vector<double> values;     ///< full parameter vector being evaluated
+  std::vector<double> lo, hi;     ///< bounds of the free parameters
   std::vector<bool> integer;
   Clock::time_point start;
   long evals = 0, env_steps = 0;
@@ -57,10 +57,14 @@ struct Run {
 
   double seconds() const { return std::chrono::duration<double>(Clock::now() - start).count(); }
   bool out_of_budget() {
-    if (opt.stop && opt.stop->load()) stopped_by = "interrupted";
-    else if (evals >= opt.max_evals) stopped_by = "evaluations";
-    else if (opt.max_seconds > 0 && seconds() >= opt.max_seconds) stopped_by = "time";
-    else return false;
+    if (opt.stop && opt.stop->load())
+      stopped_by = "interrupted";
+    else if (evals >= opt.max_evals)
+      stopped_by = "evaluations";
+    else if (opt.max_seconds > 0 && seconds() >= opt.max_seconds)
+      stopped_by = "time";
+    else
+      return false;
     return true;
   }
 
@@ -136,9 +140,12 @@ struct Run {
     if (res < 0 && res != NLOPT_FORCED_STOP && res != NLOPT_ROUNDOFF_LIMITED)
       throw Error(fmt::format("NLopt {} failed: {}", nlopt_algorithm_to_string(algo), nlopt_result_to_string(res)));
     if (stopped_by.empty()) {
-      if (res == NLOPT_MAXEVAL_REACHED) stopped_by = evals >= opt.max_evals ? "evaluations" : "stage budget";
-      else if (res == NLOPT_MAXTIME_REACHED) stopped_by = "time";
-      else stopped_by = "converged";
+      if (res == NLOPT_MAXEVAL_REACHED)
+        stopped_by = evals >= opt.max_evals ? "evaluations" : "stage budget";
+      else if (res == NLOPT_MAXTIME_REACHED)
+        stopped_by = "time";
+      else
+        stopped_by = "converged";
     }
   }
 };
@@ -166,7 +173,8 @@ TuneResult tune_controller(const Problem& problem, const Controller& prototype, 
   if (options.max_evals < 1) throw Error(fmt::format("tuning {}: the evaluation budget must be at least 1", name));
   if (!(options.global_share >= 0 && options.global_share <= 1))
     throw Error(fmt::format("tuning {}: global_share must be in [0, 1]", name));
-  if (!(options.local_step > 0 && options.local_step <= 1)) throw Error(fmt::format("tuning {}: local_step must be in (0, 1]", name));
+  if (!(options.local_step > 0 && options.local_step <= 1))
+    throw Error(fmt::format("tuning {}: local_step must be in (0, 1]", name));
   const bool use_global = options.global != "none", use_local = options.local != "none";
   const nlopt_algorithm g = use_global ? parse_algorithm(options.global, "GN_", "global") : NLOPT_GN_DIRECT_L;
   const nlopt_algorithm l = use_local ? parse_algorithm(options.local, "LN_", "local") : NLOPT_LN_SBPLX;
@@ -178,19 +186,22 @@ TuneResult tune_controller(const Problem& problem, const Controller& prototype, 
     if (!params.find(f)) {
       std::vector<std::string> names;
       for (const auto& p : params) names.push_back(p.name);
-      throw Error(fmt::format("tuning {}: no parameter '{}' to hold fixed (parameters: {})", name, f, fmt::join(names, ", ")));
+      throw Error(
+          fmt::format("tuning {}: no parameter '{}' to hold fixed (parameters: {})", name, f, fmt::join(names, ", ")));
     }
   r.values = params.values();
   for (std::size_t i = 0; i < params.size(); ++i) {
     const auto& p = params[i];
-    if (std::find(options.fixed.begin(), options.fixed.end(), p.name) != options.fixed.end() || !(p.min < p.max)) continue;
+    if (std::find(options.fixed.begin(), options.fixed.end(), p.name) != options.fixed.end() || !(p.min < p.max))
+      continue;
     r.free.push_back(i);
     r.lo.push_back(p.min);
     r.hi.push_back(p.max);
     r.integer.push_back(p.integer);
   }
   const auto& train = problem.train_scenarios();
-  const std::size_t n = options.train_scenarios > 0 ? std::min<std::size_t>(train.size(), options.train_scenarios) : train.size();
+  const std::size_t n =
+      options.train_scenarios > 0 ? std::min<std::size_t>(train.size(), options.train_scenarios) : train.size();
   r.scenarios.assign(train.begin(), train.begin() + static_cast<std::ptrdiff_t>(n));
 
   // The defaults first: the result can only be as good or better on the training set.
@@ -204,12 +215,17 @@ TuneResult tune_controller(const Problem& problem, const Controller& prototype, 
   out.train_before = r.best;
 
   const long rest = options.max_evals - 1;
-  const long g_budget = !use_global ? 0 : !use_local ? rest : static_cast<long>(std::floor(options.global_share * rest));
-  if (r.free.empty()) r.stopped_by = "nothing to tune";
-  else if (rest == 0) r.stopped_by = "evaluations";
+  const long g_budget = !use_global  ? 0
+                        : !use_local ? rest
+                                     : static_cast<long>(std::floor(options.global_share * rest));
+  if (r.free.empty())
+    r.stopped_by = "nothing to tune";
+  else if (rest == 0)
+    r.stopped_by = "evaluations";
   r.stage(g, g_budget, false);
   if (use_local) r.stage(l, options.max_evals - r.evals, true);
-  if (r.stopped_by.empty() || r.stopped_by == "stage budget") r.stopped_by = r.evals >= options.max_evals ? "evaluations" : "converged";
+  if (r.stopped_by.empty() || r.stopped_by == "stage budget")
+    r.stopped_by = r.evals >= options.max_evals ? "evaluations" : "converged";
 
   r.proto->set_parameters(r.best_values);
   out.best = r.proto->parameters();

@@ -72,6 +72,8 @@ class Fuzzy final : public Controller {
 
 }  // namespace
 
-std::unique_ptr<Controller> make_fuzzy(const Problem& p, const ConfigNode& node) { return std::make_unique<Fuzzy>(p, node); }
+std::unique_ptr<Controller> make_fuzzy(const Problem& p, const ConfigNode& node) {
+  return std::make_unique<Fuzzy>(p, node);
+}
 
 }  // namespace mdp::controllers

@@ -20,8 +20,8 @@ T* term_as(const std::string& file, fl::Variable& v, const std::string& term, co
   if (!v.hasTerm(term)) throw Error(fmt::format("{}: variable '{}' has no term '{}'", file, v.getName(), term));
   auto* t = dynamic_cast<T*>(v.getTerm(term));
   if (!t)
-    throw Error(fmt::format("{}: term '{}' of '{}' must be a {} (it is a {}), the shape the fuzzy controller tunes", file,
-                            term, v.getName(), type, v.getTerm(term)->className()));
+    throw Error(fmt::format("{}: term '{}' of '{}' must be a {} (it is a {}), the shape the fuzzy controller tunes",
+                            file, term, v.getName(), type, v.getTerm(term)->className()));
   return t;
 }
 
@@ -29,12 +29,14 @@ FuzzyShape::Input read_input(const std::string& file, fl::InputVariable& v) {
   auto* cold = term_as<fl::Ramp>(file, v, "cold", "Ramp");
   auto* neutral = term_as<fl::Trapezoid>(file, v, "neutral", "Trapezoid");
   auto* hot = term_as<fl::Ramp>(file, v, "hot", "Ramp");
-  const double a = neutral->getVertexA(), b = neutral->getVertexB(), c = neutral->getVertexC(), d = neutral->getVertexD();
+  const double a = neutral->getVertexA(), b = neutral->getVertexB(), c = neutral->getVertexC(),
+               d = neutral->getVertexD();
   FuzzyShape::Input s{(b + c) / 2, (c - b) / 2, b - a};
   if (!(a < b && b <= c && c < d) || !near(d - c, b - a) || !near(cold->getStart(), b) || !near(cold->getEnd(), a) ||
       !near(hot->getStart(), c) || !near(hot->getEnd(), d))
     throw Error(fmt::format(
-        "{}: '{}' must be cold Ramp({} {}), neutral Trapezoid({} {} {} {}), hot Ramp({} {}) with equal ramps (a symmetric "
+        "{}: '{}' must be cold Ramp({} {}), neutral Trapezoid({} {} {} {}), hot Ramp({} {}) with equal ramps (a "
+        "symmetric "
         "partition around the neutral set), got cold Ramp({} {}), hot Ramp({} {})",
         file, v.getName(), b, a, a, b, c, d, c, d, cold->getStart(), cold->getEnd(), hot->getStart(), hot->getEnd()));
   return s;
@@ -46,12 +48,14 @@ FuzzyShape::Output read_output(const std::string& file, fl::OutputVariable& v) {
   auto* high = term_as<fl::Trapezoid>(file, v, "high", "Trapezoid");
   const double lo = medium->getVertexA(), mid = medium->getVertexB(), hi = medium->getVertexC();
   const double mn = v.getMinimum(), mx = v.getMaximum();
-  if (!(mn <= lo && lo <= mid && mid <= hi && hi <= mx) || !near(low->getVertexA(), mn) || !near(low->getVertexB(), mn) ||
-      !near(low->getVertexC(), lo) || !near(low->getVertexD(), mid) || !near(high->getVertexA(), mid) ||
-      !near(high->getVertexB(), hi) || !near(high->getVertexC(), mx) || !near(high->getVertexD(), mx))
-    throw Error(fmt::format("{}: '{}' must be low Trapezoid({} {} {} {}), medium Triangle({} {} {}), high Trapezoid({} {} {} {}) "
-                            "within its range [{}, {}] (a partition the fuzzy controller tunes)",
-                            file, v.getName(), mn, mn, lo, mid, lo, mid, hi, mid, hi, mx, mx, mn, mx));
+  if (!(mn <= lo && lo <= mid && mid <= hi && hi <= mx) || !near(low->getVertexA(), mn) ||
+      !near(low->getVertexB(), mn) || !near(low->getVertexC(), lo) || !near(low->getVertexD(), mid) ||
+      !near(high->getVertexA(), mid) || !near(high->getVertexB(), hi) || !near(high->getVertexC(), mx) ||
+      !near(high->getVertexD(), mx))
+    throw Error(fmt::format(
+        "{}: '{}' must be low Trapezoid({} {} {} {}), medium Triangle({} {} {}), high Trapezoid({} {} {} {}) "
+        "within its range [{}, {}] (a partition the fuzzy controller tunes)",
+        file, v.getName(), mn, mn, lo, mid, lo, mid, hi, mid, hi, mx, mx, mn, mx));
   return {lo, mid, hi};
 }
 
@@ -104,7 +108,8 @@ FuzzyShape FuzzyShape::from_array(const std::array<double, count>& v) {
   return s;
 }
 
-FuzzyEngine::FuzzyEngine(const std::filesystem::path& fll, FuzzyNames names) : names_(std::move(names)), file_(fll.string()) {
+FuzzyEngine::FuzzyEngine(const std::filesystem::path& fll, FuzzyNames names)
+    : names_(std::move(names)), file_(fll.string()) {
   try {
     fl::FllImporter importer;
     engine_.reset(importer.fromFile(file_));
@@ -123,7 +128,11 @@ FuzzyEngine::FuzzyEngine(const std::filesystem::path& fll, FuzzyNames names) : n
 }
 
 FuzzyEngine::FuzzyEngine(const FuzzyEngine& o)
-    : engine_(o.engine_->clone()), names_(o.names_), file_(o.file_), shape_(o.shape_), vent_range_(o.vent_range_),
+    : engine_(o.engine_->clone()),
+      names_(o.names_),
+      file_(o.file_),
+      shape_(o.shape_),
+      vent_range_(o.vent_range_),
       fan_range_(o.fan_range_) {
   bind();
 }

@@ -11,7 +11,8 @@ namespace {
 std::size_t find_dim(const ActionSet& a, const ConfigNode& node, const char* key, const char* fallback) {
   const auto name = node.string(key, fallback);
   auto d = a.find_dim(name);
-  if (!d) node.fail(key, fmt::format("'{}' is not an action dimension (actions: {})", name, fmt::join(a.names(), ", ")));
+  if (!d)
+    node.fail(key, fmt::format("'{}' is not an action dimension (actions: {})", name, fmt::join(a.names(), ", ")));
   return *d;
 }
 
@@ -55,9 +56,9 @@ HvacIo::HvacIo(const Problem& p, const ConfigNode& node, std::vector<StateRole> 
     const bool needed = std::find(needs.begin(), needs.end(), static_cast<StateRole>(r)) != needs.end();
     auto i = p.state_space().find(name);
     if (!i && needed)
-      sn.fail(keys[r], fmt::format("'{}' is not a state variable (state: {}){}", name,
-                                   fmt::join(p.state_space().names(), ", "),
-                                   r < 2 ? "; the min-power recirculation rule needs the cabin and ambient temperatures" : ""));
+      sn.fail(keys[r],
+              fmt::format("'{}' is not a state variable (state: {}){}", name, fmt::join(p.state_space().names(), ", "),
+                          r < 2 ? "; the min-power recirculation rule needs the cabin and ambient temperatures" : ""));
     state_[r] = i.value_or(0);
   }
   sn.finish();

@@ -48,8 +48,8 @@ class HvacIo {
   std::size_t flow_dim_ = 0, vent_dim_ = 0, flap_dim_ = 0;
   std::size_t state_[3] = {0, 0, 0};
   Recirculation rule_ = Recirculation::min_power;
-  std::size_t fixed_flap_ = 0;              ///< component for fresh/half/full
-  std::vector<std::size_t> components_;     ///< scratch, one per action dimension
+  std::size_t fixed_flap_ = 0;           ///< component for fresh/half/full
+  std::vector<std::size_t> components_;  ///< scratch, one per action dimension
   double flow_min_ = 0, flow_max_ = 0, vent_min_ = 0, vent_max_ = 0;
 };
 

@@ -15,7 +15,8 @@ class BandController : public HvacController {
   BandController(const Problem& p, const ConfigNode& node) : HvacController(p, node, {}) {
     const double t = node.number("target", 24.0);
     params_.add(node, "target", t, t - 4.0, t + 4.0, "set point of the sensor, degC");
-    params_.add(node, "band", 1.0, 0.05, 5.0, "half-width of the band around the target where the vent holds (bang-bang: and the fan is low), K");
+    params_.add(node, "band", 1.0, 0.05, 5.0,
+                "half-width of the band around the target where the vent holds (bang-bang: and the fan is low), K");
     params_.add(node, "fan_high", io_.flow_max(), io_.flow_min(), io_.flow_max(), "fan flow far from the target");
     params_.add(node, "fan_low", io_.flow_min(), io_.flow_min(), io_.flow_max(), "fan flow at the target");
     params_.add(node, "vent_heat", io_.vent_max(), io_.vent_min(), io_.vent_max(), "vent temperature when too cold");
@@ -51,7 +52,8 @@ class Proportional final : public BandController {
   }
   std::size_t act(const Observation& o) override {
     const double e = params_[target] - io_.sensor(o);
-    const double fan = params_[fan_high] - (params_[fan_high] - params_[fan_low]) * std::exp(-std::fabs(e) / params_[scale_]);
+    const double fan =
+        params_[fan_high] - (params_[fan_high] - params_[fan_low]) * std::exp(-std::fabs(e) / params_[scale_]);
     return io_.action(o, fan, vent(e));
   }
   std::unique_ptr<Controller> clone() const override { return std::make_unique<Proportional>(*this); }
@@ -81,8 +83,10 @@ class Commercial final : public HvacController {
   std::size_t act(const Observation& o) override {
     const double e = params_[target] - io_.sensor(o);
     const double over = std::max(0.0, std::fabs(e) - params_[dead_band]);
-    const double fan = params_[fan_low] + (params_[fan_high] - params_[fan_low]) * (1.0 - std::exp(-over / params_[fan_scale]));
-    double vent = params_[target] + params_[vent_gain] * e + params_[ambient_gain] * (params_[target] - io_.state(o, StateRole::ambient));
+    const double fan =
+        params_[fan_low] + (params_[fan_high] - params_[fan_low]) * (1.0 - std::exp(-over / params_[fan_scale]));
+    double vent = params_[target] + params_[vent_gain] * e +
+                  params_[ambient_gain] * (params_[target] - io_.state(o, StateRole::ambient));
     vent = std::min(std::max(vent, params_[vent_min]), params_[vent_max]);  // not std::clamp: min may exceed max
     return io_.action(o, fan, vent);
   }
@@ -91,8 +95,14 @@ class Commercial final : public HvacController {
 
 }  // namespace
 
-std::unique_ptr<Controller> make_bang_bang(const Problem& p, const ConfigNode& n) { return std::make_unique<BangBang>(p, n); }
-std::unique_ptr<Controller> make_proportional(const Problem& p, const ConfigNode& n) { return std::make_unique<Proportional>(p, n); }
-std::unique_ptr<Controller> make_commercial(const Problem& p, const ConfigNode& n) { return std::make_unique<Commercial>(p, n); }
+std::unique_ptr<Controller> make_bang_bang(const Problem& p, const ConfigNode& n) {
+  return std::make_unique<BangBang>(p, n);
+}
+std::unique_ptr<Controller> make_proportional(const Problem& p, const ConfigNode& n) {
+  return std::make_unique<Proportional>(p, n);
+}
+std::unique_ptr<Controller> make_commercial(const Problem& p, const ConfigNode& n) {
+  return std::make_unique<Commercial>(p, n);
+}
 
 }  // namespace mdp::controllers

@@ -14,7 +14,8 @@ class HvacController : public Controller {
   void set_parameters(std::span<const double> v) override { params_.assign(v); }
 
  protected:
-  HvacController(const Problem& p, const ConfigNode& node, std::vector<StateRole> needs) : io_(p, node, std::move(needs)) {}
+  HvacController(const Problem& p, const ConfigNode& node, std::vector<StateRole> needs)
+      : io_(p, node, std::move(needs)) {}
   HvacIo io_;
   ParamTable params_;
 };

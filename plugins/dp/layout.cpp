@@ -14,7 +14,8 @@ Layout::Layout(const Problem& p, const DpOptions& o) : problem_(&p), options_(o)
   const auto& S = p.state_space();
   if (o.grid.empty()) throw Error("dynamic-programming: no gridded state variables");
   if (o.grid.size() > kMaxAxes)
-    throw Error(fmt::format("dynamic-programming: {} gridded variables; at most {} are supported", o.grid.size(), kMaxAxes));
+    throw Error(
+        fmt::format("dynamic-programming: {} gridded variables; at most {} are supported", o.grid.size(), kMaxAxes));
   std::vector<bool> gridded(S.size(), false);
   for (const auto& a : o.grid) {
     const auto i = S.index(a.variable);
@@ -29,7 +30,8 @@ Layout::Layout(const Problem& p, const DpOptions& o) : problem_(&p), options_(o)
     stride_.push_back(grid_size_);
     const double next = static_cast<double>(grid_size_) * a.points;
     if (next > static_cast<double>(kTerminal) - 1)
-      throw Error(fmt::format("dynamic-programming: the grid has {:.3g} points; at most {} are supported", next, kTerminal - 1));
+      throw Error(fmt::format("dynamic-programming: the grid has {:.3g} points; at most {} are supported", next,
+                              kTerminal - 1));
     grid_size_ *= static_cast<std::size_t>(a.points);
   }
   for (std::size_t i = 0; i < S.size(); ++i)
@@ -50,7 +52,8 @@ Layout::Layout(const Problem& p, const DpOptions& o) : problem_(&p), options_(o)
   gamma_ = o.discounted ? p.discount() : 1.0;
   gamma_pow_.resize(static_cast<std::size_t>(horizon_) + 1);
   gamma_pow_[0] = 1.0;
-  for (int n = 1; n <= horizon_; ++n) gamma_pow_[static_cast<std::size_t>(n)] = gamma_pow_[static_cast<std::size_t>(n) - 1] * gamma_;
+  for (int n = 1; n <= horizon_; ++n)
+    gamma_pow_[static_cast<std::size_t>(n)] = gamma_pow_[static_cast<std::size_t>(n) - 1] * gamma_;
   // An absorbed state pays the penalty on every remaining step (Problem::step), discounted if asked.
   const double pen = p.has_out_of_bounds() ? p.out_of_bounds_penalty() : 0.0;
   absorbed_value_.resize(stage_start_.size());

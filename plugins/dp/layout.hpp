@@ -16,8 +16,8 @@ namespace mdp::dp {
 /// Successor codes in a tabulated transition (anything else is the base index of a grid cell).
 inline constexpr std::uint32_t kAbsorbed = 0xffffffffu;  ///< left the legal region: pays the penalty from then on
 inline constexpr std::uint32_t kTerminal = 0xfffffffeu;  ///< reached a terminal state: nothing follows
-inline constexpr std::size_t kMaxAxes = 6;       ///< gridded variables
-inline constexpr std::size_t kMaxConstants = 8;  ///< non-gridded variables with constants: grid
+inline constexpr std::size_t kMaxAxes = 6;               ///< gridded variables
+inline constexpr std::size_t kMaxConstants = 8;          ///< non-gridded variables with constants: grid
 
 class Layout {
  public:

@@ -14,7 +14,8 @@ namespace {
 std::vector<DpOptions::Axis> read_axes(const Problem& p, const ConfigNode& node, Range range) {
   const auto& S = p.state_space();
   for (const auto& k : node.keys())
-    if (!S.find(k)) node.fail(k, fmt::format("'{}' is not a state variable (state: {})", k, fmt::join(S.names(), ", ")));
+    if (!S.find(k))
+      node.fail(k, fmt::format("'{}' is not a state variable (state: {})", k, fmt::join(S.names(), ", ")));
   std::vector<DpOptions::Axis> out;
   for (const auto& d : S.dims())
     if (node.has(d.name)) out.push_back({d.name, static_cast<int>(node.integer(d.name, range))});
@@ -28,7 +29,8 @@ DpOptions read_options(const Problem& p, const ConfigNode& node) {
   const auto grid = node.optional_child("grid");
   o.grid = read_axes(p, grid, Range{2, 1e6});
   grid.finish();
-  if (o.grid.empty()) node.fail("grid", "name the state variables to grid and their point counts, e.g. {T_c: 101, T_m: 101}");
+  if (o.grid.empty())
+    node.fail("grid", "name the state variables to grid and their point counts, e.g. {T_c: 101, T_m: 101}");
   // Default 2 steps: on the cabin at 101 x 101 within 0.0004 of hold 1 at half the time, and
   // better than longer holds (docs/dp.md); shortened to a shorter horizon; a given value must fit.
   o.hold = static_cast<int>(node.integer("hold", std::min(2, p.horizon()), Range{1, 1e8}));
@@ -47,11 +49,13 @@ DpOptions read_options(const Problem& p, const ConfigNode& node) {
         node.fail("constant_grid", fmt::format("'{}' is gridded already (solver.grid)", a.variable));
   if (o.constants == DpOptions::Constants::grid) {
     for (const auto& d : p.state_space().dims()) {
-      const bool gridded = std::any_of(o.grid.begin(), o.grid.end(), [&](const auto& a) { return a.variable == d.name; });
-      const bool listed =
-          std::any_of(o.constant_grid.begin(), o.constant_grid.end(), [&](const auto& a) { return a.variable == d.name; });
+      const bool gridded =
+          std::any_of(o.grid.begin(), o.grid.end(), [&](const auto& a) { return a.variable == d.name; });
+      const bool listed = std::any_of(o.constant_grid.begin(), o.constant_grid.end(),
+                                      [&](const auto& a) { return a.variable == d.name; });
       if (!gridded && !listed)
-        node.fail("constant_grid", fmt::format("constants: grid needs a point count for '{}' (not in solver.grid)", d.name));
+        node.fail("constant_grid",
+                  fmt::format("constants: grid needs a point count for '{}' (not in solver.grid)", d.name));
     }
   } else if (!o.constant_grid.empty()) {
     node.fail("constant_grid", "is only used with constants: grid");

@@ -20,10 +20,11 @@ void check_memory(const Layout& L, std::size_t slices, int workers) {
   const double values = static_cast<double>(slices) * L.stages() * G * 8.0;
   const double tables = workers * 2.0 * G * A * (4.0 + 8.0 + 4.0 * static_cast<double>(L.axes()));
   if (values + tables > kMaxBytes)
-    throw Error(fmt::format(
-        "dynamic-programming: the value tables ({:.1f} GiB for {} slice(s) x {} stages x {} grid points) and transition "
-        "tables ({:.1f} GiB) would not fit; use a coarser grid, a longer hold or constants: episode",
-        values / (1ull << 30), slices, L.stages(), L.grid_size(), tables / (1ull << 30)));
+    throw Error(
+        fmt::format("dynamic-programming: the value tables ({:.1f} GiB for {} slice(s) x {} stages x {} grid points) "
+                    "and transition "
+                    "tables ({:.1f} GiB) would not fit; use a coarser grid, a longer hold or constants: episode",
+                    values / (1ull << 30), slices, L.stages(), L.grid_size(), tables / (1ull << 30)));
 }
 
 }  // namespace
@@ -39,15 +40,18 @@ std::shared_ptr<const PolicyData> build_policy_data(const Problem& problem, cons
   }
   const auto& S = problem.state_space();
   if (L.constant_dims().size() > kMaxConstants)
-    throw Error(fmt::format("dynamic-programming: constants: grid supports at most {} non-gridded variables", kMaxConstants));
+    throw Error(
+        fmt::format("dynamic-programming: constants: grid supports at most {} non-gridded variables", kMaxConstants));
   std::size_t count = 1;
   for (auto dim : L.constant_dims()) {
     int n = 0;
     for (const auto& a : options.constant_grid)
       if (a.variable == S[dim].name) n = a.points;
-    if (n < 2) throw Error(fmt::format("dynamic-programming: constants: grid needs at least 2 points for '{}'", S[dim].name));
+    if (n < 2)
+      throw Error(fmt::format("dynamic-programming: constants: grid needs at least 2 points for '{}'", S[dim].name));
     std::vector<double> v(static_cast<std::size_t>(n));
-    for (int i = 0; i < n; ++i) v[static_cast<std::size_t>(i)] = i == n - 1 ? S[dim].max : S[dim].min + i * (S[dim].max - S[dim].min) / (n - 1);
+    for (int i = 0; i < n; ++i)
+      v[static_cast<std::size_t>(i)] = i == n - 1 ? S[dim].max : S[dim].min + i * (S[dim].max - S[dim].min) / (n - 1);
     data->constant_stride.push_back(count);
     count *= static_cast<std::size_t>(n);
     data->constant_values.push_back(std::move(v));

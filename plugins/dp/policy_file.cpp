@@ -54,22 +54,24 @@ std::unique_ptr<Controller> load_policy_file(const Problem& p, const std::filesy
     throw Error(fmt::format("{}: corrupt dynamic-programming policy file (checksum mismatch)", name));
   BinaryReader r(std::string_view(bytes).substr(kMagic.size(), bytes.size() - kMagic.size() - 4), name);
   const auto version = r.get<std::uint32_t>("version");
-  if (version != kVersion) r.fail("version", fmt::format("format version {} (this program reads {})", version, kVersion));
+  if (version != kVersion)
+    r.fail("version", fmt::format("format version {} (this program reads {})", version, kVersion));
   const auto space = r.get<std::uint64_t>("space hash");
   const auto model = r.get<std::uint64_t>("model hash");
   const auto horizon = r.get<std::int32_t>("horizon");
   const std::string problem_name = r.get_string("problem name");
   const std::string yaml = r.get_string("options");
   if (space != p.space_hash())
-    throw Error(fmt::format("{}: this policy was solved for problem '{}' with other state or action spaces than '{}'", name,
-                            problem_name, p.name()));
+    throw Error(fmt::format("{}: this policy was solved for problem '{}' with other state or action spaces than '{}'",
+                            name, problem_name, p.name()));
   if (horizon != p.horizon())
     throw Error(fmt::format("{}: this policy was solved for a horizon of {} steps; the problem has {}", name, horizon,
                             p.horizon()));
   if (model != model_hash(p))
-    throw Error(fmt::format("{}: this policy was solved for another model, reward or discount than '{}' has now; "
-                            "solve again",
-                            name, p.name()));
+    throw Error(
+        fmt::format("{}: this policy was solved for another model, reward or discount than '{}' has now; "
+                    "solve again",
+                    name, p.name()));
   const auto node = ConfigNode::load_string(yaml, name + " (solver options)");
   const DpOptions o = read_options(p, node);
   node.finish();

@@ -34,16 +34,16 @@ class SliceSolver {
     /// < 1e-7 of a cell, far below the interpolation error, and the backward pass, which streams
     /// these tables once per stage, runs ~30 % faster.
     std::vector<float> frac;
-    std::vector<double> reward;       ///< per (g, a): (discounted) reward summed over the stage
+    std::vector<double> reward;  ///< per (g, a): (discounted) reward summed over the stage
   };
   void tabulate(Table& table, int length, std::span<const double> constants, int threads);
   const Table& table_for(int length) const { return length == tables_[0].length ? tables_[0] : tables_[1]; }
 
   const Layout* layout_;
-  Table tables_[2];  ///< [0]: full stages (hold), [1]: the last stage when it is shorter
-  std::vector<Episode> episodes_;           ///< per worker
-  std::vector<std::vector<double>> xs_;     ///< per worker: the state being tabulated
-  std::vector<long> steps_;                 ///< per worker: model steps of this tabulation
+  Table tables_[2];                      ///< [0]: full stages (hold), [1]: the last stage when it is shorter
+  std::vector<Episode> episodes_;        ///< per worker
+  std::vector<std::vector<double>> xs_;  ///< per worker: the state being tabulated
+  std::vector<long> steps_;              ///< per worker: model steps of this tabulation
   long model_steps_ = 0;
 };
 

@@ -103,16 +103,18 @@ void register_plugins(Registry& r) {
   r.add_solver("dynamic-programming",
                "finite-horizon backward induction on a grid (multilinear interpolation, held actions, exact model)",
                [](const Problem& p, const ConfigNode& n) { return std::make_unique<DpSolver>(p, read_options(p, n)); });
-  r.add_controller("dynamic-programming",
-                   "the DP policy, each episode's slice solved when it starts (same keys as the solver; constants: episode)",
-                   [](const Problem& p, const ConfigNode& n) -> std::unique_ptr<Controller> {
-                     const auto o = read_options(p, n);
-                     if (o.constants != DpOptions::Constants::episode)
-                       n.fail("constants", "a dynamic-programming controller solves per episode; use the solver for constants: grid");
-                     return make_policy(p, o);
-                   });
-  r.add_policy_loader(std::string(kPolicyMagic, 8), "dynamic-programming policy (solver options; values recomputed on load)",
-                      load_policy_file);
+  r.add_controller(
+      "dynamic-programming",
+      "the DP policy, each episode's slice solved when it starts (same keys as the solver; constants: episode)",
+      [](const Problem& p, const ConfigNode& n) -> std::unique_ptr<Controller> {
+        const auto o = read_options(p, n);
+        if (o.constants != DpOptions::Constants::episode)
+          n.fail("constants",
+                 "a dynamic-programming controller solves per episode; use the solver for constants: grid");
+        return make_policy(p, o);
+      });
+  r.add_policy_loader(std::string(kPolicyMagic, 8),
+                      "dynamic-programming policy (solver options; values recomputed on load)", load_policy_file);
 }
 
 }  // namespace mdp::dp

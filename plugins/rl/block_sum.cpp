@@ -68,13 +68,13 @@ void base(const double* cu, const double* cb, std::size_t n, std::size_t S, doub
 
 #ifndef MDP_RL_BASELINE_ONLY
 template <bool Two>
-__attribute__((target("avx2"))) void avx2(const double* cu, const double* cb, std::size_t n, std::size_t S,
-                                           double* qa, double* qb) noexcept {
+__attribute__((target("avx2"))) void avx2(const double* cu, const double* cb, std::size_t n, std::size_t S, double* qa,
+                                          double* qb) noexcept {
   sums<4, Two>(cu, cb, n, S, qa, qb);
 }
 template <bool Two>
 __attribute__((target("avx512f"))) void avx512(const double* cu, const double* cb, std::size_t n, std::size_t S,
-                                                double* qa, double* qb) noexcept {
+                                               double* qa, double* qb) noexcept {
   sums<8, Two>(cu, cb, n, S, qa, qb);
 }
 #endif
@@ -110,7 +110,7 @@ void row_base(const double* ub, const double* bb, const std::uint64_t* off, std:
 
 #ifndef MDP_RL_BASELINE_ONLY
 __attribute__((target("avx2"))) void row_avx2(const double* ub, const double* bb, const std::uint64_t* off,
-                                               std::size_t n, double* cu, double* cb, double* su, double* sb) noexcept {
+                                              std::size_t n, double* cu, double* cb, double* su, double* sb) noexcept {
   std::size_t a = 0;
   for (; a + 4 <= n; a += 4) {
     const __m256i idx = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(off + a));

@@ -34,8 +34,12 @@ std::size_t argmax_first(const double* q, std::size_t n) noexcept {
 }
 
 GreedyPolicy::GreedyPolicy(std::shared_ptr<const QFunction> q)
-    : q_(std::move(q)), sp_(q_->coder.tilings()), cached_sp_(q_->coder.tilings(), ~std::uint64_t{0}),
-      stride_((q_->coder.actions() + 7) / 8 * 8), block_(q_->coder.tilings() * stride_, 0.0), values_(stride_, 0.0) {}
+    : q_(std::move(q)),
+      sp_(q_->coder.tilings()),
+      cached_sp_(q_->coder.tilings(), ~std::uint64_t{0}),
+      stride_((q_->coder.actions() + 7) / 8 * 8),
+      block_(q_->coder.tilings() * stride_, 0.0),
+      values_(stride_, 0.0) {}
 
 std::size_t GreedyPolicy::act_state(std::span<const double> x) {
   const TileCoder& c = q_->coder;
@@ -96,20 +100,23 @@ QFunction parse_policy(const Problem& problem, std::string_view bytes, const std
     throw Error(fmt::format("{}: corrupt policy file (checksum mismatch: truncated or modified)", file));
   BinaryReader r(body.substr(8), file);
   const auto version = r.get<std::uint32_t>("header version");
-  if (version != 1) r.fail("header version", fmt::format("version {} is not supported (this program reads 1)", version));
+  if (version != 1)
+    r.fail("header version", fmt::format("version {} is not supported (this program reads 1)", version));
   const auto hash = r.get<std::uint64_t>("space hash");
   const auto name = r.get_string("problem name", 4096);
   r.get_string("solver description", 1 << 16);
   if (hash != problem.space_hash())
-    throw Error(fmt::format("{}: this policy was trained for problem '{}' whose state and action spaces differ from "
-                            "those of '{}' (space hash {:016x}, this problem's {:016x}); refusing to use it",
-                            file, name, problem.name(), hash, problem.space_hash()));
+    throw Error(
+        fmt::format("{}: this policy was trained for problem '{}' whose state and action spaces differ from "
+                    "those of '{}' (space hash {:016x}, this problem's {:016x}); refusing to use it",
+                    file, name, problem.name(), hash, problem.space_hash()));
   auto groups = TileCoder::read(r);
   QFunction q;
   try {
     q.coder = TileCoder(std::move(groups), problem.state_space(), problem.actions());
   } catch (const Error& e) {
-    throw Error(fmt::format("{}: the policy's tile coder does not fit problem '{}': {}", file, problem.name(), e.what()));
+    throw Error(
+        fmt::format("{}: the policy's tile coder does not fit problem '{}': {}", file, problem.name(), e.what()));
   }
   q.weights = r.get_array<double>("weights", TileCoder::max_features);
   if (q.weights.size() != q.coder.size())

@@ -16,11 +16,22 @@ constexpr double rebase_below = 1.0 / 1024.0;
 }  // namespace
 
 SarsaLearner::SarsaLearner(const Problem& problem, TileCoder coder, const SarsaSettings& settings)
-    : p_(problem), coder_(std::move(coder)), s_(settings), beta_(settings.gamma * settings.lambda),
-      u_(coder_.size(), settings.init), b_(coder_.size(), 0.0), sp_(coder_.tilings()), f_(coder_.tilings()),
-      f_next_(coder_.tilings()), qa_((coder_.actions() + 7) / 8 * 8), cached_sp_(coder_.tilings()),
-      stride_((coder_.actions() + 7) / 8 * 8), cu_(coder_.tilings() * stride_, 0.0), cb_(coder_.tilings() * stride_, 0.0),
-      su_(stride_, 0.0), sb_(stride_, 0.0) {
+    : p_(problem),
+      coder_(std::move(coder)),
+      s_(settings),
+      beta_(settings.gamma * settings.lambda),
+      u_(coder_.size(), settings.init),
+      b_(coder_.size(), 0.0),
+      sp_(coder_.tilings()),
+      f_(coder_.tilings()),
+      f_next_(coder_.tilings()),
+      qa_((coder_.actions() + 7) / 8 * 8),
+      cached_sp_(coder_.tilings()),
+      stride_((coder_.actions() + 7) / 8 * 8),
+      cu_(coder_.tilings() * stride_, 0.0),
+      cb_(coder_.tilings() * stride_, 0.0),
+      su_(stride_, 0.0),
+      sb_(stride_, 0.0) {
   if (coder_.actions() != problem.actions().size()) throw Error("tile coder and problem disagree on the action count");
   if (coder_.actions() > 65535) throw Error("sarsa-lambda: at most 65535 actions");
   const std::size_t A = coder_.actions();
@@ -31,8 +42,8 @@ SarsaLearner::SarsaLearner(const Problem& problem, TileCoder coder, const SarsaS
       const std::uint64_t* off = coder_.action_offsets(t);
       for (std::size_t b = 0; b < A; ++b)
         if (b != a && off[b] == off[a])
-          share_.push_back(Share{static_cast<std::uint32_t>(t * stride_ + a), static_cast<std::uint32_t>(t * stride_ + b),
-                                 static_cast<std::uint32_t>(b)});
+          share_.push_back(Share{static_cast<std::uint32_t>(t * stride_ + a),
+                                 static_cast<std::uint32_t>(t * stride_ + b), static_cast<std::uint32_t>(b)});
     }
   }
   share_begin_.push_back(static_cast<std::uint32_t>(share_.size()));
@@ -159,9 +170,9 @@ double SarsaLearner::read_visit(const TileCoder::Index* f, std::size_t a) noexce
 }
 
 void SarsaLearner::refresh(const std::uint64_t* sp) noexcept {
-  detail::refresh_rows({coder_, u_.data(), b_.data(), stride_, cached_sp_.data(), cu_.data(), cb_.data(), su_.data(),
-                        sb_.data()},
-                       sp, sums_valid_, since_exact_, stats_.regathers);
+  detail::refresh_rows(
+      {coder_, u_.data(), b_.data(), stride_, cached_sp_.data(), cu_.data(), cb_.data(), su_.data(), sb_.data()}, sp,
+      sums_valid_, since_exact_, stats_.regathers);
 }
 
 std::size_t SarsaLearner::select(const std::uint64_t* sp, double epsilon, Rng& rng, double& q_out) noexcept {

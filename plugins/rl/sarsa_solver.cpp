@@ -39,7 +39,8 @@ void register_sarsa(Registry& r) {
   r.add_solver("sarsa-lambda",
                "Sarsa(lambda) with tile coding over state and action, exact lazy replacing/accumulating traces",
                [](const Problem& p, const ConfigNode& n) { return std::make_unique<SarsaLambdaSolver>(p, n); });
-  r.add_policy_loader(std::string(policy_magic, 8), "tile-coded Q-function (sarsa-lambda and the other tile-coded learners), greedy policy",
+  r.add_policy_loader(std::string(policy_magic, 8),
+                      "tile-coded Q-function (sarsa-lambda and the other tile-coded learners), greedy policy",
                       [](const Problem& p, const std::filesystem::path& f) {
                         return std::make_unique<GreedyPolicy>(load_policy_file(p, f));
                       });

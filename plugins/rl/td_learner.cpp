@@ -21,7 +21,9 @@ constexpr double rebase_below = 1.0 / 1024.0;
 // One bit per weight: the feature is in touched_ (true online only).
 inline bool test_live(const std::uint64_t* live, std::uint32_t i) noexcept { return (live[i >> 6] >> (i & 63)) & 1; }
 inline void set_live(std::uint64_t* live, std::uint32_t i) noexcept { live[i >> 6] |= std::uint64_t{1} << (i & 63); }
-inline void clear_live(std::uint64_t* live, std::uint32_t i) noexcept { live[i >> 6] &= ~(std::uint64_t{1} << (i & 63)); }
+inline void clear_live(std::uint64_t* live, std::uint32_t i) noexcept {
+  live[i >> 6] &= ~(std::uint64_t{1} << (i & 63));
+}
 
 // The cached rows' part of a rebase (cu += cb D, cb *= p) or of a Watkins cut (p = 0: cb = 0), over
 // n doubles (a multiple of 8). Element-wise, no fused multiply-add (none of the targets enables
@@ -39,8 +41,10 @@ __attribute__((always_inline)) inline void rows_w(double* cu, double* cb, std::s
     std::memcpy(&x, cu + i, sizeof x);
     std::memcpy(&y, cb + i, sizeof y);
     x += y * d;
-    if constexpr (Cut) y = V{};
-    else y *= q;
+    if constexpr (Cut)
+      y = V{};
+    else
+      y *= q;
     std::memcpy(cu + i, &x, sizeof x);
     std::memcpy(cb + i, &y, sizeof y);
   }
@@ -57,18 +61,25 @@ __attribute__((always_inline)) inline void rows_w(double* cu, double* cb, std::s
 
 using RowsFn = void (*)(double*, double*, std::size_t, double, double, bool) noexcept;
 void rows_base(double* cu, double* cb, std::size_t n, double D, double p, bool cut) noexcept {
-  if (cut) rows_w<2, true>(cu, cb, n, D, p);
-  else rows_w<2, false>(cu, cb, n, D, p);
+  if (cut)
+    rows_w<2, true>(cu, cb, n, D, p);
+  else
+    rows_w<2, false>(cu, cb, n, D, p);
 }
 #ifndef MDP_TD_BASELINE_ONLY
-__attribute__((target("avx2"))) void rows_avx2(double* cu, double* cb, std::size_t n, double D, double p, bool cut) noexcept {
-  if (cut) rows_w<4, true>(cu, cb, n, D, p);
-  else rows_w<4, false>(cu, cb, n, D, p);
+__attribute__((target("avx2"))) void rows_avx2(double* cu, double* cb, std::size_t n, double D, double p,
+                                               bool cut) noexcept {
+  if (cut)
+    rows_w<4, true>(cu, cb, n, D, p);
+  else
+    rows_w<4, false>(cu, cb, n, D, p);
 }
 __attribute__((target("avx512f"))) void rows_avx512(double* cu, double* cb, std::size_t n, double D, double p,
-                                                     bool cut) noexcept {
-  if (cut) rows_w<8, true>(cu, cb, n, D, p);
-  else rows_w<8, false>(cu, cb, n, D, p);
+                                                    bool cut) noexcept {
+  if (cut)
+    rows_w<8, true>(cu, cb, n, D, p);
+  else
+    rows_w<8, false>(cu, cb, n, D, p);
 }
 #endif
 
@@ -89,21 +100,38 @@ void update_rows(double* cu, double* cb, std::size_t n, double D, double p, bool
 
 std::string_view algorithm_name(TdAlgorithm a) noexcept {
   switch (a) {
-    case TdAlgorithm::sarsa: return "sarsa-lambda";
-    case TdAlgorithm::q_lambda: return "q-lambda";
-    case TdAlgorithm::expected_sarsa: return "expected-sarsa";
-    case TdAlgorithm::true_online_sarsa: return "true-online-sarsa";
+    case TdAlgorithm::sarsa:
+      return "sarsa-lambda";
+    case TdAlgorithm::q_lambda:
+      return "q-lambda";
+    case TdAlgorithm::expected_sarsa:
+      return "expected-sarsa";
+    case TdAlgorithm::true_online_sarsa:
+      return "true-online-sarsa";
   }
   return "?";
 }
 
 TdLearner::TdLearner(const Problem& problem, TileCoder coder, const SarsaSettings& settings, TdAlgorithm algorithm)
-    : p_(problem), coder_(std::move(coder)), s_(settings), algo_(algorithm),
+    : p_(problem),
+      coder_(std::move(coder)),
+      s_(settings),
+      algo_(algorithm),
       needs_all_(algorithm == TdAlgorithm::q_lambda || algorithm == TdAlgorithm::expected_sarsa),
-      beta_(settings.gamma * settings.lambda), u_(coder_.size(), settings.init), b_(coder_.size(), 0.0),
-      live_(algorithm == TdAlgorithm::true_online_sarsa ? (coder_.size() + 63) / 64 : 0, 0), sp_(coder_.tilings()), sp_prev_(coder_.tilings()), f_(coder_.tilings()), f_next_(coder_.tilings()),
-      stride_((coder_.actions() + 7) / 8 * 8), qv_(stride_, 0.0), cached_sp_(coder_.tilings()),
-      cu_(coder_.tilings() * stride_, 0.0), cb_(coder_.tilings() * stride_, 0.0), su_(stride_, 0.0),
+      beta_(settings.gamma * settings.lambda),
+      u_(coder_.size(), settings.init),
+      b_(coder_.size(), 0.0),
+      live_(algorithm == TdAlgorithm::true_online_sarsa ? (coder_.size() + 63) / 64 : 0, 0),
+      sp_(coder_.tilings()),
+      sp_prev_(coder_.tilings()),
+      f_(coder_.tilings()),
+      f_next_(coder_.tilings()),
+      stride_((coder_.actions() + 7) / 8 * 8),
+      qv_(stride_, 0.0),
+      cached_sp_(coder_.tilings()),
+      cu_(coder_.tilings() * stride_, 0.0),
+      cb_(coder_.tilings() * stride_, 0.0),
+      su_(stride_, 0.0),
       sb_(stride_, 0.0) {
   const std::string_view name = algorithm_name(algo_);
   if (coder_.actions() != problem.actions().size()) throw Error("tile coder and problem disagree on the action count");
@@ -120,8 +148,9 @@ TdLearner::TdLearner(const Problem& problem, TileCoder coder, const SarsaSetting
         if (coder_.tiling_hashed(t)) continue;
         const std::uint64_t* off = coder_.action_offsets(t);
         if (off[c] == off[a])
-          share_.push_back(Share{static_cast<std::uint32_t>(t * stride_ + a), static_cast<std::uint32_t>(t * stride_ + c),
-                                 static_cast<std::uint32_t>(c), static_cast<std::uint32_t>(t)});
+          share_.push_back(Share{static_cast<std::uint32_t>(t * stride_ + a),
+                                 static_cast<std::uint32_t>(t * stride_ + c), static_cast<std::uint32_t>(c),
+                                 static_cast<std::uint32_t>(t)});
       }
     }
   }
@@ -390,9 +419,9 @@ double TdLearner::dutch_visit(const Pending& pend, const TileCoder::Index* f, st
 }
 
 void TdLearner::refresh() noexcept {
-  detail::refresh_rows({coder_, u_.data(), b_.data(), stride_, cached_sp_.data(), cu_.data(), cb_.data(), su_.data(),
-                        sb_.data()},
-                       sp_.data(), sums_valid_, since_exact_, stats_.regathers);
+  detail::refresh_rows(
+      {coder_, u_.data(), b_.data(), stride_, cached_sp_.data(), cu_.data(), cb_.data(), su_.data(), sb_.data()},
+      sp_.data(), sums_valid_, since_exact_, stats_.regathers);
 }
 
 TdLearner::Choice TdLearner::select(double epsilon, Rng& rng) noexcept {
@@ -438,7 +467,7 @@ TdLearner::Choice TdLearner::select(double epsilon, Rng& rng) noexcept {
   if (epsilon > 0.0 && rng.uniform() < epsilon) {
     c.action = static_cast<std::size_t>(rng.below(A));
     c.q = su[c.action] + D * sb[c.action];  // the same bits as qv[c.action]
-    c.greedy = needs_all_ && c.q >= floor;   // (not used by the other algorithms)
+    c.greedy = needs_all_ && c.q >= floor;  // (not used by the other algorithms)
   } else {
     if (!needs_all_) all_values();
     // Uniformly random tie-breaking among the actions within rounding noise of the best.
@@ -491,8 +520,10 @@ void TdLearner::rebase() noexcept {
     const auto i = touched_[k];
     u_[i] += b_[i] * D;
     b_[i] *= p;
-    if (b_[i] != 0.0) touched_[keep++] = i;
-    else if (!live_.empty()) clear_live(live_.data(), i);
+    if (b_[i] != 0.0)
+      touched_[keep++] = i;
+    else if (!live_.empty())
+      clear_live(live_.data(), i);
   }
   n_touched_ = keep;
   // Same operations on the cached copies (cells without a trace have b = 0 and do not change).

@@ -143,7 +143,8 @@ TileCoder::TileCoder(std::vector<TilingGroup> groups, const StateSpace& state, c
                                   v.action ? "n action dimension" : " state variable", known_names(state, actions)));
         if (!(v.min < v.max) || !std::isfinite(v.min) || !std::isfinite(v.max) || v.intervals < 1 ||
             v.intervals > 1'000'000)
-          throw Error(fmt::format("tiling group '{}': variable '{}' has a bad range or interval count", g.name, v.name));
+          throw Error(
+              fmt::format("tiling group '{}': variable '{}' has a bad range or interval count", g.name, v.name));
         stride[i] = cells;
         cells *= v.intervals + 1;
         if (cells > (std::uint64_t{1} << 40)) throw Error(fmt::format("tiling group '{}': too many cells", g.name));
@@ -151,13 +152,14 @@ TileCoder::TileCoder(std::vector<TilingGroup> groups, const StateSpace& state, c
     const bool hashed = g.hash != 0;
     if (!hashed && cells * g.tilings > max_features)
       throw Error(fmt::format("tiling group '{}' is too large to store densely", g.name));
-    if (hashed && (g.hash < 2 || g.hash > max_features)) throw Error(fmt::format("tiling group '{}': bad hash size", g.name));
+    if (hashed && (g.hash < 2 || g.hash > max_features))
+      throw Error(fmt::format("tiling group '{}': bad hash size", g.name));
     Group G{n_, g.tilings, {}, {}};
     for (std::size_t i = 0; i < g.variables.size(); ++i) {
       const auto& v = g.variables[i];
       if (v.action) continue;
-      G.vars.push_back(StateVar{index[i], v.min, v.max, static_cast<double>(v.intervals) / (v.max - v.min), v.intervals,
-                                stride[i]});
+      G.vars.push_back(
+          StateVar{index[i], v.min, v.max, static_cast<double>(v.intervals) / (v.max - v.min), v.intervals, stride[i]});
       for (std::uint32_t k = 0; k < g.tilings; ++k) G.offsets.push_back(tiling_offset(g.offsets, k, g.tilings, i));
     }
     g_.push_back(std::move(G));

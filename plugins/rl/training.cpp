@@ -39,7 +39,8 @@ SarsaConfig read_learning_config(const Problem& p, const ConfigNode& n, const Le
   }
   c.epsilon = n.number("epsilon", 0.1, Range::unit());
   if (n.has("epsilon_until_episode")) {
-    if (n.has("epsilon_until")) n.fail("epsilon_until_episode", "give either epsilon_until (a fraction) or epsilon_until_episode, not both");
+    if (n.has("epsilon_until"))
+      n.fail("epsilon_until_episode", "give either epsilon_until (a fraction) or epsilon_until_episode, not both");
     c.epsilon_until_episode = static_cast<long>(n.integer("epsilon_until_episode", Range{0, 1e12}));
   } else {
     c.epsilon_until = n.number("epsilon_until", 0.95, Range::unit());
@@ -57,11 +58,11 @@ SarsaConfig read_learning_config(const Problem& p, const ConfigNode& n, const Le
 std::string describe_learning_config(const SarsaConfig& c, std::string_view name) {
   std::size_t tilings = 0;
   for (const auto& g : c.tiles) tilings += g.tilings;
-  return fmt::format("{}: {} tilings in {} groups, alpha {:g}{} (per weight {:g}), gamma {:g}, lambda {:g}, "
-                     "{} traces, epsilon {:g} for episodes < {} then {:g}, {} episodes",
-                     name, tilings, c.tiles.size(), c.alpha_raw, c.alpha_per_tiling ? "/tilings" : "", c.settings.alpha,
-                     c.settings.gamma, c.settings.lambda, c.traces, c.epsilon, c.epsilon_switch(), c.epsilon_after,
-                     c.episodes);
+  return fmt::format(
+      "{}: {} tilings in {} groups, alpha {:g}{} (per weight {:g}), gamma {:g}, lambda {:g}, "
+      "{} traces, epsilon {:g} for episodes < {} then {:g}, {} episodes",
+      name, tilings, c.tiles.size(), c.alpha_raw, c.alpha_per_tiling ? "/tilings" : "", c.settings.alpha,
+      c.settings.gamma, c.settings.lambda, c.traces, c.epsilon, c.epsilon_switch(), c.epsilon_after, c.episodes);
 }
 
 ParameterSet learning_parameters(const SarsaConfig& c) {
@@ -171,7 +172,9 @@ SolveResult train_loop(const Problem& p, const SolveOptions& o, const SolveHooks
   Episode ep = p.make_episode(derive_seed(base, 3));
   const std::uint64_t fingerprint = spec.fingerprint ^ derive_seed(o.seed, 0x5eed);
   const long total = cfg.episodes;
-  const long eval_every = o.eval_every > 0 ? o.eval_every : cfg.eval_every > 0 ? cfg.eval_every : std::max(1L, total / 50);
+  const long eval_every = o.eval_every > 0     ? o.eval_every
+                          : cfg.eval_every > 0 ? cfg.eval_every
+                                               : std::max(1L, total / 50);
   const bool write = !o.out_dir.empty();
   const auto ckpt_file = o.out_dir / "checkpoint.bin", curve_file = o.out_dir / "learning_curve.csv",
              timing_file = o.out_dir / "timing.csv";
@@ -185,12 +188,14 @@ SolveResult train_loop(const Problem& p, const SolveOptions& o, const SolveHooks
   if (o.resume && write && std::filesystem::exists(ckpt_file, ec)) {
     const auto c = parse_checkpoint(read_file(ckpt_file), ckpt_file.string(), learner.coder().size());
     if (c.space_hash != p.space_hash())
-      throw Error(fmt::format("{}: this checkpoint belongs to a problem with other state and action spaces", ckpt_file.string()));
-    if (c.fingerprint != fingerprint)
-      throw Error(fmt::format("{}: this checkpoint was written with another configuration or seed (or another solver: "
-                              "resolved settings differ); resume with the same problem file, --solver, --set values and "
-                              "--seed, or use another --out",
+      throw Error(fmt::format("{}: this checkpoint belongs to a problem with other state and action spaces",
                               ckpt_file.string()));
+    if (c.fingerprint != fingerprint)
+      throw Error(
+          fmt::format("{}: this checkpoint was written with another configuration or seed (or another solver: "
+                      "resolved settings differ); resume with the same problem file, --solver, --set values and "
+                      "--seed, or use another --out",
+                      ckpt_file.string()));
     if (c.episodes > total) throw Error(fmt::format("{}: checkpoint is past the end of this run", ckpt_file.string()));
     learner.set_weights(c.weights);
     learner.set_stats(c.stats);
@@ -206,7 +211,9 @@ SolveResult train_loop(const Problem& p, const SolveOptions& o, const SolveHooks
     wall_before = c.wall_seconds;
   }
   auto cpu_now = [&] { return cpu_before + (thread_cpu_seconds() - cpu0); };
-  auto wall_now = [&] { return wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+  auto wall_now = [&] {
+    return wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
 
   auto save_checkpoint = [&] {
     if (!write) return;

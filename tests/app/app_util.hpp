@@ -1,8 +1,8 @@
 #pragma once
 // Running the `mdp` binary from tests and reading what it wrote.
-#include "../common/temp_dir.hpp"
 #include <stdlib.h>
 #include <sys/wait.h>
+#include "../common/temp_dir.hpp"
 
 #include <array>
 #include <cstdio>
@@ -27,8 +27,8 @@ inline bool sanitized() {
 }
 
 struct RunResult {
-  int status = -1;      ///< exit status (-1: did not exit normally)
-  std::string output;   ///< stdout and stderr together
+  int status = -1;     ///< exit status (-1: did not exit normally)
+  std::string output;  ///< stdout and stderr together
 };
 
 /// Runs `mdp ARGS` (ARGS already shell-quoted where needed), output captured.

@@ -16,13 +16,15 @@ void put(const std::filesystem::path& f, const std::string& text) {
   o << text;
 }
 
-const char* curve = "episode,epsilon,train_return,mean_reward_mean,mean_reward_ci95\n"
-                    "100,0.1,-300,-0.8,0.01\n200,0.1,-250,-0.6,0.01\n400,0,-200,-0.5,0.01\n";
+const char* curve =
+    "episode,epsilon,train_return,mean_reward_mean,mean_reward_ci95\n"
+    "100,0.1,-300,-0.8,0.01\n200,0.1,-250,-0.6,0.01\n400,0,-200,-0.5,0.01\n";
 
 TEST(BenchCosts, TimingCsvGivesEveryPoint) {
   TempDir d("timing");
   put(d / "learning_curve.csv", curve);
-  put(d / "timing.csv", "episode,env_steps,cpu_seconds,wall_seconds\n100,50000,0.5,1\n200,99000,1.25,2.5\n400,190000,3,7\n");
+  put(d / "timing.csv",
+      "episode,env_steps,cpu_seconds,wall_seconds\n100,50000,0.5,1\n200,99000,1.25,2.5\n400,190000,3,7\n");
   const auto t = app::read_training(d.path());
   ASSERT_TRUE(t.measured);
   ASSERT_EQ(t.curve.size(), 3u);

@@ -9,8 +9,8 @@
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 #include <yaml-cpp/yaml.h>
+#include <nlohmann/json.hpp>
 
 #include "app_util.hpp"
 #include "mdp/plugins/all.hpp"
@@ -125,7 +125,8 @@ TEST(Compare, QuickRunWritesEveryOutputWellFormed) {
     got.push_back(c["name"].get<std::string>());
     by_name[got.back()] = c;
   }
-  EXPECT_EQ(std::multiset<std::string>(got.begin(), got.end()), std::multiset<std::string>(expected.begin(), expected.end()));
+  EXPECT_EQ(std::multiset<std::string>(got.begin(), got.end()),
+            std::multiset<std::string>(expected.begin(), expected.end()));
   std::vector<std::string> figures;
   for (const auto& f : j["figures"]) figures.push_back(f["name"].get<std::string>());
   ASSERT_FALSE(figures.empty());
@@ -146,11 +147,13 @@ TEST(Compare, QuickRunWritesEveryOutputWellFormed) {
   }
   if (B.optimal) {
     EXPECT_DOUBLE_EQ(by_name["optimal"]["normalised_score"].get<double>(), 1.0);
-    for (const auto& [name, c] : by_name) EXPECT_TRUE(c.contains("normalised_score") && std::isfinite(c["normalised_score"].get<double>())) << name;
+    for (const auto& [name, c] : by_name)
+      EXPECT_TRUE(c.contains("normalised_score") && std::isfinite(c["normalised_score"].get<double>())) << name;
   }
   // `rl` is the per-scenario mean over its seeds: its mean is the mean of theirs.
   double seed_mean = 0;
-  for (int k = 1; k <= B.seeds; ++k) seed_mean += by_name[fmt::format("rl-seed{}", k)]["mean_reward"].get<double>() / B.seeds;
+  for (int k = 1; k <= B.seeds; ++k)
+    seed_mean += by_name[fmt::format("rl-seed{}", k)]["mean_reward"].get<double>() / B.seeds;
   EXPECT_NEAR(by_name["rl"]["mean_reward"].get<double>(), seed_mean, 1e-9);
   // The problem's own solver in the benchmark is the `rl` training: the same figures.
   for (const auto& f : figures) EXPECT_EQ(by_name["sarsa-lambda"][f], by_name["rl"][f]) << f;
@@ -179,7 +182,8 @@ TEST(Compare, QuickRunWritesEveryOutputWellFormed) {
   // --- table.md: the header and one line per row, sorted by reward (worst first) ----------------
   {
     const auto lines = lines_of(slurp(out / "table.md"));
-    auto h = std::find_if(lines.begin(), lines.end(), [](const std::string& l) { return l.rfind("| agent | average reward |", 0) == 0; });
+    auto h = std::find_if(lines.begin(), lines.end(),
+                          [](const std::string& l) { return l.rfind("| agent | average reward |", 0) == 0; });
     ASSERT_NE(h, lines.end()) << "no results table header";
     ASSERT_NE(h + 1, lines.end());
     EXPECT_EQ((h + 1)->rfind("|---|", 0), 0u);
@@ -189,7 +193,8 @@ TEST(Compare, QuickRunWritesEveryOutputWellFormed) {
       ASSERT_GE(cells.size(), 5u) << *it;
       order.push_back(trim(cells[1]));
     }
-    EXPECT_EQ(std::multiset<std::string>(order.begin(), order.end()), std::multiset<std::string>(expected.begin(), expected.end()));
+    EXPECT_EQ(std::multiset<std::string>(order.begin(), order.end()),
+              std::multiset<std::string>(expected.begin(), expected.end()));
     for (std::size_t i = 1; i < order.size(); ++i)
       EXPECT_LE(by_name[order[i - 1]]["mean_reward"].get<double>(), by_name[order[i]]["mean_reward"].get<double>())
           << order[i - 1] << " before " << order[i];
@@ -234,7 +239,8 @@ TEST(Compare, QuickRunWritesEveryOutputWellFormed) {
         EXPECT_TRUE(e["normalised_score"].is_number());
       }
       EXPECT_TRUE(by_name.count(e["row"].get<std::string>())) << e["row"];
-      EXPECT_DOUBLE_EQ(e["mean_reward"].get<double>(), by_name[e["row"].get<std::string>()]["mean_reward"].get<double>());
+      EXPECT_DOUBLE_EQ(e["mean_reward"].get<double>(),
+                       by_name[e["row"].get<std::string>()]["mean_reward"].get<double>());
       EXPECT_GT(e["cost"]["wall_seconds"].get<double>(), 0.0);
       EXPECT_GT(e["cost"]["cpu_seconds"].get<double>(), 0.0);
       if (e["kind"] == "learning") {
@@ -348,14 +354,16 @@ TEST(Compare, BadInputFailsWithPosition) {
   EXPECT_NE(r.output.find("horizon"), std::string::npos) << r.output;
   EXPECT_FALSE(std::filesystem::exists(tmp / "out" / "rl")) << "training started on a bad file";
 
-  const auto u = run_mdp(fmt::format("compare {} --out {} --quick --solvers sarsa-lambda,no-such-solver", quote(cabin_file()),
-                                     quote(tmp / "out2")));
+  const auto u = run_mdp(fmt::format("compare {} --out {} --quick --solvers sarsa-lambda,no-such-solver",
+                                     quote(cabin_file()), quote(tmp / "out2")));
   EXPECT_NE(u.status, 0) << u.output;
   EXPECT_NE(u.output.find("no-such-solver"), std::string::npos) << u.output;
-  EXPECT_NE(u.output.find("sarsa-lambda"), std::string::npos) << "the message should list the registered solvers:\n" << u.output;
+  EXPECT_NE(u.output.find("sarsa-lambda"), std::string::npos) << "the message should list the registered solvers:\n"
+                                                              << u.output;
   EXPECT_FALSE(std::filesystem::exists(tmp / "out2" / "rl"));
 
-  const auto s = run_mdp(fmt::format("compare {} --out {} --quick --set reward.no_such_key=1", quote(cabin_file()), quote(tmp / "out3")));
+  const auto s = run_mdp(
+      fmt::format("compare {} --out {} --quick --set reward.no_such_key=1", quote(cabin_file()), quote(tmp / "out3")));
   EXPECT_NE(s.status, 0) << s.output;
   EXPECT_NE(s.output.find("no_such_key"), std::string::npos) << s.output;
 }

@@ -68,8 +68,8 @@ TEST(Sweep, TinyGridIsResumable) {
 
 TEST(Sweep, BadGridFailsBeforeTraining) {
   TempDir tmp("sweep-bad");
-  const auto r = run_mdp(fmt::format("sweep {} --grid solver.no_such_key=1,2 --set solver.episodes=5 --out {}", quote(cabin_file()),
-                                     quote(tmp / "out")));
+  const auto r = run_mdp(fmt::format("sweep {} --grid solver.no_such_key=1,2 --set solver.episodes=5 --out {}",
+                                     quote(cabin_file()), quote(tmp / "out")));
   EXPECT_NE(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("no_such_key"), std::string::npos) << r.output;
   EXPECT_FALSE(std::filesystem::exists(tmp / "out" / "points"));

@@ -14,10 +14,10 @@ namespace {
 
 // The paper's table, typed independently of the YAML.
 constexpr double rho = 1.2, cp = 1005.0, V = 2.5, k = 8.0;
-constexpr double Cc = V * rho * cp * k;                 // J/K, cabin air times k
-constexpr double Rc = 1.0 / (5.741626794 * 4.0);        // K/W
-constexpr double Rm = 1.0 / (75.0 * 1.08);              // K/W
-constexpr double Cm = 450.0 * 0.02 * 7850.0;            // J/K
+constexpr double Cc = V * rho * cp * k;           // J/K, cabin air times k
+constexpr double Rc = 1.0 / (5.741626794 * 4.0);  // K/W
+constexpr double Rm = 1.0 / (75.0 * 1.08);        // K/W
+constexpr double Cm = 450.0 * 0.02 * 7850.0;      // J/K
 constexpr double Qsol = 150.0, Qocc = 120.0;
 double I_of(double v) { return rho * cp * v / 1000.0; }
 
@@ -163,11 +163,13 @@ TEST(PaperCabin, HeatPumpPowerSignAndSize) {
   auto P = load(kPaper);
   auto ep = P->make_episode(1);
   const std::size_t qh = index_of(P->info_names(), "Q_h");
-  struct Case { double Tc, Ta, v, Ti, Ar, want; };
+  struct Case {
+    double Tc, Ta, v, Ti, Ar, want;
+  };
   const double I = I_of(100);
   for (const Case c : {Case{30, 10, 100, 60, 0.5, I * (60 - 30) - 0.5 * I * (10 - 30)},  // heating: 4824 W
-                       Case{30, 10, 100, 7, 1, I * (7 - 30)},                               // cooling, recirculating
-                       Case{20, 20, 34, 20.25, 0, I_of(34) * 0.25},                        // fresh air at 20 degC
+                       Case{30, 10, 100, 7, 1, I * (7 - 30)},                            // cooling, recirculating
+                       Case{20, 20, 34, 20.25, 0, I_of(34) * 0.25},                      // fresh air at 20 degC
                        Case{40, 35, 67, 33.5, 0.5, I_of(67) * (33.5 - 40) - 0.5 * I_of(67) * (35 - 40)}}) {
     P->reset(ep, std::vector<double>{c.Tc, 25, c.Ta});
     P->step(ep, action(*P, {c.v, c.Ti, c.Ar}));
@@ -210,7 +212,9 @@ TEST(PaperCabin, RewardTermsAtHandComputedPoints) {
   auto P = load(kPaper);
   auto ep = P->make_episode(1);
   const auto& rn = P->reward_info_names();
-  struct Case { double Tc, Tm, Ta, v, Ti, Ar; };
+  struct Case {
+    double Tc, Tm, Ta, v, Ti, Ar;
+  };
   for (const Case c : {Case{24, 24, 20, 1, 20.25, 1}, Case{45, 45, 20, 100, 7, 0}, Case{10, 12, 5, 67, 46.75, 0.5},
                        Case{23.5, 24.5, 30, 34, 33.5, 0}}) {
     P->reset(ep, std::vector<double>{c.Tc, c.Tm, c.Ta});

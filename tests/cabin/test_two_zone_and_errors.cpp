@@ -93,7 +93,8 @@ TEST(NetworkYaml, ErrorsNamePositionAndKey) {
   expect_error(error_of("state: T_m}", "state: T_q}"), "transition.nodes.1.state", "'T_q' is not a state variable");
   expect_error(error_of("air_volume: 2.5,", "air_volume: 2.5, capacity: 3,"), "transition.nodes.0", "exactly one of");
   expect_error(error_of("integrator: exact", "integrator: euler"), "transition.integrator", "");
-  expect_error(error_of("energy_weight: 30000", "energy_weight: 30000\n  energy_wieght: 1"), "reward.energy_wieght", "");
+  expect_error(error_of("energy_weight: 30000", "energy_weight: 30000\n  energy_wieght: 1"), "reward.energy_wieght",
+               "");
   // A node with no conductance path to the ambient.
   expect_error(error_of("    - {between: [cabin, mass], conductance: 81}", ""), "transition.nodes", "invalid network");
 }

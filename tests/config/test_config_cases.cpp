@@ -83,7 +83,8 @@ TEST_P(MalformedProblem, IsRejectedWithPositionAndKey) {
   ASSERT_FALSE(c.expect.empty()) << file << " has no '# expect:' line";
   // Positions are exact except for YAML syntax errors, where the parser chooses the column.
   if (c.expect.find('*') != std::string::npos && c.expect.find("*") < c.expect.find(": "))
-    EXPECT_NE(c.expect.find("YAML syntax error"), std::string::npos) << "only syntax errors may leave the position open";
+    EXPECT_NE(c.expect.find("YAML syntax error"), std::string::npos)
+        << "only syntax errors may leave the position open";
   // A key path follows the position: "LINE:COL: key.path: ..." (or a document-level message).
   std::string cmd = std::string("'") + MDP_BINARY + "' validate " + quote(file);
   for (const auto& s : c.sets) cmd += " --set " + quote(s);
@@ -99,7 +100,8 @@ TEST_P(MalformedProblem, IsRejectedWithPositionAndKey) {
     pattern = "error: " + regex_escape(file) + ":(" + std::to_string(line) + "|" + std::to_string(line + 1) +
               R"():\d+: YAML syntax error)";
   }
-  EXPECT_TRUE(std::regex_search(output, std::regex("^" + pattern))) << "expected: " << pattern << "\ngot:      " << output;
+  EXPECT_TRUE(std::regex_search(output, std::regex("^" + pattern)))
+      << "expected: " << pattern << "\ngot:      " << output;
   EXPECT_EQ(std::count(output.begin(), output.end(), '\n'), 1) << "one line of error, nothing else:\n" << output;
 }
 

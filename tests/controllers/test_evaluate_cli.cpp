@@ -14,18 +14,20 @@ TEST(EvaluateCli, JsonTableAndCsv) {
   const auto dir = std::filesystem::temp_directory_path() / "mdp_test_evaluate_cli";
   std::filesystem::create_directories(dir);
   const auto json = dir / "e.json", csv = dir / "e.csv", out = dir / "out.txt";
-  const std::string cmd = std::string(MDP_BINARY) + " evaluate " + MDP_SOURCE_DIR +
-                          "/examples/cabin/paper.yaml --set scenarios.test.count=6 --set horizon=50"
-                          " --controller bang-bang-air --controller fuzzy-et --controller constant:v_i=1,T_i=20.25,A_r=1"
-                          " --threads 2 --json " + json.string() + " --csv " + csv.string() + " > " + out.string() + " 2>&1";
+  const std::string cmd =
+      std::string(MDP_BINARY) + " evaluate " + MDP_SOURCE_DIR +
+      "/examples/cabin/paper.yaml --set scenarios.test.count=6 --set horizon=50"
+      " --controller bang-bang-air --controller fuzzy-et --controller constant:v_i=1,T_i=20.25,A_r=1"
+      " --threads 2 --json " +
+      json.string() + " --csv " + csv.string() + " > " + out.string() + " 2>&1";
   ASSERT_EQ(std::system(cmd.c_str()), 0) << mdp::read_file(out);
   const auto j = nlohmann::json::parse(mdp::read_file(json));
   EXPECT_EQ(j["problem"], "cabin-paper");
   EXPECT_EQ(j["scenarios"], 6);
   ASSERT_EQ(j["controllers"].size(), 3u);
   EXPECT_EQ(j["controllers"][0]["name"], "bang-bang-air");
-  for (const char* k : {"mean_reward", "mean_reward_ci95", "comfort_fraction", "comfort_fraction_ci95", "mean_hvac_power_kw",
-                        "mean_hvac_power_kw_ci95", "time_to_comfort_s", "discomfort_Kh"})
+  for (const char* k : {"mean_reward", "mean_reward_ci95", "comfort_fraction", "comfort_fraction_ci95",
+                        "mean_hvac_power_kw", "mean_hvac_power_kw_ci95", "time_to_comfort_s", "discomfort_Kh"})
     EXPECT_TRUE(j["controllers"][1].contains(k)) << k;
   const double cf = j["controllers"][0]["comfort_fraction"];
   EXPECT_GE(cf, 0.0);

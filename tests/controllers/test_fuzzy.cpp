@@ -62,7 +62,8 @@ std::array<double, 2> reference(double ts, double tm, const FuzzyShape& s = Fuzz
       wv[table[i][j][0]] = std::max(wv[table[i][j][0]], w);
       wf[table[i][j][1]] = std::max(wf[table[i][j][1]], w);
     }
-  return {centroid(wv, 7, 60, s.vent.low, s.vent.medium, s.vent.high), centroid(wf, 1, 100, s.fan.low, s.fan.medium, s.fan.high)};
+  return {centroid(wv, 7, 60, s.vent.low, s.vent.medium, s.vent.high),
+          centroid(wf, 1, 100, s.fan.low, s.fan.medium, s.fan.high)};
 }
 
 TEST(FuzzyEngine, LoadsAndIsReady) {
@@ -139,8 +140,10 @@ TEST(FuzzyEngine, BadFilesAreRefused) {
     t.replace(t.find(from), from.size(), to);
     return t;
   };
-  EXPECT_THROW(FuzzyEngine(write("a.fll", replaced("term: hot Ramp 25.000 26.000", "term: hot Ramp 25.000 27.000")), {}), Error);
-  EXPECT_THROW(FuzzyEngine(write("b.fll", replaced("term: medium Triangle 10.000", "term: medium Triangle 11.000")), {}), Error);
+  EXPECT_THROW(
+      FuzzyEngine(write("a.fll", replaced("term: hot Ramp 25.000 26.000", "term: hot Ramp 25.000 27.000")), {}), Error);
+  EXPECT_THROW(
+      FuzzyEngine(write("b.fll", replaced("term: medium Triangle 10.000", "term: medium Triangle 11.000")), {}), Error);
   EXPECT_THROW(FuzzyEngine(write("c.fll", replaced("InputVariable: T_m", "InputVariable: T_x")), {}), Error);
   EXPECT_THROW(FuzzyEngine(write("d.fll", "Engine: x\nInputVariable T_s\n"), {}), Error);
   FuzzyNames n;

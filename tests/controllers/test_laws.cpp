@@ -91,8 +91,7 @@ TEST_F(CabinTest, CommercialLaw) {
 TEST_F(CabinTest, CommercialNeverBlowsMoreThanProportional) {
   auto com = problem->make_named_controller("commercial-air");
   auto pro = problem->make_named_controller("proportional-air");
-  for (double t = 0; t <= 50; t += 0.25)
-    EXPECT_LE(decide(*com, t, t, 20).v_i, decide(*pro, t, t, 20).v_i) << t;
+  for (double t = 0; t <= 50; t += 0.25) EXPECT_LE(decide(*com, t, t, 20).v_i, decide(*pro, t, t, 20).v_i) << t;
 }
 
 TEST_F(CabinTest, RecirculationRules) {

@@ -34,7 +34,8 @@ void expect_error(const Problem& p, const std::string& spec, const std::vector<s
     make_controller(p, spec);
     ADD_FAILURE() << "no error for " << spec;
   } catch (const Error& e) {
-    for (const auto& s : parts) EXPECT_NE(std::string(e.what()).find(s), std::string::npos) << e.what() << " lacks " << s;
+    for (const auto& s : parts)
+      EXPECT_NE(std::string(e.what()).find(s), std::string::npos) << e.what() << " lacks " << s;
   }
 }
 

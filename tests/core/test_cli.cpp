@@ -72,8 +72,9 @@ TEST(Validate, UsageErrorsExitNonZero) {
 TEST(Simulate, MountainCarCsvColumnsAndRows) {
   TempDir dir;
   const auto csv = dir / "run.csv";
-  const auto r = run_mdp("simulate " + mc() + " --controller constant:throttle=1 --start position=-0.5,velocity=0 --steps 25 --csv '" +
-                     csv.string() + "'");
+  const auto r = run_mdp("simulate " + mc() +
+                         " --controller constant:throttle=1 --start position=-0.5,velocity=0 --steps 25 --csv '" +
+                         csv.string() + "'");
   ASSERT_EQ(r.status, 0) << r.output;
   const auto l = lines(mdp::read_file(csv));
   ASSERT_EQ(l.size(), 26u);

@@ -79,7 +79,8 @@ TEST(ConfigNumber, WrongTypesAreErrorsWithExactPosition) {
 TEST(ConfigNumber, NonFiniteValuesAreRejected) {
   for (const char* v : {".nan", ".NaN", ".NAN", ".inf", ".Inf", "-.inf", "+.inf", "-.Inf"}) {
     auto n = load(std::string("w: ") + v + "\n");
-    EXPECT_EQ(error_of([&] { n.number("w"); }), std::string("t.yaml:1:4: w: non-finite number '") + v + "' is not allowed")
+    EXPECT_EQ(error_of([&] { n.number("w"); }),
+              std::string("t.yaml:1:4: w: non-finite number '") + v + "' is not allowed")
         << v;
     EXPECT_EQ(error_of([&] { n.number("w", 1.0); }).find("non-finite"), 15u) << v;
     EXPECT_NE(error_of([&] { n.integer("w", 1); }).find("non-finite"), std::string::npos) << v;
@@ -122,7 +123,9 @@ TEST(ConfigString, ScalarsOnly) {
 
 TEST(ConfigChoice, ListsTheChoicesAndSuggests) {
   auto n = load("integrator: rk5\n");
-  EXPECT_EQ(error_of([&] { n.choice("integrator", {"exact", "rk4"}); }),
+  EXPECT_EQ(error_of([&] {
+              n.choice("integrator", {"exact", "rk4"});
+            }),
             "t.yaml:1:13: integrator: 'rk5' is not one of: exact, rk4 (did you mean 'rk4'?)");
   auto ok = load("integrator: exact\n");
   EXPECT_EQ(ok.choice("integrator", {"exact", "rk4"}, std::string("rk4")), "exact");
@@ -233,7 +236,8 @@ TEST(ConfigStrict, DocumentMustBeOneMap) {
   EXPECT_NE(error_of([] { load(""); }).find("the document must be a map of keys, got nothing"), std::string::npos);
   EXPECT_NE(error_of([] { load("- 1\n- 2\n"); }).find("got a list"), std::string::npos);
   EXPECT_NE(error_of([] { load("just text\n"); }).find("got just text"), std::string::npos);
-  EXPECT_EQ(error_of([] { load("a: 1\n---\nb: 2\n"); }), "t.yaml:3:1: a problem file holds one YAML document; a second one starts here");
+  EXPECT_EQ(error_of([] { load("a: 1\n---\nb: 2\n"); }),
+            "t.yaml:3:1: a problem file holds one YAML document; a second one starts here");
   // yaml-cpp 0.7's LoadAll loops forever on these (issue #1040): errors, not hangs.
   for (const char* text : {"\"a\", b\n", "[a], b\n", "a: 1\n,\n", "{a: 1}, b\n"})
     EXPECT_NE(error_of([&] { load(text); }).rfind("t.yaml:", 0), std::string::npos) << text;

@@ -132,7 +132,10 @@ TEST(ParallelFor, ExceptionsReachTheCallerAndStopTheWork) {
     }
   }
   // The first of several exceptions wins; the type survives.
-  EXPECT_THROW(parallel_for(50, 4, [](std::size_t i, int) { if (i % 2) throw std::out_of_range("odd"); }),
+  EXPECT_THROW(parallel_for(50, 4,
+                            [](std::size_t i, int) {
+                              if (i % 2) throw std::out_of_range("odd");
+                            }),
                std::out_of_range);
 }
 

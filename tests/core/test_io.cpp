@@ -132,7 +132,8 @@ TEST(Binary, HugeCountsAndLengthsAreRefusedBeforeAllocating) {
   EXPECT_EQ(error_of([&] { r.get_array<double>("weights", 1000); }),
             "big.bin: corrupt or incompatible file (weights: count out of range)");
   BinaryReader s(w.bytes(), "big.bin");
-  EXPECT_EQ(error_of([&] { s.get_string("name"); }), "big.bin: corrupt or incompatible file (name: length out of range)");
+  EXPECT_EQ(error_of([&] { s.get_string("name"); }),
+            "big.bin: corrupt or incompatible file (name: length out of range)");
   // In range but longer than the file: truncated, not a huge allocation.
   BinaryWriter v;
   v.put<std::uint64_t>(999);

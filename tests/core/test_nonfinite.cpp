@@ -110,8 +110,9 @@ TEST_F(NonFinite, StartStatesAreCheckedNamingTheVariable) {
 TEST_F(NonFinite, ActionsOutsideTheSetAreRefused) {
   auto p = Problem::load(mdp::test::mountaincar_file(), reg);
   for (const char* v : kValues)
-    EXPECT_NE(error_of([&] { make_controller(*p, std::string("constant:throttle=") + v); }).find("not in the action set"),
-              std::string::npos)
+    EXPECT_NE(
+        error_of([&] { make_controller(*p, std::string("constant:throttle=") + v); }).find("not in the action set"),
+        std::string::npos)
         << v;
   auto ep = p->make_episode();
   const double x0[2] = {-0.5, 0.0};
@@ -134,7 +135,8 @@ TEST_F(NonFinite, TransitionInfoCaught) {
 
 TEST_F(NonFinite, RewardCaught) {
   for (const char* v : kValues) {
-    auto p = load(drift_problem("{type: test-drift}", fmt::format("{{type: test-reward, nan_at: 5, nan_value: {}}}", v)));
+    auto p =
+        load(drift_problem("{type: test-drift}", fmt::format("{{type: test-reward, nan_at: 5, nan_value: {}}}", v)));
     EXPECT_EQ(run(*p), fmt::format("step 4: reward 'reward' became {} (action a=0) — non-finite values are never used",
                                    mdp::test::bad_value(v)));
   }
@@ -164,7 +166,9 @@ TEST_F(NonFinite, EvaluationStopsWithTheMessageNotANumber) {
 }
 
 TEST_F(NonFinite, OutOfBoundsPenaltyMustBeFinite) {
-  auto e = error_of([&] { load(drift_problem("{type: test-drift}", "{type: test-reward}",
-                                             "out_of_bounds: {variables: [x], penalty: .inf}\n")); });
+  auto e = error_of([&] {
+    load(
+        drift_problem("{type: test-drift}", "{type: test-reward}", "out_of_bounds: {variables: [x], penalty: .inf}\n"));
+  });
   EXPECT_NE(e.find("out_of_bounds.penalty: non-finite number"), std::string::npos) << e;
 }

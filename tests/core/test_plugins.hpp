@@ -22,9 +22,13 @@ inline double bad_value(const std::string& v) {
 class DriftTransition final : public Transition {
  public:
   DriftTransition(const BuildContext& ctx, const ConfigNode& n)
-      : x_(ctx.state.index("x")), k_(ctx.state.index("k")), a_(ctx.actions.dim_index("a")),
-        gain_(n.number("gain", 1.0)), noise_(n.number("noise", 0.0, Range::at_least(0))),
-        nan_at_(n.integer("nan_at", -1)), what_(n.choice("nan_what", {"state", "info"}, std::string("state"))),
+      : x_(ctx.state.index("x")),
+        k_(ctx.state.index("k")),
+        a_(ctx.actions.dim_index("a")),
+        gain_(n.number("gain", 1.0)),
+        noise_(n.number("noise", 0.0, Range::at_least(0))),
+        nan_at_(n.integer("nan_at", -1)),
+        what_(n.choice("nan_what", {"state", "info"}, std::string("state"))),
         bad_(bad_value(n.choice("nan_value", {"nan", "inf", "-inf"}, std::string("nan")))) {}
   std::vector<std::string> info_names() const override { return {"noise"}; }
   void step(std::span<const double> x, std::span<const double> a, std::span<double> out, std::span<double> info,
@@ -35,8 +39,10 @@ class DriftTransition final : public Transition {
     out[k_] = x[k_] + 1;
     info[0] = e;
     if (nan_at_ >= 0 && out[k_] == static_cast<double>(nan_at_)) {
-      if (what_ == "state") out[x_] = bad_;
-      else info[0] = bad_;
+      if (what_ == "state")
+        out[x_] = bad_;
+      else
+        info[0] = bad_;
     }
   }
 
@@ -51,21 +57,26 @@ class DriftTransition final : public Transition {
 class DistanceReward final : public Reward {
  public:
   DistanceReward(const BuildContext& ctx, const ConfigNode& n)
-      : x_(ctx.state.index("x")), k_(ctx.state.index("k")), nan_at_(n.integer("nan_at", -1)),
+      : x_(ctx.state.index("x")),
+        k_(ctx.state.index("k")),
+        nan_at_(n.integer("nan_at", -1)),
         what_(n.choice("nan_what", {"reward", "term", "info"}, std::string("reward"))),
         bad_(bad_value(n.choice("nan_value", {"nan", "inf", "-inf"}, std::string("nan")))),
         weight_(n.number("weight", 1.0)) {}
   std::vector<std::string> term_names() const override { return {"distance"}; }
   std::vector<std::string> info_names() const override { return {"abs_x"}; }
-  double evaluate(std::span<const double>, std::span<const double>, std::span<const double> xn,
-                  std::span<const double>, std::span<double> terms, std::span<double> info) const override {
+  double evaluate(std::span<const double>, std::span<const double>, std::span<const double> xn, std::span<const double>,
+                  std::span<double> terms, std::span<double> info) const override {
     double r = -weight_ * std::fabs(xn[x_]);
     terms[0] = r;
     info[0] = std::fabs(xn[x_]);
     if (nan_at_ >= 0 && xn[k_] == static_cast<double>(nan_at_)) {
-      if (what_ == "reward") r = bad_;
-      else if (what_ == "term") terms[0] = bad_;  // the sum stays finite: only the term is bad
-      else info[0] = bad_;
+      if (what_ == "reward")
+        r = bad_;
+      else if (what_ == "term")
+        terms[0] = bad_;  // the sum stays finite: only the term is bad
+      else
+        info[0] = bad_;
     }
     return r;
   }
@@ -93,15 +104,12 @@ class BadSensor final : public Sensor {
 };
 
 inline void register_test_plugins(Registry& r) {
-  r.add_transition("test-drift", "test only", [](const BuildContext& c, const ConfigNode& n) {
-    return std::make_unique<DriftTransition>(c, n);
-  });
-  r.add_reward("test-reward", "test only", [](const BuildContext& c, const ConfigNode& n) {
-    return std::make_unique<DistanceReward>(c, n);
-  });
-  r.add_sensor("test-sensor", "test only", [](const BuildContext& c, const ConfigNode& n) {
-    return std::make_unique<BadSensor>(c, n);
-  });
+  r.add_transition("test-drift", "test only",
+                   [](const BuildContext& c, const ConfigNode& n) { return std::make_unique<DriftTransition>(c, n); });
+  r.add_reward("test-reward", "test only",
+               [](const BuildContext& c, const ConfigNode& n) { return std::make_unique<DistanceReward>(c, n); });
+  r.add_sensor("test-sensor", "test only",
+               [](const BuildContext& c, const ConfigNode& n) { return std::make_unique<BadSensor>(c, n); });
 }
 
 /// A small problem over the test plugins; `transition`, `reward` and `extra` are YAML inserted as is.
@@ -116,8 +124,11 @@ inline std::string drift_problem(const std::string& transition = "{type: test-dr
          "initial_action: {a: 0}\n"
          "horizon: 50\n"
          "start: {type: uniform, ranges: {x: [-0.5, 0.5]}, fixed: {k: 0}}\n"
-         "transition: " + transition + "\n"
-         "reward: " + reward + "\n" + extra;
+         "transition: " +
+         transition +
+         "\n"
+         "reward: " +
+         reward + "\n" + extra;
 }
 
 }  // namespace mdp::test

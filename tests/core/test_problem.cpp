@@ -234,8 +234,8 @@ TEST_F(MountainCar, ResolvedConfigurationReloadsAsTheSameProblem) {
   auto p = load({"horizon=77", "scenarios.test.count=9"});
   const std::string text = p->resolved_yaml();
   EXPECT_NE(text.find("horizon: 77"), std::string::npos) << text;
-  EXPECT_NE(text.find("per_step: -1"), std::string::npos) << text;  // explicit value
-  EXPECT_NE(text.find("force: 0.001"), std::string::npos) << text;  // plugin default
+  EXPECT_NE(text.find("per_step: -1"), std::string::npos) << text;       // explicit value
+  EXPECT_NE(text.find("force: 0.001"), std::string::npos) << text;       // plugin default
   EXPECT_NE(text.find("solver_seed: 3003"), std::string::npos) << text;  // core default
   auto q = Problem::load_string(text, "resolved.yaml", registry);
   EXPECT_EQ(q->horizon(), 77);
@@ -250,7 +250,8 @@ TEST_F(MountainCar, ConstantControllerSpecs) {
             std::string::npos);
   EXPECT_NE(error_of([&] { make_controller(*p, "constant:brake=1"); }).find("'brake' is not an action dimension"),
             std::string::npos);
-  EXPECT_NE(error_of([&] { make_controller(*p, "constant:throttle=x"); }).find("'x' is not a number"), std::string::npos);
+  EXPECT_NE(error_of([&] { make_controller(*p, "constant:throttle=x"); }).find("'x' is not a number"),
+            std::string::npos);
   EXPECT_NE(error_of([&] { make_controller(*p, "nope"); }).find("unknown controller 'nope'"), std::string::npos);
   auto c = make_controller(*p, "constant:throttle=1");
   auto ep = p->make_episode();
@@ -265,10 +266,9 @@ TEST(OutOfBounds, LeavingTheLegalRegionAbsorbsWithThePenalty) {
   Registry reg;
   register_all_plugins(reg);
   mdp::test::register_test_plugins(reg);
-  auto p = Problem::load_string(
-      mdp::test::drift_problem("{type: test-drift, gain: 10}", "{type: test-reward}",
-                               "out_of_bounds: {variables: [x], penalty: -7}\n"),
-      "drift.yaml", reg);
+  auto p = Problem::load_string(mdp::test::drift_problem("{type: test-drift, gain: 10}", "{type: test-reward}",
+                                                         "out_of_bounds: {variables: [x], penalty: -7}\n"),
+                                "drift.yaml", reg);
   EXPECT_EQ(p->term_names(), (std::vector<std::string>{"distance", "out_of_bounds"}));
   auto ep = p->make_episode();
   const double x0[2] = {0.5, 0};

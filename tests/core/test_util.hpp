@@ -45,7 +45,7 @@ std::string error_of(F&& f) {
 }
 
 struct RunResult {
-  int status = -1;  ///< exit status (-1: did not exit normally)
+  int status = -1;     ///< exit status (-1: did not exit normally)
   std::string output;  ///< stdout and stderr together
 };
 

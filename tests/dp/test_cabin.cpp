@@ -43,7 +43,8 @@ struct Cabin : ::testing::Test {
   std::vector<std::vector<double>> S;
   void SetUp() override {
     register_all_plugins(registry);
-    p = Problem::load(std::string(MDP_SOURCE_DIR) + "/examples/cabin/paper.yaml", registry, {parse_override("horizon=60")});
+    p = Problem::load(std::string(MDP_SOURCE_DIR) + "/examples/cabin/paper.yaml", registry,
+                      {parse_override("horizon=60")});
     S.assign(p->test_scenarios().begin(), p->test_scenarios().begin() + 8);
   }
   DpOptions options() const {
@@ -62,7 +63,8 @@ TEST_F(Cabin, BeatsConstantAndGreedyControllers) {
   const double idle = mean_reward(ConstantController(p->initial_action_index()));
   const double full_cool = mean_reward(*make_controller(*p, "constant:v_i=100,T_i=7,A_r=1").controller);
   // Seen: dp -0.444, estimate -0.464, greedy -0.744, idle -1.000, full cooling -1.043.
-  SCOPED_TRACE(::testing::Message() << "dp " << dp << " greedy " << greedy << " idle " << idle << " cool " << full_cool);
+  SCOPED_TRACE(::testing::Message() << "dp " << dp << " greedy " << greedy << " idle " << idle << " cool "
+                                    << full_cool);
   EXPECT_GT(dp, idle + 0.05);
   EXPECT_GT(dp, full_cool + 0.05);
   EXPECT_GE(dp, greedy);
@@ -77,7 +79,8 @@ TEST_F(Cabin, DeterministicForAnyThreadCount) {
   auto o = options();
   const auto one = solve_optimal(*p, o, S, 1), two = solve_optimal(*p, o, S, 2);
   EXPECT_EQ(one.grid_value, two.grid_value);
-  for (std::size_t i = 0; i < S.size(); ++i) EXPECT_EQ(one.rollout.scenarios[i].values, two.rollout.scenarios[i].values);
+  for (std::size_t i = 0; i < S.size(); ++i)
+    EXPECT_EQ(one.rollout.scenarios[i].values, two.rollout.scenarios[i].values);
 }
 
 }  // namespace

@@ -13,7 +13,9 @@ using testing::tiny_yaml;
 struct Fixture : ::testing::Test {
   Registry registry;
   void SetUp() override { testing::register_test_plugins(registry); }
-  std::shared_ptr<const Problem> load(const std::string& yaml) { return Problem::load_string(yaml, "tiny.yaml", registry); }
+  std::shared_ptr<const Problem> load(const std::string& yaml) {
+    return Problem::load_string(yaml, "tiny.yaml", registry);
+  }
 };
 
 DpOptions options(int points, int hold, bool discounted = false) {
@@ -87,7 +89,8 @@ TEST_F(Fixture, OffGridRolloutIsALowerBoundAndEstimatesConverge) {
     for (std::size_t i = 0; i < S.size(); ++i) err = std::max(err, std::abs(r.grid_value[i] - opt[i]));
     for (std::size_t i = 0; i < S.size(); ++i) {
       const double ret = r.rollout.scenarios[i].values[1];
-      SCOPED_TRACE(fmt::format("{} points, start {}: rollout {} grid {} optimum {}", points, i, ret, r.grid_value[i], opt[i]));
+      SCOPED_TRACE(
+          fmt::format("{} points, start {}: rollout {} grid {} optimum {}", points, i, ret, r.grid_value[i], opt[i]));
       EXPECT_LE(ret, opt[i] + 1e-9);
       EXPECT_LE(ret, r.grid_value[i] + err + 1e-12);
       if (points == 161) {
@@ -126,7 +129,8 @@ TEST_F(Fixture, ReplanningRolloutIsStillALowerBound) {
   auto o = options(41, 3);
   o.replan = true;
   auto r = solve_optimal(*p, o, S, 1);
-  for (std::size_t i = 0; i < S.size(); ++i) EXPECT_LE(r.rollout.scenarios[i].values[1], brute_force(*p, S[i], 1, 1.0) + 1e-9);
+  for (std::size_t i = 0; i < S.size(); ++i)
+    EXPECT_LE(r.rollout.scenarios[i].values[1], brute_force(*p, S[i], 1, 1.0) + 1e-9);
 }
 
 // constants: grid interpolates between slices; on a slice value it equals the per-episode solve.

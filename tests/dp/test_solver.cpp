@@ -21,8 +21,8 @@ struct Solver : ::testing::Test {
   fs::path dir;
   void SetUp() override {
     testing::register_test_plugins(registry);
-    dir = fs::temp_directory_path() / fmt::format("mdp_dp_test_{}_{}", ::getpid(),
-                                                  ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir = fs::temp_directory_path() /
+          fmt::format("mdp_dp_test_{}_{}", ::getpid(), ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::create_directories(dir);
   }
   void TearDown() override { fs::remove_all(dir); }
@@ -44,19 +44,25 @@ struct Solver : ::testing::Test {
 
 TEST_F(Solver, OptionsAreStrict) {
   const std::string base = tiny_yaml();
-  EXPECT_NE(error_of([&] { load(base + "solver: {type: dynamic-programming, grid: {y: 3}}\n"); }).find("'y' is not a state variable"),
+  EXPECT_NE(error_of([&] {
+              load(base + "solver: {type: dynamic-programming, grid: {y: 3}}\n");
+            }).find("'y' is not a state variable"),
             std::string::npos);
-  EXPECT_NE(error_of([&] { load(base + "solver: {type: dynamic-programming}\n"); }).find("solver.grid"), std::string::npos);
-  EXPECT_NE(error_of([&] { load(base + "solver: {type: dynamic-programming, grid: {x: 11}, hold: 8}\n"); })
-                .find("longer than the horizon"),
+  EXPECT_NE(error_of([&] { load(base + "solver: {type: dynamic-programming}\n"); }).find("solver.grid"),
+            std::string::npos);
+  EXPECT_NE(error_of([&] {
+              load(base + "solver: {type: dynamic-programming, grid: {x: 11}, hold: 8}\n");
+            }).find("longer than the horizon"),
             std::string::npos);
   EXPECT_NE(error_of([&] { load(base + "solver: {type: dynamic-programming, grid: {x: 1}}\n"); }).find("out of range"),
             std::string::npos);
-  EXPECT_NE(error_of([&] { load(base + "solver: {type: dynamic-programming, grid: {x: 11}, holds: 2}\n"); })
-                .find("unknown key 'holds'"),
+  EXPECT_NE(error_of([&] {
+              load(base + "solver: {type: dynamic-programming, grid: {x: 11}, holds: 2}\n");
+            }).find("unknown key 'holds'"),
             std::string::npos);
-  EXPECT_NE(error_of([&] { load(base + "solver: {type: dynamic-programming, grid: {x: 11}, constants: grid}\n"); })
-                .find("needs a point count for 'c'"),
+  EXPECT_NE(error_of([&] {
+              load(base + "solver: {type: dynamic-programming, grid: {x: 11}, constants: grid}\n");
+            }).find("needs a point count for 'c'"),
             std::string::npos);
   // --set solver.grid.VAR works with --solver when the file has no solver section.
   auto p = load(base, {"solver.grid.x=11", "solver.hold=2"});
@@ -80,12 +86,14 @@ TEST_F(Solver, PolicyFileRoundTripAndRefusal) {
   EXPECT_GT(res.env_steps, 0);
 
   const auto loaded = make_controller(*p, "policy:" + res.policy_file.string());
-  const auto a = evaluate(*p, *res.policy, "solved", starts, 1), b = evaluate(*p, *loaded.controller, "loaded", starts, 1);
+  const auto a = evaluate(*p, *res.policy, "solved", starts, 1),
+             b = evaluate(*p, *loaded.controller, "loaded", starts, 1);
   for (std::size_t i = 0; i < starts.size(); ++i) EXPECT_EQ(a.scenarios[i].values, b.scenarios[i].values);
 
   // Another horizon, another model constant, other spaces: refused, saying why.
   auto longer = load(tiny_yaml(0.37, 10));
-  EXPECT_NE(error_of([&] { longer->registry().load_policy(*longer, res.policy_file); }).find("horizon of 9"), std::string::npos);
+  EXPECT_NE(error_of([&] { longer->registry().load_policy(*longer, res.policy_file); }).find("horizon of 9"),
+            std::string::npos);
   auto other_gain = load(tiny_yaml(0.5, 9));
   EXPECT_NE(error_of([&] { other_gain->registry().load_policy(*other_gain, res.policy_file); }).find("another model"),
             std::string::npos);

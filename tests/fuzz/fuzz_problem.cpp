@@ -55,7 +55,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::string text(reinterpret_cast<const char*>(data), size);
   try {
     // Relative file names (a fuzzy rule base) resolve against the cabin example's folder.
-    auto p = mdp::Problem::load_string(text, "fuzz.yaml", registry(), {}, std::string(MDP_SOURCE_DIR) + "/examples/cabin");
+    auto p =
+        mdp::Problem::load_string(text, "fuzz.yaml", registry(), {}, std::string(MDP_SOURCE_DIR) + "/examples/cabin");
     exercise(*p);
   } catch (const mdp::Error&) {
     // Bad input, reported with a message: the expected outcome.

@@ -20,11 +20,11 @@ using namespace mdp::models;
 // Paper constants.
 constexpr double kRho = 1.2;
 constexpr double kCp = 1005.0;
-constexpr double kCc = 2.5 * kRho * kCp * 8.0;     // cabin air, V_c rho c_p k
-constexpr double kCm = 450.0 * 0.02 * 7850.0;      // interior mass
-constexpr double kGc = 5.741626794 * 4.0;          // 1/R_c, cabin air -- ambient
-constexpr double kGm = 75.0 * 1.08;                // 1/R_m, cabin air -- mass
-constexpr double kQ = 150.0 + 120.0;               // Q_sol + Q_occ
+constexpr double kCc = 2.5 * kRho * kCp * 8.0;  // cabin air, V_c rho c_p k
+constexpr double kCm = 450.0 * 0.02 * 7850.0;   // interior mass
+constexpr double kGc = 5.741626794 * 4.0;       // 1/R_c, cabin air -- ambient
+constexpr double kGm = 75.0 * 1.08;             // 1/R_m, cabin air -- mass
+constexpr double kQ = 150.0 + 120.0;            // Q_sol + Q_occ
 
 double fan(double v) { return kRho * kCp * v / 1000.0; }
 
@@ -225,8 +225,7 @@ TEST(ZohStepper, EnergyBalancePerStep) {
     EXPECT_NEAR(heat[0], stored_c, 1e-11 * scale);
     EXPECT_NEAR(heat[1], stored_m, 1e-11 * scale);
     // Total: stored = vent heat + sources - loss to ambient.
-    EXPECT_NEAR(stored_c + stored_m, dt * (I * (t_i - xm[0]) + kQ - kGc * (xm[0] - t_amb)),
-                1e-11 * scale);
+    EXPECT_NEAR(stored_c + stored_m, dt * (I * (t_i - xm[0]) + kQ - kGc * (xm[0] - t_amb)), 1e-11 * scale);
   }
 }
 
@@ -320,13 +319,11 @@ TEST(ThermalNetwork, TwoZoneSteadyStateMatchesHandSolvedSystem) {
   //  front: -(Gfa+Gfr+Gfm+If) Tf + Gfr Tr + Gfm Tm = -(Gfa Ta + If Tvf + Qf)
   //  rear :  Gfr Tf - (Gra+Gfr+Grm+Ir) Tr + Grm Tm = -(Gra Ta + Ir Tvr + Qr)
   //  mass :  Gfm Tf + Grm Tr - (Gfm+Grm) Tm = 0
-  const double M[3][3] = {{-(Gfa + Gfr + Gfm + If), Gfr, Gfm},
-                          {Gfr, -(Gra + Gfr + Grm + Ir), Grm},
-                          {Gfm, Grm, -(Gfm + Grm)}};
+  const double M[3][3] = {
+      {-(Gfa + Gfr + Gfm + If), Gfr, Gfm}, {Gfr, -(Gra + Gfr + Grm + Ir), Grm}, {Gfm, Grm, -(Gfm + Grm)}};
   const double r[3] = {-(Gfa * Ta + If * Tvf + Qf), -(Gra * Ta + Ir * Tvr + Qr), 0.0};
   auto det3 = [](const double a[3][3]) {
-    return a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1]) -
-           a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0]) +
+    return a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1]) - a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0]) +
            a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0]);
   };
   const double D = det3(M);

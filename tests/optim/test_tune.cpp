@@ -53,7 +53,8 @@ TEST_F(TuneTest, ImprovesTheTrainingObjective) {
     // The reported optimum is what the tuned controller scores (same scenarios, recomputed).
     auto c = problem->make_named_controller(name);
     c->set_parameters(r.best.values());
-    const std::vector<std::vector<double>> train(problem->train_scenarios().begin(), problem->train_scenarios().begin() + 20);
+    const std::vector<std::vector<double>> train(problem->train_scenarios().begin(),
+                                                 problem->train_scenarios().begin() + 20);
     EXPECT_DOUBLE_EQ(evaluate(*problem, *c, name, train, 1).at("mean_reward").mean, r.train_after) << name;
   }
 }

@@ -22,10 +22,12 @@ TEST(OutOfTreePlugin, FanNoisePenaltyChangesRewardsByItsAmount) {
   fs::create_directories(tmp);
   ASSERT_EQ(std::system(install.c_str()), 0) << "see " << tmp / "install.log";
   const std::string build = fmt::format(
-      "'{0}' -S '{1}/examples/plugins/fan_noise' -B '{2}/b' -DCMAKE_PREFIX_PATH='{2}/prefix' -DCMAKE_BUILD_TYPE=Release "
+      "'{0}' -S '{1}/examples/plugins/fan_noise' -B '{2}/b' -DCMAKE_PREFIX_PATH='{2}/prefix' "
+      "-DCMAKE_BUILD_TYPE=Release "
       "> '{2}/configure.log' 2>&1 && '{0}' --build '{2}/b' > '{2}/build.log' 2>&1",
       MDP_CMAKE, MDP_SOURCE_DIR, tmp.string());
-  ASSERT_EQ(std::system(build.c_str()), 0) << "see " << tmp / "configure.log" << " and " << tmp / "build.log";
+  ASSERT_EQ(std::system(build.c_str()), 0) << "see " << tmp / "configure.log"
+                                           << " and " << tmp / "build.log";
   const auto lib = tmp / "b" / "libmdp_fan_noise.so";
   ASSERT_TRUE(fs::exists(lib));
 

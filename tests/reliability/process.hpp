@@ -1,11 +1,11 @@
 #pragma once
 // Running `mdp` as a child process: to completion, or killed with SIGKILL after a delay.
-#include "../common/temp_dir.hpp"
 #include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#include "../common/temp_dir.hpp"
 
 #include <chrono>
 #include <cstdlib>
@@ -56,8 +56,7 @@ inline Child spawn_mdp(const std::vector<std::string>& args, const std::filesyst
 /// Waits for the child; returns its exit status, or 128 + signal when a signal ended it.
 inline int wait_for(const Child& c) {
   int st = 0;
-  while (::waitpid(c.pid, &st, 0) < 0) {
-  }
+  while (::waitpid(c.pid, &st, 0) < 0) {}
   return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
 }
 

@@ -74,9 +74,10 @@ const Trained& trained_cabin() {
     Trained x;
     x.dir = std::make_unique<TempDir>("corrupt-cabin");
     const auto d = *x.dir / "run";
-    const int rc = run_mdp(with_sets({"train", cabin().string(), "--out", d.string(), "--seed", "3", "--threads", "1", "--quiet"},
-                                     kCabinSets),
-                           *x.dir / "train.log");
+    const int rc =
+        run_mdp(with_sets({"train", cabin().string(), "--out", d.string(), "--seed", "3", "--threads", "1", "--quiet"},
+                          kCabinSets),
+                *x.dir / "train.log");
     if (rc != 0) throw std::runtime_error("training failed: " + slurp(*x.dir / "train.log"));
     x.problem = load(cabin(), kCabinSets);
     x.policy = read_file(d / "policy.bin");
@@ -122,7 +123,8 @@ TEST(CorruptFiles, MountainCarPolicyEveryTruncationAndTenThousandFlips) {
   const auto& t = trained_mc();
   for (std::size_t n = 0; n < t.policy.size(); ++n) {
     const auto e = policy_error(*t.problem, std::string_view(t.policy).substr(0, n), "policy.bin");
-    ASSERT_NE(e.find("policy.bin"), std::string::npos) << "truncated to " << n << " bytes: " << (e.empty() ? "loaded" : e);
+    ASSERT_NE(e.find("policy.bin"), std::string::npos)
+        << "truncated to " << n << " bytes: " << (e.empty() ? "loaded" : e);
   }
   const std::uint64_t seed = 4242;
   Rng rng(seed);
@@ -147,7 +149,8 @@ TEST(CorruptFiles, MountainCarCheckpointEveryTruncationAndTenThousandFlips) {
   Rng rng(seed);
   for (int i = 0; i < 10000; ++i) {
     const auto bit = rng.below(t.checkpoint.size() * 8);
-    ASSERT_NE(checkpoint_error(flip(t.checkpoint, bit), w), "") << "bit " << bit << " (seed " << seed << ", draw " << i << ")";
+    ASSERT_NE(checkpoint_error(flip(t.checkpoint, bit), w), "")
+        << "bit " << bit << " (seed " << seed << ", draw " << i << ")";
   }
   std::printf("[ figure ] Mountain Car checkpoint (%zu bytes): %zu truncations and 10000 bit flips, all rejected\n",
               t.checkpoint.size(), t.checkpoint.size());
@@ -159,10 +162,10 @@ TEST(CorruptFiles, CabinPolicySampleOfTruncationsAndFlips) {
   std::vector<std::size_t> cuts;
   // The cabin policy is megabytes (every parse checksums all of it): a sample, not every length.
   const std::size_t edge = sanitized() ? 16 : 64;
-  for (std::size_t k = 0; k < std::min(n, edge); ++k) cuts.push_back(k);   // the header
+  for (std::size_t k = 0; k < std::min(n, edge); ++k) cuts.push_back(k);      // the header
   for (std::size_t k = 0; k < edge && k < n; ++k) cuts.push_back(n - 1 - k);  // the tail (checksum)
   Rng rng(99);
-  for (std::size_t k = 0; k < edge; ++k) cuts.push_back(rng.below(n));     // the weights
+  for (std::size_t k = 0; k < edge; ++k) cuts.push_back(rng.below(n));  // the weights
   for (auto c : cuts) {
     const auto e = policy_error(*t.problem, std::string_view(t.policy).substr(0, c), "cabin.bin");
     ASSERT_NE(e.find("cabin.bin"), std::string::npos) << "truncated to " << c << " bytes";
@@ -183,15 +186,15 @@ TEST(CorruptFiles, TheProgramRejectsCorruptPoliciesWithAMessage) {
   const int samples = sanitized() ? 6 : 20;
   for (int i = 0; i < samples; ++i) {
     const bool truncate = i % 2 == 0;
-    const std::string bytes = truncate ? t.policy.substr(0, rng.below(t.policy.size()))
-                                       : flip(t.policy, rng.below(t.policy.size() * 8));
+    const std::string bytes =
+        truncate ? t.policy.substr(0, rng.below(t.policy.size())) : flip(t.policy, rng.below(t.policy.size() * 8));
     const auto file = tmp / ("bad" + std::to_string(i) + ".bin");
     write_atomic(file, bytes);
     const auto log = tmp / ("bad" + std::to_string(i) + ".log");
-    const int rc = run_mdp(with_sets({"simulate", mountaincar().string(), "--controller", "policy:" + file.string(),
-                                      "--steps", "3"},
-                                     kMcSets),
-                           log);
+    const int rc = run_mdp(
+        with_sets({"simulate", mountaincar().string(), "--controller", "policy:" + file.string(), "--steps", "3"},
+                  kMcSets),
+        log);
     EXPECT_EQ(rc, 2) << slurp(log);
     const auto msg = slurp(log);
     EXPECT_EQ(msg.rfind("error: " + file.string() + ": ", 0), 0u) << msg;
@@ -199,10 +202,11 @@ TEST(CorruptFiles, TheProgramRejectsCorruptPoliciesWithAMessage) {
   // The intact policy loads and runs.
   const auto good = tmp / "good.bin";
   write_atomic(good, t.policy);
-  EXPECT_EQ(run_mdp(with_sets({"simulate", mountaincar().string(), "--controller", "policy:" + good.string(), "--steps", "3"},
-                              kMcSets),
-                    tmp / "good.log"),
-            0)
+  EXPECT_EQ(
+      run_mdp(with_sets({"simulate", mountaincar().string(), "--controller", "policy:" + good.string(), "--steps", "3"},
+                        kMcSets),
+              tmp / "good.log"),
+      0)
       << slurp(tmp / "good.log");
 }
 
@@ -213,8 +217,8 @@ TEST(CorruptFiles, ResumeFromACorruptCheckpointIsRefused) {
   std::filesystem::create_directories(dir);
   for (const std::string& bad : {t.checkpoint.substr(0, t.checkpoint.size() / 2), flip(t.checkpoint, 8 * 40 + 3)}) {
     write_atomic(dir / "checkpoint.bin", bad);
-    const int rc = run_mdp(with_sets({"train", mountaincar().string(), "--resume", dir.string(), "--checkpoint-every", "5",
-                                      "--seed", "3", "--threads", "1", "--quiet"},
+    const int rc = run_mdp(with_sets({"train", mountaincar().string(), "--resume", dir.string(), "--checkpoint-every",
+                                      "5", "--seed", "3", "--threads", "1", "--quiet"},
                                      kMcSets),
                            tmp / "resume.log");
     EXPECT_EQ(rc, 2) << slurp(tmp / "resume.log");
@@ -231,7 +235,8 @@ TEST(CorruptFiles, APolicyForAnotherProblemIsRefused) {
   EXPECT_NE(policy_error(*cab.problem, mc.policy, "mc.bin"), "");
   EXPECT_NE(policy_error(*mc.problem, cab.policy, "cabin.bin"), "");
   // The same problem with other bounds or actions is another problem.
-  const auto wider = load(mountaincar(), {"solver.episodes=12", "horizon=300", "scenarios.test.count=3", "state.1.max=0.08"});
+  const auto wider =
+      load(mountaincar(), {"solver.episodes=12", "horizon=300", "scenarios.test.count=3", "state.1.max=0.08"});
   EXPECT_NE(policy_error(*wider, mc.policy, "mc.bin"), "");
   const auto actions = load(mountaincar(), {"solver.episodes=12", "horizon=300", "actions.0.values=[-1, 1]",
                                             "initial_action.throttle=1", "controllers.coast.action.throttle=1"});
@@ -239,10 +244,10 @@ TEST(CorruptFiles, APolicyForAnotherProblemIsRefused) {
   // Through the program.
   TempDir tmp("other-problem");
   write_atomic(tmp / "mc.bin", mc.policy);
-  const int rc = run_mdp(with_sets({"simulate", cabin().string(), "--controller", "policy:" + (tmp / "mc.bin").string(),
-                                    "--steps", "2"},
-                                   kCabinSets),
-                         tmp / "log");
+  const int rc = run_mdp(
+      with_sets({"simulate", cabin().string(), "--controller", "policy:" + (tmp / "mc.bin").string(), "--steps", "2"},
+                kCabinSets),
+      tmp / "log");
   EXPECT_EQ(rc, 2) << slurp(tmp / "log");
   EXPECT_NE(slurp(tmp / "log").find((tmp / "mc.bin").string()), std::string::npos) << slurp(tmp / "log");
 }

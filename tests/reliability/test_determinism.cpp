@@ -13,15 +13,39 @@ using namespace mdp::reliability;
 namespace {
 
 std::vector<std::string> train(const std::filesystem::path& dir, const std::string& seed, const std::string& threads) {
-  return {"train", mountaincar().string(), "--out", dir.string(), "--set", "solver.episodes=15", "--set", "horizon=400",
-          "--set", "scenarios.test.count=4", "--eval-every", "5", "--seed", seed, "--threads", threads, "--quiet"};
+  return {"train",        mountaincar().string(),
+          "--out",        dir.string(),
+          "--set",        "solver.episodes=15",
+          "--set",        "horizon=400",
+          "--set",        "scenarios.test.count=4",
+          "--eval-every", "5",
+          "--seed",       seed,
+          "--threads",    threads,
+          "--quiet"};
 }
 
 std::vector<std::string> tune(const std::filesystem::path& out, const std::string& seed, const std::string& evals,
                               const std::string& seconds = "0") {
-  return {"tune", cabin().string(), "--controller", "bang-bang-air", "--out", out.string(), "--max-evals", evals,
-          "--max-seconds", seconds, "--seed", seed, "--train-scenarios", "4", "--threads", "1", "--set", "horizon=60",
-          "--no-test", "--quiet"};
+  return {"tune",
+          cabin().string(),
+          "--controller",
+          "bang-bang-air",
+          "--out",
+          out.string(),
+          "--max-evals",
+          evals,
+          "--max-seconds",
+          seconds,
+          "--seed",
+          seed,
+          "--train-scenarios",
+          "4",
+          "--threads",
+          "1",
+          "--set",
+          "horizon=60",
+          "--no-test",
+          "--quiet"};
 }
 
 long evaluations(const std::string& log) {

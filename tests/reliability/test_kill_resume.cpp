@@ -76,7 +76,8 @@ TEST(KillAndResume, RandomKillsEndByteIdenticalWithReadableCheckpoints) {
   Rng rng(seed);
   std::vector<long> delays_us(static_cast<std::size_t>(kills));
   for (auto& d : delays_us)  // from the start (no checkpoint yet) to past the end
-    d = static_cast<long>(rng.uniform(0.0, 1.1) * static_cast<double>(std::chrono::duration_cast<std::chrono::microseconds>(full).count()));
+    d = static_cast<long>(rng.uniform(0.0, 1.1) *
+                          static_cast<double>(std::chrono::duration_cast<std::chrono::microseconds>(full).count()));
 
   struct Outcome {
     int status = 0;
@@ -93,7 +94,8 @@ TEST(KillAndResume, RandomKillsEndByteIdenticalWithReadableCheckpoints) {
       auto& o = out[static_cast<std::size_t>(k)];
       const auto dir = tmp / ("kill" + std::to_string(k));
       const auto log = tmp / ("kill" + std::to_string(k) + ".log");
-      o.status = run_and_kill(train_args(dir, false), log, std::chrono::microseconds(delays_us[static_cast<std::size_t>(k)]));
+      o.status =
+          run_and_kill(train_args(dir, false), log, std::chrono::microseconds(delays_us[static_cast<std::size_t>(k)]));
       o.at_kill = curve_episodes(dir / "learning_curve.csv");
       std::error_code ec;
       if (std::filesystem::exists(dir / "checkpoint.bin", ec)) {
@@ -118,13 +120,17 @@ TEST(KillAndResume, RandomKillsEndByteIdenticalWithReadableCheckpoints) {
   for (int k = 0; k < kills; ++k) {
     const auto& o = out[static_cast<std::size_t>(k)];
     SCOPED_TRACE(::testing::Message() << "kill " << k << " after " << delays_us[static_cast<std::size_t>(k)]
-                                      << " us (seed " << seed << "); log " << (tmp / ("kill" + std::to_string(k) + ".log")));
-    if (o.status == 128 + SIGKILL) ++killed;
-    else EXPECT_EQ(o.status, 0);  // finished before the kill
+                                      << " us (seed " << seed << "); log "
+                                      << (tmp / ("kill" + std::to_string(k) + ".log")));
+    if (o.status == 128 + SIGKILL)
+      ++killed;
+    else
+      EXPECT_EQ(o.status, 0);  // finished before the kill
     EXPECT_TRUE(o.checkpoint_ok) << o.checkpoint_error;
     // Work lost = episodes done at the kill (at least those in the curve) - episodes checkpointed.
     if (o.status == 128 + SIGKILL) {
-      EXPECT_LE(o.at_kill - o.checkpointed, kCheckpointEvery) << "done " << o.at_kill << ", checkpoint at " << o.checkpointed;
+      EXPECT_LE(o.at_kill - o.checkpointed, kCheckpointEvery)
+          << "done " << o.at_kill << ", checkpoint at " << o.checkpointed;
       max_redone = std::max(max_redone, o.at_kill - o.checkpointed);
     }
     EXPECT_EQ(o.resume_status, 0);
@@ -132,7 +138,8 @@ TEST(KillAndResume, RandomKillsEndByteIdenticalWithReadableCheckpoints) {
     EXPECT_TRUE(o.same_curve) << "resumed learning_curve.csv differs from the uninterrupted run";
   }
   EXPECT_GE(killed, kills / 2) << "most runs must actually be killed mid-training";
-  std::printf("[ figure ] %d of %d runs killed mid-training (reference run %.2f s), all resumed byte-identical; "
-              "at most %ld episodes redone (checkpoint every %ld)\n",
-              killed, kills, std::chrono::duration<double>(full).count(), max_redone, kCheckpointEvery);
+  std::printf(
+      "[ figure ] %d of %d runs killed mid-training (reference run %.2f s), all resumed byte-identical; "
+      "at most %ld episodes redone (checkpoint every %ld)\n",
+      killed, kills, std::chrono::duration<double>(full).count(), max_redone, kCheckpointEvery);
 }

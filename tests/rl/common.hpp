@@ -60,8 +60,9 @@ inline std::filesystem::path temp_dir(const std::string& name) {
 inline int interrupt_training(const std::string& args, const std::filesystem::path& dir) {
   const std::string resolved = (dir / "resolved.yaml").string();
   const std::string cmd = std::string("( '") + MDP_BINARY + "' train " + args + " --out '" + dir.string() + "' 2> '" +
-                          (dir / "err.txt").string() + "' & pid=$!; (sleep 300; kill -KILL $pid) >/dev/null 2>&1 & w=$!; " +
-                          "while [ ! -f '" + resolved + "' ] && kill -0 $pid 2>/dev/null; do sleep 0.05; done; " +
+                          (dir / "err.txt").string() +
+                          "' & pid=$!; (sleep 300; kill -KILL $pid) >/dev/null 2>&1 & w=$!; " + "while [ ! -f '" +
+                          resolved + "' ] && kill -0 $pid 2>/dev/null; do sleep 0.05; done; " +
                           "sleep 0.3; kill -INT $pid; wait $pid; rc=$?; kill $w 2>/dev/null; exit $rc )";
   return std::system(cmd.c_str());
 }

@@ -18,9 +18,10 @@ const Files& files() {
   static const Files f = [] {
     Files x;
     // A small coder (2 tilings of 4 x 4 x 3 = 150 weights) keeps "every truncation" cheap.
-    x.p = test::mountain_car({"solver.episodes=30",
-                              "solver.tiles=[{tilings: 2, variables: {position: {intervals: 4}, velocity: {intervals: 4}, "
-                              "throttle: {intervals: 2}}}]"});
+    x.p = test::mountain_car(
+        {"solver.episodes=30",
+         "solver.tiles=[{tilings: 2, variables: {position: {intervals: 4}, velocity: {intervals: 4}, "
+         "throttle: {intervals: 2}}}]"});
     const auto d = test::temp_dir("files");
     TrainOptions o;
     o.threads = 1;
@@ -59,7 +60,8 @@ TEST(PolicyFile, BitFlipsAreRejected) {
     std::string b = f.policy;
     const auto bit = rng.below(b.size() * 8);
     b[bit / 8] = static_cast<char>(b[bit / 8] ^ (1 << (bit % 8)));
-    EXPECT_THROW(parse_policy(*f.p, b, "policy.bin"), Error) << "flip of bit " << bit << " (seed 12345, draw " << i << ")";
+    EXPECT_THROW(parse_policy(*f.p, b, "policy.bin"), Error)
+        << "flip of bit " << bit << " (seed 12345, draw " << i << ")";
   }
   // An appended byte too.
   EXPECT_THROW(parse_policy(*f.p, f.policy + "x", "policy.bin"), Error);

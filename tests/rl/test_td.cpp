@@ -54,7 +54,8 @@ class NaiveTd {
         for (auto i : f) z_[i] = s_.accumulating ? z_[i] + 1.0 : 1.0;
         for (std::size_t i = 0; i < w.size(); ++i) w[i] += alpha * delta * z_[i];
         if (!end) {
-          if (a_ == TdAlgorithm::q_lambda && !pk.greedy) std::fill(z_.begin(), z_.end(), 0.0);
+          if (a_ == TdAlgorithm::q_lambda && !pk.greedy)
+            std::fill(z_.begin(), z_.end(), 0.0);
           else
             for (auto& zi : z_) zi *= gl;
         }
@@ -93,8 +94,10 @@ class NaiveTd {
     for (std::size_t k = 0; k < v.size(); ++k)
       if (v[k] >= floor) ties.push_back(k);
     Pick p{};
-    if (eps > 0.0 && rng.uniform() < eps) p.a = rng.below(c_.actions());
-    else p.a = ties.size() > 1 ? ties[rng.below(ties.size())] : ties[0];
+    if (eps > 0.0 && rng.uniform() < eps)
+      p.a = rng.below(c_.actions());
+    else
+      p.a = ties.size() > 1 ? ties[rng.below(ties.size())] : ties[0];
     p.q = v[p.a];
     p.greedy = v[p.a] >= floor;
     p.target = p.q;
@@ -174,28 +177,27 @@ TEST_P(LazyTdVsNaive, SamePathsAndWeights) {
   EXPECT_GT(scale, 1.0);
   EXPECT_LE(worst, 1e-12 * scale) << "max |w_lazy - w_naive| = " << worst << " with max |w| = " << scale;
   std::printf("%s lambda %.2f eps %.2f %s: %ld steps, %ld rebases, max |dw| %.3g (max |w| %.3g)\n",
-              std::string(algorithm_name(c.algo)).c_str(), c.lambda, c.epsilon, c.accumulating ? "accumulating" : "replacing",
-              lazy.stats().steps, lazy.stats().rebases, worst, scale);
+              std::string(algorithm_name(c.algo)).c_str(), c.lambda, c.epsilon,
+              c.accumulating ? "accumulating" : "replacing", lazy.stats().steps, lazy.stats().rebases, worst, scale);
 }
 
 constexpr auto Q = TdAlgorithm::q_lambda;
 constexpr auto E = TdAlgorithm::expected_sarsa;
 constexpr auto T = TdAlgorithm::true_online_sarsa;
-INSTANTIATE_TEST_SUITE_P(
-    Algorithms, LazyTdVsNaive,
-    ::testing::Values(Case{Q, 0.9, 0.1, 0.5, false, 5000}, Case{Q, 0.9, 0.2, 0.3, true, 5000},
-                      Case{Q, 0.95, 0.05, 0.5, false, 150}, Case{E, 0.0, 0.1, 0.5, false, 5000},
-                      Case{E, 0.9, 0.1, 0.5, false, 5000}, Case{E, 0.5, 0.2, 0.3, true, 400},
-                      Case{T, 0.9, 0.0, 0.5, false, 5000}, Case{T, 0.9, 0.1, 0.5, false, 5000},
-                      Case{T, 0.0, 0.1, 0.5, false, 5000}, Case{T, 1.0, 0.0, 0.2, false, 400},
-                      Case{T, 0.95, 0.05, 1.0, false, 150}));
+INSTANTIATE_TEST_SUITE_P(Algorithms, LazyTdVsNaive,
+                         ::testing::Values(Case{Q, 0.9, 0.1, 0.5, false, 5000}, Case{Q, 0.9, 0.2, 0.3, true, 5000},
+                                           Case{Q, 0.95, 0.05, 0.5, false, 150}, Case{E, 0.0, 0.1, 0.5, false, 5000},
+                                           Case{E, 0.9, 0.1, 0.5, false, 5000}, Case{E, 0.5, 0.2, 0.3, true, 400},
+                                           Case{T, 0.9, 0.0, 0.5, false, 5000}, Case{T, 0.9, 0.1, 0.5, false, 5000},
+                                           Case{T, 0.0, 0.1, 0.5, false, 5000}, Case{T, 1.0, 0.0, 0.2, false, 400},
+                                           Case{T, 0.95, 0.05, 1.0, false, 150}));
 
 TEST(LazyTdVsNaiveHashed, CollidingCellsWithinOneStep) {
   // A group hashed into 61 cells: the 8 tilings' features of one (state, action) often collide, so a
   // cell appears twice in x (x_i = 2); every learner must treat it as the textbook does.
-  auto p = test::mountain_car(
-      {"horizon=400", "solver.tiles=[{tilings: 8, hash: 61, variables: {position: {intervals: 8}, velocity: "
-                      "{intervals: 8}, throttle: {intervals: 2}}}]"});
+  auto p = test::mountain_car({"horizon=400",
+                               "solver.tiles=[{tilings: 8, hash: 61, variables: {position: {intervals: 8}, velocity: "
+                               "{intervals: 8}, throttle: {intervals: 2}}}]"});
   const auto solver = p->make_solver();
   const auto& cfg = dynamic_cast<const SarsaLambdaSolver&>(*solver).config();
   TileCoder coder(cfg.tiles, p->state_space(), p->actions());
@@ -338,9 +340,10 @@ TEST(TrueOnline, HandComputedDutchTraces) {
   p->sample_start(starts, x0);
   EXPECT_EQ(to.run_episode(e1, x0, 0.0, r1), -2.0);
   EXPECT_EQ(sarsa.run_episode(e2, x0, 0.0, r2), -2.0);
-  const auto i = static_cast<std::size_t>(std::max_element(to.weights().begin(), to.weights().end(),
-                                                           [](double a, double b) { return std::fabs(a) < std::fabs(b); }) -
-                                          to.weights().begin());
+  const auto i =
+      static_cast<std::size_t>(std::max_element(to.weights().begin(), to.weights().end(),
+                                                [](double a, double b) { return std::fabs(a) < std::fabs(b); }) -
+                               to.weights().begin());
   EXPECT_NEAR(to.weights()[i], -0.597109375, 1e-15);
   EXPECT_NEAR(sarsa.weights()[i], -0.49375, 1e-15);
   for (std::size_t k = 0; k < 4; ++k)

@@ -83,14 +83,17 @@ class TextbookTd {
     for (std::size_t k = 0; k < v.size(); ++k)
       if (v[k] >= floor) ties.push_back(k);
     std::size_t a;
-    if (eps > 0.0 && rng.uniform() < eps) a = rng.below(c_.actions());
-    else a = ties.size() > 1 ? ties[rng.below(ties.size())] : ties[0];
+    if (eps > 0.0 && rng.uniform() < eps)
+      a = rng.below(c_.actions());
+    else
+      a = ties.size() > 1 ? ties[rng.below(ties.size())] : ties[0];
     if (expected_) {
       // sum_a pi(a|S') Q(S', a) with pi(a) = eps/|A| + (1 - eps)/|G| on G, eps/|A| elsewhere.
       target = 0.0;
       for (std::size_t k = 0; k < v.size(); ++k) {
         const bool in_g = v[k] >= floor;
-        const double pi = eps / static_cast<double>(v.size()) + (in_g ? (1.0 - eps) / static_cast<double>(ties.size()) : 0.0);
+        const double pi =
+            eps / static_cast<double>(v.size()) + (in_g ? (1.0 - eps) / static_cast<double>(ties.size()) : 0.0);
         target += pi * v[k];
       }
     } else {

@@ -2,11 +2,11 @@
 // divergence, strict configuration, timing.csv, version-1 checkpoints, the command line.
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
 #include <algorithm>
 #include <atomic>
 #include <cstdio>
 #include <cstdlib>
-#include <sys/wait.h>
 #include <sstream>
 #include <stdexcept>
 
@@ -46,7 +46,8 @@ class EverySolver : public ::testing::TestWithParam<std::string> {};
 TEST_P(EverySolver, SameSeedSameBytesOtherSeedOtherBytes) {
   const auto& name = GetParam();
   auto p = mc(name, {"solver.episodes=30"});
-  const auto a = test::temp_dir("tdet_a" + name), b = test::temp_dir("tdet_b" + name), c = test::temp_dir("tdet_c" + name);
+  const auto a = test::temp_dir("tdet_a" + name), b = test::temp_dir("tdet_b" + name),
+             c = test::temp_dir("tdet_c" + name);
   const auto r = train_to_dir(*p, a, train_options(5));
   train_to_dir(*p, b, train_options(5));
   train_to_dir(*p, c, train_options(6));
@@ -148,12 +149,11 @@ TEST_P(EverySolver, ConfigurationIsStrict) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Solvers, EverySolver, ::testing::ValuesIn(solvers),
-                         [](const auto& info) {
-                           std::string s = info.param;
-                           std::replace(s.begin(), s.end(), '-', '_');
-                           return s;
-                         });
+INSTANTIATE_TEST_SUITE_P(Solvers, EverySolver, ::testing::ValuesIn(solvers), [](const auto& info) {
+  std::string s = info.param;
+  std::replace(s.begin(), s.end(), '-', '_');
+  return s;
+});
 
 TEST(TdSolvers, KeysPerSolver) {
   EXPECT_THROW(test::mountain_car({"solver.type=true-online-sarsa"}), ConfigError);  // traces: replacing
@@ -245,7 +245,8 @@ TEST(TdSolvers, CtrlCWritesACheckpoint) {
   const auto d = test::temp_dir("tsigint");
   const std::string yaml = std::string(MDP_SOURCE_DIR) + "/examples/mountaincar/mountaincar.yaml";
   const int rc = test::interrupt_training(
-      yaml + " --set solver.type=true-online-sarsa --set solver.traces=dutch --threads 1 --quiet --episodes 2000000", d);
+      yaml + " --set solver.type=true-online-sarsa --set solver.traces=dutch --threads 1 --quiet --episodes 2000000",
+      d);
   ASSERT_TRUE(WIFEXITED(rc));
   EXPECT_EQ(WEXITSTATUS(rc), 130) << bytes(d / "err.txt");
   const auto ck = parse_checkpoint(bytes(d / "checkpoint.bin"), "ck", 9 * 9 * 3 * 8);

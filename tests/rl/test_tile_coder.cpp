@@ -39,7 +39,8 @@ TEST(TileCoder, UniformOffsetsWithAnActionVariable) {
   TileCoder c({g}, xy(), u01());
   EXPECT_EQ(c.size(), 12u);
   EXPECT_EQ(c.tilings(), 2u);
-  // action u=1 (index 1): tiling 0: x tile 0, u tile 1 -> 1; tiling 1: x tile floor(1.1)=1, u tile floor(1.5)=1 -> 6+2+1
+  // action u=1 (index 1): tiling 0: x tile 0, u tile 1 -> 1; tiling 1: x tile floor(1.1)=1, u tile floor(1.5)=1 ->
+  // 6+2+1
   EXPECT_EQ(features(c, {0.3, 0.0}, 1), (std::vector<TileCoder::Index>{1, 9}));
   EXPECT_EQ(features(c, {0.3, 0.0}, 0), (std::vector<TileCoder::Index>{0, 8}));
   // y is not in the group: it does not matter.
@@ -77,7 +78,8 @@ TEST(TileCoder, GroupsAreStackedInOrder) {
 
 TEST(TileCoder, HashedGroupsStayInRange) {
   TilingGroup a{"a", 2, Offsets::uniform, 0, {var("x", false, 0, 1, 2), var("u", true, 0, 1, 1)}};
-  TilingGroup h{"h", 8, Offsets::asymmetric, 7, {var("x", false, 0, 1, 50), var("y", false, 0, 2, 50), var("u", true, 0, 1, 1)}};
+  TilingGroup h{
+      "h", 8, Offsets::asymmetric, 7, {var("x", false, 0, 1, 50), var("y", false, 0, 2, 50), var("u", true, 0, 1, 1)}};
   TileCoder c({a, h}, xy(), u01());
   EXPECT_EQ(c.size(), 12u + 7u);
   Rng rng(5);
@@ -98,7 +100,10 @@ TEST(TileCoder, RejectsWhatDoesNotFit) {
   EXPECT_THROW(TileCoder({g}, xy(), u01()), Error);
   TilingGroup k{"g", 2, Offsets::uniform, 0, {var("x", true, 0, 1, 2)}};  // x is a state variable
   EXPECT_THROW(TileCoder({k}, xy(), u01()), Error);
-  TilingGroup big{"g", 100, Offsets::uniform, 0,
+  TilingGroup big{"g",
+                  100,
+                  Offsets::uniform,
+                  0,
                   {var("x", false, 0, 1, 10000), var("y", false, 0, 2, 10000), var("u", true, 0, 1, 1)}};
   EXPECT_THROW(TileCoder({big}, xy(), u01()), Error);
 }
@@ -115,10 +120,12 @@ TEST(TileCoder, ConfigErrorsNameTheKey) {
   EXPECT_NE(bad("[{tilings: 8, variables: {speed: {intervals: 8}}}]").find("solver.tiles.0.variables.speed"),
             std::string::npos);
   EXPECT_NE(bad("[{tilings: 8, variables: {position: {intervals: 0}}}]").find("intervals"), std::string::npos);
-  EXPECT_NE(bad("[{tilings: 8, variables: {position: {min: 1, max: 0, intervals: 4}}}]").find("max"), std::string::npos);
+  EXPECT_NE(bad("[{tilings: 8, variables: {position: {min: 1, max: 0, intervals: 4}}}]").find("max"),
+            std::string::npos);
   EXPECT_NE(bad("[{tilings: 8, offsets: diagonal, variables: {position: {intervals: 4}}}]").find("offsets"),
             std::string::npos);
-  EXPECT_NE(bad("[{tilings: 8, variables: {position: {intervals: 4, size: 3}}}]").find("unknown key"), std::string::npos);
+  EXPECT_NE(bad("[{tilings: 8, variables: {position: {intervals: 4, size: 3}}}]").find("unknown key"),
+            std::string::npos);
 }
 
 }  // namespace

@@ -170,8 +170,8 @@ TEST(Train, PolicyForAnotherProblemIsRefused) {
 }
 
 TEST(Train, DivergenceStopsWithAClearErrorAndWritesNoWeights) {
-  auto p = test::mountain_car({"solver.episodes=50", "solver.alpha=40", "solver.traces=accumulating",
-                               "solver.lambda=0.99"});
+  auto p =
+      test::mountain_car({"solver.episodes=50", "solver.alpha=40", "solver.traces=accumulating", "solver.lambda=0.99"});
   const auto d = test::temp_dir("diverge");
   auto o = train_options(1);
   o.checkpoint_every = 1;

@@ -11,8 +11,13 @@ namespace {
 class FanNoise final : public mdp::Reward {
  public:
   FanNoise(std::unique_ptr<mdp::Reward> base, std::size_t flow, double weight, double ref, double exponent, double vmax)
-      : base_(std::move(base)), nbase_(base_->term_names().size()), flow_(flow), weight_(weight), ref_(ref),
-        exponent_(exponent), vmax_(vmax) {}
+      : base_(std::move(base)),
+        nbase_(base_->term_names().size()),
+        flow_(flow),
+        weight_(weight),
+        ref_(ref),
+        exponent_(exponent),
+        vmax_(vmax) {}
   std::vector<std::string> term_names() const override {
     auto t = base_->term_names();
     t.push_back("fan_noise");

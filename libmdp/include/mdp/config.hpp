@@ -43,20 +43,20 @@ struct Override {
 
 /// State shared by all nodes of one loaded document.
 struct ConfigDocument {
-  std::string file;                      ///< as shown in messages
-  std::filesystem::path base_dir;        ///< relative file names resolve against this
+  std::string file;                ///< as shown in messages
+  std::filesystem::path base_dir;  ///< relative file names resolve against this
   std::vector<Override> overrides;
   YAML::Node resolved = YAML::Node(YAML::NodeType::Map);  ///< every value used
-  std::set<std::string> consumed;        ///< full paths read
-  std::set<std::string> list_paths;      ///< paths read as lists (their elements resolve as sequences)
+  std::set<std::string> consumed;                         ///< full paths read
+  std::set<std::string> list_paths;                       ///< paths read as lists (their elements resolve as sequences)
 };
 
 /// Limits on a problem document, checked before and while parsing so that hostile or broken input
 /// is an error and never a stack overflow or a hang (yaml-cpp's parser recurses per nesting level).
 struct ConfigLimits {
-  static constexpr std::size_t max_bytes = 8u << 20;   ///< document size
-  static constexpr int max_depth = 64;                 ///< nesting of maps and lists
-  static constexpr std::size_t max_nodes = 1000000;    ///< nodes visited (aliases count each time)
+  static constexpr std::size_t max_bytes = 8u << 20;  ///< document size
+  static constexpr int max_depth = 64;                ///< nesting of maps and lists
+  static constexpr std::size_t max_nodes = 1000000;   ///< nodes visited (aliases count each time)
 };
 
 /// Parses "a.b.c=value" (value parsed as YAML so lists work) into an Override.

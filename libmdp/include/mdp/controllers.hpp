@@ -32,8 +32,8 @@ class ConstantController final : public Controller {
 };
 
 /// Writes a tuned-parameter file read by NAME@FILE.yaml: controller name, and name: value pairs.
-void write_parameter_file(const std::filesystem::path& file, const std::string& controller,
-                          const ParameterSet& params, const std::string& comment = {});
+void write_parameter_file(const std::filesystem::path& file, const std::string& controller, const ParameterSet& params,
+                          const std::string& comment = {});
 /// Applies a parameter file to a controller (names and bounds checked, errors with position).
 void apply_parameter_file(Controller& c, const std::string& controller_name, const std::filesystem::path& file);
 

@@ -39,9 +39,8 @@ class Reward {
   virtual std::vector<std::string> term_names() const = 0;
   virtual std::vector<std::string> info_names() const { return {}; }
   /// Returns the reward; writes the terms and info. `step_info` is the transition's info.
-  virtual double evaluate(std::span<const double> x, std::span<const double> action,
-                          std::span<const double> x_next, std::span<const double> step_info,
-                          std::span<double> terms, std::span<double> info) const = 0;
+  virtual double evaluate(std::span<const double> x, std::span<const double> action, std::span<const double> x_next,
+                          std::span<const double> step_info, std::span<double> terms, std::span<double> info) const = 0;
   /// The worst reward a single step can give (absorbing out-of-bounds states pay it).
   virtual double worst() const = 0;
 };
@@ -94,13 +93,13 @@ struct SolveOptions {
   long eval_every = 0;            ///< 0: solver's default
   long checkpoint_every = 0;      ///< 0: no checkpoints
   bool resume = false;
-  int threads = 1;                ///< threads a solver may use internally
+  int threads = 1;  ///< threads a solver may use internally
 };
 
 struct SolveResult {
   std::unique_ptr<Controller> policy;
   bool interrupted = false;
-  long episodes = 0;        ///< episodes (or evaluations) done
+  long episodes = 0;  ///< episodes (or evaluations) done
   long env_steps = 0;
   double seconds = 0.0;
   std::filesystem::path policy_file;  ///< written policy, loadable as a controller spec

@@ -31,7 +31,8 @@ std::size_t action_dim(const ConfigNode& n, const char* key, const char* def, co
 
 ComfortEnergyReward::ComfortEnergyReward(const BuildContext& ctx, const ConfigNode& n) {
   const auto band = n.numbers("comfort_band", Range{-100, 200});
-  if (band.size() != 2 || !(band[0] <= band[1])) n.fail("comfort_band", "expected [low, high] in degC with low <= high");
+  if (band.size() != 2 || !(band[0] <= band[1]))
+    n.fail("comfort_band", "expected [low, high] in degC with low <= high");
   lo_ = band[0];
   hi_ = band[1];
   penalty_ = n.number("discomfort_penalty", 1.0, Range::at_least(0));

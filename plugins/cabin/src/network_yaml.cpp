@@ -14,7 +14,8 @@ namespace {
 std::size_t action_dim(const ConfigNode& n, const char* key, const ActionSet& actions) {
   const auto name = n.string(key);
   auto d = actions.find_dim(name);
-  if (!d) n.fail(key, fmt::format("'{}' is not an action dimension (actions: {})", name, fmt::join(actions.names(), ", ")));
+  if (!d)
+    n.fail(key, fmt::format("'{}' is not an action dimension (actions: {})", name, fmt::join(actions.names(), ", ")));
   return *d;
 }
 
@@ -53,7 +54,8 @@ BoundNetwork read_network(const ConfigNode& node, const StateSpace& state, const
                "a boundary node needs exactly one of 'from_state: VAR' or 'temperature: degC'");
       if (from_state) {
         src.state = state_var(n, "from_state", state);
-        if (state_used[src.state]) n.fail("from_state", fmt::format("state variable '{}' is already bound to a node", state[src.state].name));
+        if (state_used[src.state])
+          n.fail("from_state", fmt::format("state variable '{}' is already bound to a node", state[src.state].name));
         state_used[src.state] = true;
       } else {
         src.fixed = n.number("temperature", Range{-273.15, 1e4});
@@ -63,11 +65,13 @@ BoundNetwork read_network(const ConfigNode& node, const StateSpace& state, const
     } else {
       const bool cap = n.has("capacity"), vol = n.has("air_volume");
       if (cap == vol)
-        n.fail(cap ? "air_volume" : "capacity", "a dynamic node needs exactly one of 'capacity' (J/K) or 'air_volume' (m^3)");
+        n.fail(cap ? "air_volume" : "capacity",
+               "a dynamic node needs exactly one of 'capacity' (J/K) or 'air_volume' (m^3)");
       double c = cap ? n.number("capacity", Range::positive()) : n.number("air_volume", Range::positive()) * rho_cp;
       c *= n.number("capacity_factor", 1.0, Range::positive());
       src.state = state_var(n, "state", state);
-      if (state_used[src.state]) n.fail("state", fmt::format("state variable '{}' is already bound to a node", state[src.state].name));
+      if (state_used[src.state])
+        n.fail("state", fmt::format("state variable '{}' is already bound to a node", state[src.state].name));
       state_used[src.state] = true;
       spec.add_dynamic_node(name, c);
       out.dynamic_state.push_back(src.state);
@@ -89,9 +93,11 @@ BoundNetwork read_network(const ConfigNode& node, const StateSpace& state, const
     if (between.size() != 2) n.fail("between", "expected two node names: [a, b]");
     for (const auto& b : between) known(n, "between", b);
     if (between[0] == between[1]) n.fail("between", "a conductance needs two different nodes");
-    if (is_boundary[between[0]] && is_boundary[between[1]]) n.fail("between", "a conductance between two boundary nodes has no effect");
+    if (is_boundary[between[0]] && is_boundary[between[1]])
+      n.fail("between", "a conductance between two boundary nodes has no effect");
     const bool g = n.has("conductance"), r = n.has("resistance");
-    if (g == r) n.fail(g ? "resistance" : "conductance", "give exactly one of 'conductance' (W/K) or 'resistance' (K/W)");
+    if (g == r)
+      n.fail(g ? "resistance" : "conductance", "give exactly one of 'conductance' (W/K) or 'resistance' (K/W)");
     const double G = g ? n.number("conductance", Range::positive()) : 1.0 / n.number("resistance", Range::positive());
     n.finish();
     spec.add_conductance(between[0], between[1], G);
@@ -101,7 +107,8 @@ BoundNetwork read_network(const ConfigNode& node, const StateSpace& state, const
     for (const auto& n : node.list("heat_sources", true)) {
       const auto at = n.string("node");
       known(n, "node", at);
-      if (is_boundary[at]) n.fail("node", fmt::format("'{}' is a boundary node: a heat source needs a dynamic node", at));
+      if (is_boundary[at])
+        n.fail("node", fmt::format("'{}' is a boundary node: a heat source needs a dynamic node", at));
       n.string("name", "");
       const double q = n.number("power", Range{-1e9, 1e9});
       n.finish();
@@ -119,7 +126,8 @@ BoundNetwork read_network(const ConfigNode& node, const StateSpace& state, const
         if (q.name == pb.name) n.fail("name", fmt::format("duplicate port '{}'", pb.name));
       const auto into = n.string("node");
       known(n, "node", into);
-      if (is_boundary[into]) n.fail("node", fmt::format("'{}' is a boundary node: a port blows into a dynamic node", into));
+      if (is_boundary[into])
+        n.fail("node", fmt::format("'{}' is a boundary node: a port blows into a dynamic node", into));
       const auto ret = n.string("return", into);
       known(n, "return", ret);
       std::string fresh;
@@ -138,11 +146,13 @@ BoundNetwork read_network(const ConfigNode& node, const StateSpace& state, const
         if (!(v >= 0)) n.fail("flow", fmt::format("flow values must be >= 0 l/s (got {})", v));
       pb.vent_dim = action_dim(n, "vent_temperature", actions);
       if (n.has("recirculation") && n.has("fixed_recirculation"))
-        n.fail("fixed_recirculation", "give at most one of 'recirculation' (action dimension) or 'fixed_recirculation'");
+        n.fail("fixed_recirculation",
+               "give at most one of 'recirculation' (action dimension) or 'fixed_recirculation'");
       if (n.has("recirculation")) {
         pb.recirc_dim = action_dim(n, "recirculation", actions);
         for (double v : actions.dim(pb.recirc_dim).values)
-          if (!(v >= 0 && v <= 1)) n.fail("recirculation", fmt::format("recirculation values must lie in [0, 1] (got {})", v));
+          if (!(v >= 0 && v <= 1))
+            n.fail("recirculation", fmt::format("recirculation values must lie in [0, 1] (got {})", v));
       } else {
         pb.fixed_recirculation = n.number("fixed_recirculation", 1.0, Range::unit());
       }

@@ -50,8 +50,8 @@ ThermalNetworkTransition::ThermalNetworkTransition(const BuildContext& ctx, cons
   nb_ = bound_.boundary.size();
   np_ = bound_.ports.size();
   if (n_ > kMaxDynamic || nb_ > kMaxBoundary || np_ > kMaxPorts)
-    node.fail("nodes", fmt::format("at most {} dynamic nodes, {} boundary nodes and {} ports are supported", kMaxDynamic,
-                                   kMaxBoundary, kMaxPorts));
+    node.fail("nodes", fmt::format("at most {} dynamic nodes, {} boundary nodes and {} ports are supported",
+                                   kMaxDynamic, kMaxBoundary, kMaxPorts));
   // Inlined fixed-size ZOH kernels for the two bundled cabins; the stepper's own step otherwise.
   if (n_ == 2 && nb_ == 1 && np_ == 1) kernel_ = 1;
   if (n_ == 3 && nb_ == 1 && np_ == 2) kernel_ = 2;
@@ -110,8 +110,8 @@ std::size_t ThermalNetworkTransition::flow_key(std::span<const double> action) c
   return key;
 }
 
-void ThermalNetworkTransition::step(std::span<const double> x, std::span<const double> action,
-                                    std::span<double> x_next, std::span<double> info, Rng&) const {
+void ThermalNetworkTransition::step(std::span<const double> x, std::span<const double> action, std::span<double> x_next,
+                                    std::span<double> info, Rng&) const {
   const double* xs = x.data();
   const std::size_t key = flow_key(action);
   const double* flow = key_port_flow_.data() + key * np_;
@@ -140,9 +140,12 @@ void ThermalNetworkTransition::step(std::span<const double> x, std::span<const d
   }
   if (integrator_ == Integrator::exact) {
     const std::size_t k = key_flow_[key];
-    if (kernel_ == 1) zoh_kernel<2, 1, 1>(stepper_.step_coefficients(k), x0, tb, vent, xn);
-    else if (kernel_ == 2) zoh_kernel<3, 1, 2>(stepper_.step_coefficients(k), x0, tb, vent, xn);
-    else stepper_.step(k, x0, tb, vent, xn);
+    if (kernel_ == 1)
+      zoh_kernel<2, 1, 1>(stepper_.step_coefficients(k), x0, tb, vent, xn);
+    else if (kernel_ == 2)
+      zoh_kernel<3, 1, 2>(stepper_.step_coefficients(k), x0, tb, vent, xn);
+    else
+      stepper_.step(k, x0, tb, vent, xn);
   } else {
     // RK4 on the graph-evaluated derivative: independent of the ZOH assembly.
     models::PortInput pin[kMaxPorts];
@@ -186,8 +189,10 @@ std::optional<double> ThermalNetworkTransition::max_abs_info(std::string_view in
     const double ar = pb.recirc_dim == npos ? pb.fixed_recirculation : a[pb.recirc_dim];
     c0 += I * a[pb.vent_dim];
     auto add = [&](const TemperatureSource& s, double w) {
-      if (s.state == npos) c0 += w * s.fixed;
-      else c[s.state] += w;
+      if (s.state == npos)
+        c0 += w * s.fixed;
+      else
+        c[s.state] += w;
     };
     add(pb.return_air, -I * ar);
     add(pb.fresh_air, -I * (1.0 - ar));

@@ -7,8 +7,8 @@
 #include <cstdio>
 #include <fstream>
 
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <CLI/CLI.hpp>
 
 #include "mdp/parallel.hpp"
 #include "mdp/plugins/all.hpp"
@@ -19,7 +19,8 @@ namespace {
 double cpu_seconds() {
   rusage u{};
   getrusage(RUSAGE_SELF, &u);
-  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + 1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
 }
 }  // namespace
 
@@ -61,20 +62,23 @@ int main(int argc, char** argv) {
     fmt::print("grid {}  hold {}  replan {}  constants {}\n", grid, options.hold, options.replan,
                options.constants == mdp::dp::DpOptions::Constants::grid ? "grid" : "episode");
     fmt::print("rollout mean_reward  {:.5f} +- {:.5f}\n", mr.mean, mr.ci95);
-    fmt::print("grid estimate        {:.5f} +- {:.5f}  (V_0 / horizon)\n", r.grid_estimate_mean.mean, r.grid_estimate_mean.ci95);
+    fmt::print("grid estimate        {:.5f} +- {:.5f}  (V_0 / horizon)\n", r.grid_estimate_mean.mean,
+               r.grid_estimate_mean.ci95);
     const auto gv = mdp::aggregate(r.grid_value);
     fmt::print("rollout return       {:.4f}   grid V_0 {:.4f}   steps {:.2f}\n", r.rollout.at("return").mean, gv.mean,
                r.rollout.at("steps").mean);
     for (const auto& f : r.rollout.figure_names)
       if (f != "mean_reward" && f != "return" && f != "steps") fmt::print("  {:<22} {:.5f}\n", f, r.rollout.at(f).mean);
-    fmt::print("seconds              {:.2f} wall, {:.2f} CPU ({:.3f} CPU per scenario)\n", r.seconds, cpu, cpu / S.size());
+    fmt::print("seconds              {:.2f} wall, {:.2f} CPU ({:.3f} CPU per scenario)\n", r.seconds, cpu,
+               cpu / S.size());
     if (!json.empty()) {
       std::string figs;
       for (const auto& f : r.rollout.figure_names) figs += fmt::format(", \"{}\": {:.17g}", f, r.rollout.at(f).mean);
       std::ofstream out(json);
       out << fmt::format(
           "{{\"problem\": \"{}\", \"horizon\": {}, \"scenarios\": {}, \"grid\": \"{}\", \"hold\": {}, \"replan\": {}, "
-          "\"rollout_ci95\": {:.17g}, \"grid_estimate\": {:.17g}, \"grid_value\": {:.17g}, \"seconds\": {:.6g}, \"cpu_seconds\": {:.6g}{}}}\n",
+          "\"rollout_ci95\": {:.17g}, \"grid_estimate\": {:.17g}, \"grid_value\": {:.17g}, \"seconds\": {:.6g}, "
+          "\"cpu_seconds\": {:.6g}{}}}\n",
           problem->name(), problem->horizon(), S.size(), grid, options.hold, options.replan, mr.ci95,
           r.grid_estimate_mean.mean, gv.mean, r.seconds, cpu, figs);
     }

@@ -29,7 +29,8 @@ int main(int argc, char** argv) {
   using namespace mdp;
   try {
     if (argc < 2) {
-      std::fprintf(stderr, "usage: %s PROBLEM.yaml [--episodes N] [--epsilon E] [--learn-only] [--set k=v ...]\n", argv[0]);
+      std::fprintf(stderr, "usage: %s PROBLEM.yaml [--episodes N] [--epsilon E] [--learn-only] [--set k=v ...]\n",
+                   argv[0]);
       return 2;
     }
     long episodes = 2000;
@@ -38,11 +39,16 @@ int main(int argc, char** argv) {
     std::vector<Override> ov;
     for (int i = 2; i < argc; ++i) {
       const std::string a = argv[i];
-      if (a == "--episodes" && i + 1 < argc) episodes = std::atol(argv[++i]);
-      else if (a == "--epsilon" && i + 1 < argc) epsilon = std::atof(argv[++i]);
-      else if (a == "--learn-only") parts = false;
-      else if (a == "--set" && i + 1 < argc) ov.push_back(parse_override(argv[++i]));
-      else throw Error("unknown argument " + a);
+      if (a == "--episodes" && i + 1 < argc)
+        episodes = std::atol(argv[++i]);
+      else if (a == "--epsilon" && i + 1 < argc)
+        epsilon = std::atof(argv[++i]);
+      else if (a == "--learn-only")
+        parts = false;
+      else if (a == "--set" && i + 1 < argc)
+        ov.push_back(parse_override(argv[++i]));
+      else
+        throw Error("unknown argument " + a);
     }
     Registry reg;
     register_all_plugins(reg);
@@ -71,11 +77,14 @@ int main(int argc, char** argv) {
     const double learn_s = cpu_seconds() - t0;
     const auto& st = learner.stats();
     const double rate = static_cast<double>(st.steps) / learn_s;
-    fmt::print("learning: {} episodes, {} steps in {:.3f} s cpu: {:.4g} steps/s, {:.1f} ns/step "
-               "({:.1f} % greedy steps, {:.2f} rebases/episode, {:.2f} tiling blocks gathered per greedy step); mean return {:.2f}\n",
-               episodes, st.steps, learn_s, rate, 1e9 / rate, 100.0 * static_cast<double>(st.greedy) / static_cast<double>(st.steps),
-               static_cast<double>(st.rebases) / static_cast<double>(episodes),
-               static_cast<double>(st.regathers) / static_cast<double>(st.greedy), ret / static_cast<double>(episodes));
+    fmt::print(
+        "learning: {} episodes, {} steps in {:.3f} s cpu: {:.4g} steps/s, {:.1f} ns/step "
+        "({:.1f} % greedy steps, {:.2f} rebases/episode, {:.2f} tiling blocks gathered per greedy step); mean return "
+        "{:.2f}\n",
+        episodes, st.steps, learn_s, rate, 1e9 / rate,
+        100.0 * static_cast<double>(st.greedy) / static_cast<double>(st.steps),
+        static_cast<double>(st.rebases) / static_cast<double>(episodes),
+        static_cast<double>(st.regathers) / static_cast<double>(st.greedy), ret / static_cast<double>(episodes));
     fmt::print("  projected 200,000 x {} steps: {:.1f} s\n", p->horizon(), 2e5 * p->horizon() / rate);
 
     if (!parts) return 0;
@@ -119,16 +128,18 @@ int main(int argc, char** argv) {
       const auto out = p->step(e2, ar.below(p->actions().size()));
       sink += out.reward;
       ++sims;
-      if (out.terminated || out.truncated || out.absorbed) p->reset(e2, p->test_scenarios()[next++ % p->test_scenarios().size()]);
+      if (out.terminated || out.truncated || out.absorbed)
+        p->reset(e2, p->test_scenarios()[next++ % p->test_scenarios().size()]);
     }
     const double t_sim = (cpu_seconds() - t0) / static_cast<double>(sims);
     const double per_step = 1e9 / rate, greedy_frac = static_cast<double>(st.greedy) / static_cast<double>(st.steps);
     const double idx = 1e9 * (t_state + t_features), sel = 1e9 * t_greedy * greedy_frac, sim = 1e9 * t_sim;
-    fmt::print("parts alone (ns per step): tile indexing (state part + one action's features) {:.1f}, "
-               "greedy selection over {} actions {:.1f} x {:.2f} of steps = {:.1f}, simulation (Problem::step) {:.1f}; "
-               "rest of the learning step (trace reads/visits, updates, folds) {:.1f} of {:.1f}  [{:g}]\n",
-               idx, coder.actions(), 1e9 * t_greedy, greedy_frac, sel, sim, per_step - idx - sel - sim, per_step,
-               sink != 0 ? 1.0 : 0.0);
+    fmt::print(
+        "parts alone (ns per step): tile indexing (state part + one action's features) {:.1f}, "
+        "greedy selection over {} actions {:.1f} x {:.2f} of steps = {:.1f}, simulation (Problem::step) {:.1f}; "
+        "rest of the learning step (trace reads/visits, updates, folds) {:.1f} of {:.1f}  [{:g}]\n",
+        idx, coder.actions(), 1e9 * t_greedy, greedy_frac, sel, sim, per_step - idx - sel - sim, per_step,
+        sink != 0 ? 1.0 : 0.0);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 2;

@@ -74,17 +74,24 @@ int main(int argc, char** argv) {
     long episodes = 500;
     std::string solver = "sarsa-lambda", traces;
     double epsilon = 0.0;
-    std::vector<Setting> settings = {{0.0, 0.1}, {0.0, 0.2}, {0.0, 0.5}, {0.9, 0.5}, {0.9, 1.0},
+    std::vector<Setting> settings = {{0.0, 0.1}, {0.0, 0.2},  {0.0, 0.5},  {0.9, 0.5}, {0.9, 1.0},
                                      {0.9, 1.5}, {0.95, 0.5}, {0.95, 1.0}, {0.95, 1.5}};
     for (int i = 2; i + 1 < argc; i += 2) {
       const std::string a = argv[i];
-      if (a == "--runs") runs = std::atoi(argv[i + 1]);
-      else if (a == "--episodes") episodes = std::atol(argv[i + 1]);
-      else if (a == "--solver") solver = argv[i + 1];
-      else if (a == "--epsilon") epsilon = std::atof(argv[i + 1]);
-      else if (a == "--traces") traces = argv[i + 1];
-      else if (a == "--settings") settings = parse_settings(argv[i + 1]);
-      else throw Error("unknown argument " + a);
+      if (a == "--runs")
+        runs = std::atoi(argv[i + 1]);
+      else if (a == "--episodes")
+        episodes = std::atol(argv[i + 1]);
+      else if (a == "--solver")
+        solver = argv[i + 1];
+      else if (a == "--epsilon")
+        epsilon = std::atof(argv[i + 1]);
+      else if (a == "--traces")
+        traces = argv[i + 1];
+      else if (a == "--settings")
+        settings = parse_settings(argv[i + 1]);
+      else
+        throw Error("unknown argument " + a);
     }
     if (episodes < 50) throw Error("--episodes: at least 50");
     rl::TdAlgorithm algo = rl::TdAlgorithm::sarsa;
@@ -102,8 +109,8 @@ int main(int argc, char** argv) {
     auto cfg = rl::SarsaConfig::read(*p, ConfigNode::load_file(p->source_file()).child("solver"));
     if (!traces.empty()) cfg.settings.accumulating = traces == "accumulating";
     const std::string trace_name = algo == rl::TdAlgorithm::true_online_sarsa ? "dutch"
-                                   : cfg.settings.accumulating                 ? "accumulating"
-                                                                               : "replacing";
+                                   : cfg.settings.accumulating                ? "accumulating"
+                                                                              : "replacing";
     fmt::print("{} ({} traces), epsilon {}: {} runs x {} episodes, step cap {} per episode, {} tilings\n", solver,
                trace_name, epsilon, runs, episodes, p->horizon(),
                rl::TileCoder(cfg.tiles, p->state_space(), p->actions()).tilings());
@@ -152,8 +159,9 @@ int main(int argc, char** argv) {
         continue;
       }
       const auto a = aggregate(first50), b = aggregate(last50), c = aggregate(at_end), d = aggregate(first20);
-      fmt::print("{:>7} {:>8} {:>9.1f} ±{:<5.1f} {:>11.1f} ±{:<5.1f} {:>11.1f} ±{:<5.1f} {:>8} {:>9.1f} ±{:<5.1f} {:>9}\n",
-                 s.lambda, s.alpha8, a.mean, a.ci95, b.mean, b.ci95, c.mean, c.ci95, capped, d.mean, d.ci95, diverged);
+      fmt::print(
+          "{:>7} {:>8} {:>9.1f} ±{:<5.1f} {:>11.1f} ±{:<5.1f} {:>11.1f} ±{:<5.1f} {:>8} {:>9.1f} ±{:<5.1f} {:>9}\n",
+          s.lambda, s.alpha8, a.mean, a.ci95, b.mean, b.ci95, c.mean, c.ci95, capped, d.mean, d.ci95, diverged);
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n", e.what());

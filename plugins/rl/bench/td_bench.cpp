@@ -49,10 +49,14 @@ int main(int argc, char** argv) {
     int repeat = 3;
     for (int i = 2; i + 1 < argc; i += 2) {
       const std::string a = argv[i];
-      if (a == "--episodes") episodes = std::atol(argv[i + 1]);
-      else if (a == "--epsilon") epsilon = std::atof(argv[i + 1]);
-      else if (a == "--repeat") repeat = std::atoi(argv[i + 1]);
-      else throw Error("unknown argument " + a);
+      if (a == "--episodes")
+        episodes = std::atol(argv[i + 1]);
+      else if (a == "--epsilon")
+        epsilon = std::atof(argv[i + 1]);
+      else if (a == "--repeat")
+        repeat = std::atoi(argv[i + 1]);
+      else
+        throw Error("unknown argument " + a);
     }
     Registry reg;
     register_all_plugins(reg);
@@ -60,8 +64,10 @@ int main(int argc, char** argv) {
     const auto cfg = rl::SarsaConfig::read(*p, ConfigNode::load_file(p->source_file()).child("solver"));
     const double eps = epsilon >= 0 ? epsilon : cfg.epsilon;
     const rl::TileCoder coder(cfg.tiles, p->state_space(), p->actions());
-    fmt::print("{}: {} tilings, {} weights, {} actions, epsilon {}, {} episodes x {} repetitions (CPU ns per step, min / max)\n",
-               p->name(), coder.tilings(), coder.size(), coder.actions(), eps, episodes, repeat);
+    fmt::print(
+        "{}: {} tilings, {} weights, {} actions, epsilon {}, {} episodes x {} repetitions (CPU ns per step, min / "
+        "max)\n",
+        p->name(), coder.tilings(), coder.size(), coder.actions(), eps, episodes, repeat);
     const rl::TdAlgorithm algos[] = {rl::TdAlgorithm::sarsa, rl::TdAlgorithm::q_lambda, rl::TdAlgorithm::expected_sarsa,
                                      rl::TdAlgorithm::true_online_sarsa};
     std::vector<double> lo(5, std::numeric_limits<double>::infinity()), hi(5, 0.0), ret(5, 0.0);

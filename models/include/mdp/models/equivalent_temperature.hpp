@@ -20,10 +20,10 @@ namespace mdp::models {
 /// The defaults are the paper's: I_cl = 0.7 clo, v_air = v_i / 10, threshold 0.1 m/s
 /// (so 1 l/s -> 0.1 m/s takes the first branch).
 struct EquivalentTemperatureModel {
-  double clothing_clo = 0.7;        ///< I_cl, clo
-  double flow_to_air_speed = 0.1;   ///< m/s of occupant air speed per l/s of vent flow
-  double threshold = 0.1;           ///< m/s; at or below it the still-air branch applies
-  double skin_temperature = 36.5;   ///< degC, the 36.5 in Madsen's formula
+  double clothing_clo = 0.7;       ///< I_cl, clo
+  double flow_to_air_speed = 0.1;  ///< m/s of occupant air speed per l/s of vent flow
+  double threshold = 0.1;          ///< m/s; at or below it the still-air branch applies
+  double skin_temperature = 36.5;  ///< degC, the 36.5 in Madsen's formula
 
   /// T_e in degC. Hot path: inline, no checks.
   [[nodiscard]] double operator()(double t_air, double t_radiant, double vent_flow_lps) const noexcept {
@@ -34,17 +34,15 @@ struct EquivalentTemperatureModel {
   }
 
   /// Occupant air speed (m/s) for a vent flow (l/s).
-  [[nodiscard]] double air_speed(double vent_flow_lps) const noexcept {
-    return vent_flow_lps * flow_to_air_speed;
-  }
+  [[nodiscard]] double air_speed(double vent_flow_lps) const noexcept { return vent_flow_lps * flow_to_air_speed; }
 
   /// Throws std::invalid_argument unless clothing_clo >= 0, flow_to_air_speed >= 0,
   /// threshold >= 0 and all are finite.
   void validate() const;
 
   /// Element-wise T_e over equal-length spans (throws std::invalid_argument on a size mismatch).
-  void evaluate(std::span<const double> t_air, std::span<const double> t_radiant,
-                std::span<const double> vent_flow_lps, std::span<double> out) const;
+  void evaluate(std::span<const double> t_air, std::span<const double> t_radiant, std::span<const double> vent_flow_lps,
+                std::span<double> out) const;
 };
 
 }  // namespace mdp::models

@@ -169,11 +169,9 @@ class ThermalNetwork {
   void net_heat_inflow(const double* x, const Inputs& u, double* q) const noexcept;
 
   /// Heat-pump power Q_h of port p (W, signed: > 0 heating, < 0 cooling) at state x.
-  [[nodiscard]] double heat_pump_power(std::size_t port, std::span<const double> x,
-                                       const Inputs& u) const;
+  [[nodiscard]] double heat_pump_power(std::size_t port, std::span<const double> x, const Inputs& u) const;
   /// Unchecked, allocation-free variant of heat_pump_power.
-  [[nodiscard]] double heat_pump_power_unchecked(std::size_t port, const double* x,
-                                                 const Inputs& u) const noexcept;
+  [[nodiscard]] double heat_pump_power_unchecked(std::size_t port, const double* x, const Inputs& u) const noexcept;
 
   /// Throws std::invalid_argument if sizes/values of x or u do not fit this network.
   void check_inputs(const Inputs& u) const;
@@ -211,7 +209,9 @@ class ZohStepper {
   [[nodiscard]] std::size_t flow_count() const noexcept { return flow_count_; }
   /// The step block of flow index k: n rows of [Ad | Gd Bb | Gd Bv | Gd q], row-major with
   /// coefficient_stride() columns, for callers that inline a fixed-size matvec.
-  [[nodiscard]] const double* step_coefficients(std::size_t k) const noexcept { return step_coef_.data() + k * n_ * stride_; }
+  [[nodiscard]] const double* step_coefficients(std::size_t k) const noexcept {
+    return step_coef_.data() + k * n_ * stride_;
+  }
   [[nodiscard]] std::size_t coefficient_stride() const noexcept { return stride_; }
   [[nodiscard]] std::span<const double> flows(std::size_t k) const;
   [[nodiscard]] std::optional<std::size_t> find_flow_index(std::span<const double> flows) const;
@@ -219,15 +219,15 @@ class ZohStepper {
 
   /// One exact step with the flows of index k. `boundary_temperatures` has one entry per
   /// boundary node, `vent_temperatures` one per port. No checks, no allocation.
-  void step(std::size_t k, const double* x, const double* boundary_temperatures,
-            const double* vent_temperatures, double* x_next) const noexcept;
+  void step(std::size_t k, const double* x, const double* boundary_temperatures, const double* vent_temperatures,
+            double* x_next) const noexcept;
   /// Same, taking vent temperatures from u.ports[p].vent_temperature (the flows in u
   /// are ignored: the flows of index k are used).
   void step(std::size_t k, const double* x, const Inputs& u, double* x_next) const noexcept;
 
   /// Exact mean state over the step, (1/dt) int_0^dt x(t) dt. No checks, no allocation.
-  void mean_state(std::size_t k, const double* x, const double* boundary_temperatures,
-                  const double* vent_temperatures, double* x_mean) const noexcept;
+  void mean_state(std::size_t k, const double* x, const double* boundary_temperatures, const double* vent_temperatures,
+                  double* x_mean) const noexcept;
   void mean_state(std::size_t k, const double* x, const Inputs& u, double* x_mean) const noexcept;
 
   /// Exact heat (J) received by each dynamic node over the step (sum of the integrated
@@ -248,17 +248,16 @@ class ZohStepper {
   ThermalNetwork network_;
   double dt_ = 0.0;
   std::size_t n_ = 0, nb_ = 0, np_ = 0, flow_count_ = 0;
-  std::size_t stride_ = 0;  ///< columns of a coefficient block: n + nb + np + 1
-  std::vector<double> flows_;      ///< flow_count x np
-  std::vector<double> step_coef_;  ///< flow_count x n x stride
-  std::vector<double> mean_coef_;  ///< flow_count x n x stride
+  std::size_t stride_ = 0;            ///< columns of a coefficient block: n + nb + np + 1
+  std::vector<double> flows_;         ///< flow_count x np
+  std::vector<double> step_coef_;     ///< flow_count x n x stride
+  std::vector<double> mean_coef_;     ///< flow_count x n x stride
   std::vector<double> ad_, gd_, hd_;  ///< flow_count x n x n each
 };
 
 /// Classical RK4 on ThermalNetwork::derivative with `substeps` equal substeps over dt,
 /// inputs held. Independent cross-check for ZohStepper.
-[[nodiscard]] std::vector<double> rk4_integrate(const ThermalNetwork& network,
-                                                std::span<const double> x, const Inputs& u,
-                                                double dt, int substeps);
+[[nodiscard]] std::vector<double> rk4_integrate(const ThermalNetwork& network, std::span<const double> x,
+                                                const Inputs& u, double dt, int substeps);
 
 }  // namespace mdp::models

@@ -18,16 +18,16 @@
 namespace mdp::optim {
 
 struct TuneOptions {
-  std::string global = "GN_CRS2_LM";   ///< NLopt derivative-free global algorithm (GN_*), or "none"
-  std::string local = "LN_SBPLX";      ///< NLopt derivative-free local algorithm (LN_*), or "none"
-  long max_evals = 600;                ///< objective evaluations in all, the defaults' included
-  double max_seconds = 0.0;            ///< wall-clock budget; 0: none (with it, results depend on speed)
-  double global_share = 0.6;           ///< share of max_evals the global stage may use
-  double local_step = 0.1;             ///< local stage's initial step, as a fraction of each range
-  std::uint64_t seed = 1;              ///< NLopt's generator (CRS2, ESCH, ISRES, ... are randomised)
-  int threads = 0;                     ///< threads for the rollouts of one evaluation (0: all cores)
-  long train_scenarios = 0;            ///< use the first N training scenarios (0: all)
-  std::vector<std::string> fixed;      ///< parameters held at their starting values
+  std::string global = "GN_CRS2_LM";  ///< NLopt derivative-free global algorithm (GN_*), or "none"
+  std::string local = "LN_SBPLX";     ///< NLopt derivative-free local algorithm (LN_*), or "none"
+  long max_evals = 600;               ///< objective evaluations in all, the defaults' included
+  double max_seconds = 0.0;           ///< wall-clock budget; 0: none (with it, results depend on speed)
+  double global_share = 0.6;          ///< share of max_evals the global stage may use
+  double local_step = 0.1;            ///< local stage's initial step, as a fraction of each range
+  std::uint64_t seed = 1;             ///< NLopt's generator (CRS2, ESCH, ISRES, ... are randomised)
+  int threads = 0;                    ///< threads for the rollouts of one evaluation (0: all cores)
+  long train_scenarios = 0;           ///< use the first N training scenarios (0: all)
+  std::vector<std::string> fixed;     ///< parameters held at their starting values
   /// Called after every evaluation (from the tuning thread).
   std::function<void(long evals, long max_evals, double best)> progress;
   const std::atomic<bool>* stop = nullptr;  ///< when set: stop and return the best so far
@@ -35,15 +35,15 @@ struct TuneOptions {
 
 struct TuneResult {
   std::string controller;
-  ParameterSet defaults;       ///< the starting parameters
-  ParameterSet best;           ///< the best parameters seen (effective values, after clamping)
-  double train_before = 0.0;   ///< training objective (mean reward) at the defaults
-  double train_after = 0.0;    ///< at `best`; >= train_before
-  long evals = 0;              ///< objective evaluations done
-  long train_scenarios = 0;    ///< training scenarios each evaluation ran
-  long env_steps = 0;          ///< environment steps simulated
+  ParameterSet defaults;      ///< the starting parameters
+  ParameterSet best;          ///< the best parameters seen (effective values, after clamping)
+  double train_before = 0.0;  ///< training objective (mean reward) at the defaults
+  double train_after = 0.0;   ///< at `best`; >= train_before
+  long evals = 0;             ///< objective evaluations done
+  long train_scenarios = 0;   ///< training scenarios each evaluation ran
+  long env_steps = 0;         ///< environment steps simulated
   double seconds = 0.0;
-  std::string stopped_by;      ///< "evaluations", "time", "converged", "interrupted" or "nothing to tune"
+  std::string stopped_by;  ///< "evaluations", "time", "converged", "interrupted" or "nothing to tune"
 };
 
 /// Tunes the named controller of `problem`.

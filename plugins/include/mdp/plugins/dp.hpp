@@ -26,10 +26,10 @@ struct DpOptions {
     episode,  ///< solved for each episode's exact values when it starts (exact; the default)
     grid,     ///< solved once on `constant_grid`, value interpolated between those values
   };
-  std::vector<Axis> grid;           ///< gridded variables, in state order
-  int hold = 2;                     ///< steps an action is held (one DP stage)
-  bool discounted = false;          ///< false: the undiscounted return (the KPI); true: problem.discount()
-  bool replan = false;              ///< true: re-decide every step (lookahead to the next stage boundary)
+  std::vector<Axis> grid;   ///< gridded variables, in state order
+  int hold = 2;             ///< steps an action is held (one DP stage)
+  bool discounted = false;  ///< false: the undiscounted return (the KPI); true: problem.discount()
+  bool replan = false;      ///< true: re-decide every step (lookahead to the next stage boundary)
   Constants constants = Constants::episode;
   std::vector<Axis> constant_grid;  ///< constants: grid -- points per non-gridded variable
 };

@@ -24,20 +24,20 @@ struct TemperatureSource {
 /// One port's binding to the action set.
 struct PortBinding {
   std::string name;
-  std::size_t flow_dim = npos;      ///< action dimension giving the flow (l/s)
-  std::size_t vent_dim = npos;      ///< action dimension giving the vent temperature (degC)
-  std::size_t recirc_dim = npos;    ///< action dimension giving A_r; npos: fixed_recirculation
+  std::size_t flow_dim = npos;    ///< action dimension giving the flow (l/s)
+  std::size_t vent_dim = npos;    ///< action dimension giving the vent temperature (degC)
+  std::size_t recirc_dim = npos;  ///< action dimension giving A_r; npos: fixed_recirculation
   double fixed_recirculation = 1.0;
-  TemperatureSource return_air;     ///< T_ret: the node recirculated air comes from
-  TemperatureSource fresh_air;      ///< T_fresh: the node fresh air comes from
+  TemperatureSource return_air;  ///< T_ret: the node recirculated air comes from
+  TemperatureSource fresh_air;   ///< T_fresh: the node fresh air comes from
 };
 
 /// A network spec plus its binding, in the ThermalNetwork's orders (dynamic nodes, boundary
 /// nodes, ports as declared).
 struct BoundNetwork {
   models::ThermalNetworkSpec spec;
-  std::vector<std::size_t> dynamic_state;           ///< state index of each dynamic node
-  std::vector<TemperatureSource> boundary;          ///< one per boundary node
+  std::vector<std::size_t> dynamic_state;   ///< state index of each dynamic node
+  std::vector<TemperatureSource> boundary;  ///< one per boundary node
   std::vector<PortBinding> ports;
 };
 

@@ -23,8 +23,8 @@ class ThermalNetworkTransition final : public Transition, public InfoBound {
   ThermalNetworkTransition(const BuildContext& ctx, const ConfigNode& node);
 
   std::vector<std::string> info_names() const override { return info_names_; }
-  void step(std::span<const double> x, std::span<const double> action, std::span<double> x_next,
-            std::span<double> info, Rng& rng) const override;
+  void step(std::span<const double> x, std::span<const double> action, std::span<double> x_next, std::span<double> info,
+            Rng& rng) const override;
   std::optional<double> max_abs_info(std::string_view info, std::size_t action) const override;
 
   const models::ThermalNetwork& network() const noexcept { return stepper_.network(); }
@@ -44,7 +44,8 @@ class ThermalNetworkTransition final : public Transition, public InfoBound {
   double air_c_ = 1.206;  ///< rho c_p / 1000: W/K per l/s
   std::size_t n_ = 0, nb_ = 0, np_ = 0;
   bool identity_state_ = false;
-  int kernel_ = 0;  ///< 0: ZohStepper::step, 1: inlined 2/1/1 kernel, 2: inlined 3/1/2 kernel  ///< dynamic node i is state variable i
+  int kernel_ = 0;  ///< 0: ZohStepper::step, 1: inlined 2/1/1 kernel, 2: inlined 3/1/2 kernel  ///< dynamic node i is
+                    ///< state variable i
   // Flow lookup: the distinct flow dimensions, their values, mixed-radix strides.
   std::vector<std::size_t> flow_dims_;
   std::vector<std::vector<double>> flow_values_;

@@ -32,9 +32,9 @@ struct Checkpoint {
   double return_sum = 0.0;
   long return_count = 0;
   std::string curve;
-  std::string timing;          ///< timing.csv text so far (empty from a version-1 file)
-  double cpu_seconds = 0.0;    ///< training-thread CPU time of all run segments up to this checkpoint
-  double wall_seconds = 0.0;   ///< wall time, likewise
+  std::string timing;                          ///< timing.csv text so far (empty from a version-1 file)
+  double cpu_seconds = 0.0;                    ///< training-thread CPU time of all run segments up to this checkpoint
+  double wall_seconds = 0.0;                   ///< wall time, likewise
   std::uint32_t version = checkpoint_version;  ///< as read (checkpoint_bytes always writes the current one)
   std::vector<double> weights;
 };

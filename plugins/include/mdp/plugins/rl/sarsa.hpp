@@ -33,20 +33,20 @@ namespace mdp::rl {
 inline constexpr double tie_tolerance = 1e-10;
 
 struct SarsaSettings {
-  double alpha = 0.1;       ///< step size applied to each weight (already divided by tilings if so configured)
+  double alpha = 0.1;  ///< step size applied to each weight (already divided by tilings if so configured)
   double gamma = 1.0;
   double lambda = 0.9;
   bool accumulating = false;
-  double max_abs = 1e9;     ///< |Q| or |w| beyond this (or non-finite) is divergence
-  double init = 0.0;        ///< initial weight value
+  double max_abs = 1e9;  ///< |Q| or |w| beyond this (or non-finite) is divergence
+  double init = 0.0;     ///< initial weight value
 };
 
 /// Per-phase step counts and (optional) timing, for the benchmark.
 struct LearnerStats {
-  long steps = 0;           ///< environment steps
-  long greedy = 0;          ///< steps that evaluated all actions
+  long steps = 0;   ///< environment steps
+  long greedy = 0;  ///< steps that evaluated all actions
   long rebases = 0;
-  long regathers = 0;       ///< tilings whose cached block was gathered again (not checkpointed)
+  long regathers = 0;  ///< tilings whose cached block was gathered again (not checkpointed)
 };
 
 /// The learning algorithm alone: no files, no schedule, no evaluation. Deterministic.
@@ -87,8 +87,8 @@ class SarsaLearner {
   TileCoder coder_;
   SarsaSettings s_;
   double beta_;
-  std::vector<double> u_, b_;                  // see the header comment
-  std::vector<TileCoder::Index> touched_;      // [0, n_touched_): features with b != 0, no duplicates
+  std::vector<double> u_, b_;              // see the header comment
+  std::vector<TileCoder::Index> touched_;  // [0, n_touched_): features with b != 0, no duplicates
   std::size_t n_touched_ = 0;
   double D_ = 0.0, p_t_ = 1.0, alpha_over_p_ = 0.0;
   std::vector<std::uint64_t> sp_;
@@ -100,7 +100,7 @@ class SarsaLearner {
   // a visit updates the cached copies of the cells it writes. Hashed tilings are gathered at every
   // selection and visited in the weight arrays.
   std::vector<std::uint64_t> cached_sp_;
-  std::size_t stride_;          // row length of cu_/cb_: actions rounded up to 8 (padding stays 0)
+  std::size_t stride_;  // row length of cu_/cb_: actions rounded up to 8 (padding stays 0)
   std::vector<double> cu_, cb_;
   // Running column sums su_[a] = sum_t cu_[t][a] (sb_ likewise) over the rows, kept by
   // differences when a row is regathered or a visit writes a cached cell, so a step does not
@@ -112,8 +112,8 @@ class SarsaLearner {
   // Per action a: the cached copies of a's cells held by other actions sharing that cell in a
   // dense tiling ([share_begin_[a], share_begin_[a + 1]) of share_).
   struct Share {
-    std::uint32_t src, dst;     // cu_ index of a's copy and of the other action's copy
-    std::uint32_t action;       // the other action
+    std::uint32_t src, dst;  // cu_ index of a's copy and of the other action's copy
+    std::uint32_t action;    // the other action
   };
   std::vector<std::uint32_t> share_begin_;
   std::vector<Share> share_;
@@ -128,10 +128,10 @@ struct SarsaConfig {
   bool alpha_per_tiling = false;  ///< effective step = alpha / (number of tilings)
   long episodes = 1000;
   double epsilon = 0.1;
-  double epsilon_until = 0.95;    ///< fraction of the episodes run with `epsilon`
+  double epsilon_until = 0.95;      ///< fraction of the episodes run with `epsilon`
   long epsilon_until_episode = -1;  ///< absolute alternative (>= 0 when given)
   double epsilon_after = 0.0;
-  long eval_every = 0;            ///< 0: episodes / 50
+  long eval_every = 0;  ///< 0: episodes / 50
   std::string traces = "replacing";
 
   static SarsaConfig read(const Problem& problem, const ConfigNode& node);

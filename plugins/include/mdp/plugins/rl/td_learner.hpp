@@ -3,10 +3,11 @@
 // and True Online Sarsa(lambda), all with binary features and the same exact lazy trace representation
 // (see sarsa.hpp): w_i = u_i + b_i * D with b_i = alpha * z_i / p, so "w += alpha * c * z" is
 // D += c * p, "z *= gamma*lambda" is p *= gamma*lambda, and work per step is proportional to the
-// features touched. stats().greedy counts the steps that evaluated every action. Each step of an episode (S, A) -> R, S', A' with x = F(S, A):
+// features touched. stats().greedy counts the steps that evaluated every action. Each step of an episode (S, A) -> R,
+// S', A' with x = F(S, A):
 //
-//   sarsa              z_x = 1 (or += 1);  delta = R + gamma Q(S', A') - Q(S, A);  w += alpha delta z;  z *= gamma lambda
-//   q-lambda           as sarsa with the target gamma Q(S', A*), A* = A' when A' is greedy (ties with the
+//   sarsa              z_x = 1 (or += 1);  delta = R + gamma Q(S', A') - Q(S, A);  w += alpha delta z;  z *= gamma
+//   lambda q-lambda           as sarsa with the target gamma Q(S', A*), A* = A' when A' is greedy (ties with the
 //                      maximum) else an argmax; after the update z = 0 when A' was exploratory (Watkins)
 //   expected-sarsa     as sarsa with the target gamma sum_a pi(a|S') Q(S', a), pi the epsilon-greedy policy
 //                      that selects: epsilon/|A| + (1 - epsilon)/|G| on each of the |G| tied-greedy actions
@@ -20,8 +21,8 @@
 // do not bootstrap; the horizon bootstraps; absorbing states end the episode with the discounted
 // remaining penalties as the final reward (as SarsaLearner). Deterministic; no allocation per step.
 #include <cstdint>
-#include <string>
 #include <span>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -58,12 +59,12 @@ class TdLearner {
  private:
   struct Choice {
     std::size_t action;
-    double q;        // Q(S', A')
-    double target;   // what the TD target bootstraps from (before gamma)
-    bool greedy;     // A' is in the greedy set
+    double q;       // Q(S', A')
+    double target;  // what the TD target bootstraps from (before gamma)
+    bool greedy;    // A' is in the greedy set
   };
   Choice select(double epsilon, Rng& rng) noexcept;
-  void refresh() noexcept;                   // rows of sp_ current, running sums valid
+  void refresh() noexcept;  // rows of sp_ current, running sums valid
   // Q(S, A) from the current rows (dense tilings) and the weight arrays (hashed ones); sum_b: its b part.
   double read(const TileCoder::Index* f, std::size_t a, double& sum_b) const noexcept;
   // Sets b_i += db (add) or b_i = db (replace) on every feature of f (action a at the current rows'
@@ -89,8 +90,8 @@ class TdLearner {
   template <bool Hashed>
   void shift_impl(const TileCoder::Index* f, const std::uint64_t* sp, std::size_t a, double du) noexcept;
   void rebase() noexcept;
-  void cut();                                // Watkins: u += b D, b = 0 over live traces mid-episode
-  void fold();                               // the same at the end of an episode
+  void cut();   // Watkins: u += b D, b = 0 over live traces mid-episode
+  void fold();  // the same at the end of an episode
   void invalidate() noexcept;
   [[noreturn]] void diverged(const char* what, double v) const;
 
@@ -98,13 +99,13 @@ class TdLearner {
   TileCoder coder_;
   SarsaSettings s_;
   TdAlgorithm algo_;
-  bool needs_all_ = false;                   // target needs every action's value at every step
+  bool needs_all_ = false;  // target needs every action's value at every step
   double beta_;
   std::vector<double> u_, b_;
   // True online only: one bit per feature, set while it is in touched_ (its b may return to
   // exactly 0 while live; the other algorithms' b != 0 exactly when the feature is in touched_).
   std::vector<std::uint64_t> live_;
-  std::vector<TileCoder::Index> touched_;    // [0, n_touched_): features with a live trace
+  std::vector<TileCoder::Index> touched_;  // [0, n_touched_): features with a live trace
   std::size_t n_touched_ = 0;
   double D_ = 0.0, p_t_ = 1.0;
   std::vector<std::uint64_t> sp_, sp_prev_;  // state parts of S' and S
@@ -124,8 +125,8 @@ class TdLearner {
   // Per action a: the cached copies of a's cells held by other actions sharing the cell in a dense
   // tiling ([share_begin_[a], share_begin_[a + 1]) of share_, grouped by the other action).
   struct Share {
-    std::uint32_t src, dst;     // cu_ index of a's copy and of the other action's copy
-    std::uint32_t action;       // the other action
+    std::uint32_t src, dst;  // cu_ index of a's copy and of the other action's copy
+    std::uint32_t action;    // the other action
     std::uint32_t tiling;
   };
   std::vector<std::uint32_t> share_begin_;

@@ -34,7 +34,7 @@ enum class Offsets : std::uint8_t { uniform = 0, asymmetric = 1 };
 
 struct TileVariable {
   std::string name;
-  bool action = false;     ///< an action dimension (else a state variable)
+  bool action = false;  ///< an action dimension (else a state variable)
   double min = 0.0, max = 1.0;
   std::uint32_t intervals = 1;
   friend bool operator==(const TileVariable&, const TileVariable&) = default;
@@ -65,8 +65,8 @@ class TileCoder {
   TileCoder(std::vector<TilingGroup> groups, const StateSpace& state, const ActionSet& actions);
 
   const std::vector<TilingGroup>& groups() const { return groups_; }
-  std::size_t tilings() const { return n_; }         ///< active features per (state, action)
-  std::size_t size() const { return size_; }         ///< number of weights
+  std::size_t tilings() const { return n_; }  ///< active features per (state, action)
+  std::size_t size() const { return size_; }  ///< number of weights
   std::size_t actions() const { return n_actions_; }
   bool hashed() const { return any_hashed_; }
 
@@ -105,23 +105,23 @@ class TileCoder {
   }
 
  private:
-  struct StateVar {           // one state variable of one group
-    std::size_t index;        // into the state vector
-    double min, max, scale;   // scale = intervals / (max - min)
-    std::uint32_t top;        // intervals (largest tile coordinate)
+  struct StateVar {          // one state variable of one group
+    std::size_t index;       // into the state vector
+    double min, max, scale;  // scale = intervals / (max - min)
+    std::uint32_t top;       // intervals (largest tile coordinate)
     std::uint64_t stride;
   };
   struct Group {
-    std::size_t first, count;                // its tilings: [first, first + count)
+    std::size_t first, count;  // its tilings: [first, first + count)
     std::vector<StateVar> vars;
-    std::vector<double> offsets;             // [var * count + k]
+    std::vector<double> offsets;  // [var * count + k]
   };
   std::vector<TilingGroup> groups_;
   std::size_t n_ = 0, n_actions_ = 0, size_ = 0;
   bool any_hashed_ = false;
   std::vector<Group> g_;
-  std::vector<std::uint64_t> sbase_;        // per tiling: constant part of the state part
-  std::vector<std::uint64_t> aoff_;         // [t * n_actions + a]
+  std::vector<std::uint64_t> sbase_;                             // per tiling: constant part of the state part
+  std::vector<std::uint64_t> aoff_;                              // [t * n_actions + a]
   std::vector<std::uint64_t> hash_mod_, hash_base_, hash_salt_;  // per tiling; mod 0 = dense
 };
 

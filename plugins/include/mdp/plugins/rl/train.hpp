@@ -19,12 +19,12 @@
 namespace mdp::rl {
 
 struct TrainOptions {
-  std::string solver;          ///< solver type; empty: the problem's `solver:` section
+  std::string solver;  ///< solver type; empty: the problem's `solver:` section
   std::uint64_t seed = 1;
-  long eval_every = 0;         ///< 0: solver.eval_every, else episodes / 50
-  long checkpoint_every = 0;   ///< 0: no periodic checkpoints (Ctrl-C still writes one)
-  bool resume = false;         ///< continue from DIR/checkpoint.bin when it exists
-  int threads = 1;             ///< threads for evaluating the learning curve (<= 0: all cores)
+  long eval_every = 0;                ///< 0: solver.eval_every, else episodes / 50
+  long checkpoint_every = 0;          ///< 0: no periodic checkpoints (Ctrl-C still writes one)
+  bool resume = false;                ///< continue from DIR/checkpoint.bin when it exists
+  int threads = 1;                    ///< threads for evaluating the learning curve (<= 0: all cores)
   std::atomic<bool>* stop = nullptr;  ///< when set: checkpoint at the next episode boundary and return
   std::function<void(long done, long total, const std::string& status)> progress;
 };

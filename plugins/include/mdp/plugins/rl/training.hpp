@@ -48,7 +48,9 @@ template <EpisodicLearner L>
 class LearnerAdapter final : public LearnerRef {
  public:
   explicit LearnerAdapter(L& l) : l_(l) {}
-  double run_episode(Episode& ep, std::span<const double> x0, double e, Rng& r) override { return l_.run_episode(ep, x0, e, r); }
+  double run_episode(Episode& ep, std::span<const double> x0, double e, Rng& r) override {
+    return l_.run_episode(ep, x0, e, r);
+  }
   const std::vector<double>& weights() const override { return l_.weights(); }
   void set_weights(std::span<const double> w) override { l_.set_weights(w); }
   const LearnerStats& stats() const override { return l_.stats(); }
@@ -60,7 +62,7 @@ class LearnerAdapter final : public LearnerRef {
 };
 
 struct TrainingSpec {
-  std::string name;               ///< solver name: evaluation label and messages
+  std::string name;  ///< solver name: evaluation label and messages
   const SarsaConfig* config = nullptr;
   std::uint64_t fingerprint = 0;  ///< configuration and algorithm; the loop mixes in the seed
   std::string description;        ///< written into policy.bin
@@ -80,7 +82,7 @@ SolveResult train_learner(const Problem& p, const SolveOptions& o, const SolveHo
 
 /// What differs between the solvers' `solver:` sections.
 struct LearningKeys {
-  bool traces = true;          ///< `traces: replacing | accumulating`; false: only `traces: dutch`
+  bool traces = true;  ///< `traces: replacing | accumulating`; false: only `traces: dutch`
   double lambda_default = 0.9;
 };
 /// Reads the common keys (tiles, alpha, alpha_per_tiling, gamma, lambda, [traces], epsilon schedule,
