@@ -3,6 +3,7 @@
 BUILD    ?= build
 JOBS     ?= $(shell nproc)
 SAN_BUILD ?= build-sanitize
+TSAN_BUILD ?= build-tsan
 FUZZ_BUILD ?= build-fuzz
 FUZZ_SECONDS ?= 180
 # Sanitizer and fuzzing trees: optimised enough to run the suite in time, line tables for reports
@@ -12,11 +13,11 @@ DEMO_OUT ?= results/paper
 
 DEB_PACKAGES := cmake make g++ pkg-config libeigen3-dev libnlopt-cxx-dev libboost-dev libboost-graph-dev \
   libyaml-cpp-dev libgtest-dev libgmock-dev libbenchmark-dev libfuzzylite-dev libcli11-dev libfmt-dev \
-  libspdlog-dev nlohmann-json3-dev gnuplot-nox libopenmpi-dev openmpi-bin clang libclang-rt-14-dev
+  nlohmann-json3-dev gnuplot-nox libopenmpi-dev openmpi-bin clang libclang-rt-14-dev clang-format
 
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: deps configure build demo test sanitize fuzz bench clean
+.PHONY: deps configure build demo test sanitize tsan fuzz bench format-check clean
 
 deps:
 	@missing=$$(for p in $(DEB_PACKAGES); do \
@@ -47,6 +48,20 @@ sanitize: deps
 	LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp MDP_SANITIZED=1 \
 	  ctest --test-dir $(SAN_BUILD) --output-on-failure -j $(JOBS)
 
+# The multi-threaded suites (ctest label `threaded`: app, rl, optim, dp, core) under ThreadSanitizer;
+# any report fails its test (halt_on_error). No suppressions for project code; MPI is left out of
+# this tree (its library is not instrumented).
+tsan: deps
+	cmake -S . -B $(TSAN_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMDP_TSAN=ON -DMDP_BUILD_BENCH=OFF -DMDP_MPI=OFF \
+	  "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=$(SAN_FLAGS)"
+	cmake --build $(TSAN_BUILD) -j $(JOBS)
+	TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1 MDP_SANITIZED=1 \
+	  ctest --test-dir $(TSAN_BUILD) --output-on-failure -j $(JOBS) -L threaded
+
+# Every C++ file follows .clang-format (Debian's clang-format, installed by `make deps`).
+format-check: deps
+	git ls-files '*.cpp' '*.hpp' '*.h' | xargs clang-format --dry-run --Werror
+
 # libFuzzer over problem loading (tests/fuzz): clang with ASan+UBSan, seeded from tests/fuzz/corpus;
 # new inputs go to $(FUZZ_BUILD)/corpus, crash/leak/timeout inputs to $(FUZZ_BUILD)/artifacts.
 fuzz: deps
@@ -64,4 +79,4 @@ bench: build
 	./$(BUILD)/mdp bench examples/cabin/paper.yaml
 
 clean:
-	rm -rf $(BUILD) $(SAN_BUILD) $(FUZZ_BUILD)
+	rm -rf $(BUILD) $(SAN_BUILD) $(TSAN_BUILD) $(FUZZ_BUILD)

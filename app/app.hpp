@@ -32,8 +32,8 @@ struct ProblemOptions {
 
 /// Adds PROBLEM.yaml and --set to a subcommand.
 void add_problem_options(CLI::App& cmd, ProblemOptions& o);
-/// Loads the problem, applying --set overrides; checks that every override named a key.
-std::shared_ptr<const Problem> load_problem(Context& ctx, const ProblemOptions& o);
+/// Loads the problem, applying --set overrides; `solver_type` (e.g. from --solver) replaces the file's solver section (see Problem::load).
+std::shared_ptr<const Problem> load_problem(Context& ctx, const ProblemOptions& o, const std::string& solver_type = {});
 /// Adds (or replaces: the last --set of a key wins) "key=value" in a list of --set assignments.
 void put_set(std::vector<std::string>& sets, const std::string& assignment);
 /// Checks --set overrides were all used (call after building everything that reads config).

@@ -9,10 +9,10 @@ void add_problem_options(CLI::App& cmd, ProblemOptions& o) {
   cmd.add_option("--set", o.sets, "override a configuration value: key.path=value (repeatable)");
 }
 
-std::shared_ptr<const Problem> load_problem(Context& ctx, const ProblemOptions& o) {
+std::shared_ptr<const Problem> load_problem(Context& ctx, const ProblemOptions& o, const std::string& solver_type) {
   std::vector<Override> ov;
   for (const auto& s : o.sets) ov.push_back(parse_override(s));
-  return Problem::load(o.file, ctx.registry, std::move(ov));
+  return Problem::load(o.file, ctx.registry, std::move(ov), solver_type);
 }
 
 void put_set(std::vector<std::string>& sets, const std::string& assignment) {

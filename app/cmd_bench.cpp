@@ -10,7 +10,7 @@
 #include <fmt/format.h>
 
 #include "app.hpp"
-#include "mdp/plugins/rl/sarsa.hpp"
+#include "mdp/rl/td_solver.hpp"
 #include "mdp/problem.hpp"
 
 namespace mdp::app {
@@ -93,8 +93,9 @@ BenchRun sarsa_loop(const BenchConfig& c) {
   const Problem& p = c.problem;
   if (p.solver_type() != "sarsa-lambda") return {};
   const auto solver = p.make_solver();
-  const auto& cfg = dynamic_cast<const rl::SarsaLambdaSolver&>(*solver).config();
-  rl::SarsaLearner learner(p, rl::TileCoder(cfg.tiles, p.state_space(), p.actions()), cfg.settings);
+  const auto& cfg = dynamic_cast<const rl::TdSolver&>(*solver).config();
+  rl::TdLearner learner(p, rl::TileCoder(cfg.tiles, p.state_space(), p.actions()), cfg.settings,
+                        rl::TdAlgorithm::sarsa);
   Rng starts(c.seed), explore(c.seed + 1);
   Episode ep = p.make_episode(c.seed + 2);
   std::vector<double> x0(p.state_space().size());

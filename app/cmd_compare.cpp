@@ -11,7 +11,7 @@
 
 #include "app.hpp"
 #include "compare.hpp"
-#include "mdp/controllers.hpp"
+#include "mdp/controller_spec.hpp"
 #include "mdp/io.hpp"
 
 namespace mdp::app {

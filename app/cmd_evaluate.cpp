@@ -4,7 +4,7 @@
 #include <fmt/format.h>
 
 #include "app.hpp"
-#include "mdp/controllers.hpp"
+#include "mdp/controller_spec.hpp"
 #include "mdp/evaluate.hpp"
 #include "mdp/io.hpp"
 #include "report.hpp"

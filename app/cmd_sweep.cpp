@@ -37,8 +37,7 @@ void add_sweep_command(CLI::App& app, Context& ctx) {
         if (job.seed_index != 0) continue;
         std::vector<Override> ov;
         for (const auto& s : job.sets) ov.push_back(parse_override(s));
-        auto p = Problem::load(o->spec.problem_file, ctx.registry, std::move(ov));
-        p->make_solver(o->spec.solver);
+        auto p = Problem::load(o->spec.problem_file, ctx.registry, std::move(ov), o->spec.solver);
         check_overrides(*p);
       }
     }

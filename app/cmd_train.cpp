@@ -1,5 +1,5 @@
 // mdp train: trains a policy with the problem's solver into an output folder (see
-// mdp/plugins/rl/train.hpp). Ctrl-C writes a checkpoint at the next episode boundary and exits.
+// mdp/rl/train.hpp). Ctrl-C writes a checkpoint at the next episode boundary and exits.
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
@@ -8,7 +8,7 @@
 #include <fmt/format.h>
 
 #include "app.hpp"
-#include "mdp/plugins/rl/train.hpp"
+#include "mdp/rl/train.hpp"
 #include "mdp/progress.hpp"
 
 namespace mdp::app {
@@ -64,7 +64,7 @@ void add_train_command(CLI::App& app, Context& ctx) {
     if (out.empty()) throw Error("mdp train: give the output folder with --out DIR (or --resume DIR)");
     auto popts = o->problem;
     if (o->episodes > 0) popts.sets.push_back(fmt::format("solver.episodes={}", o->episodes));
-    auto p = load_problem(ctx, popts);
+    auto p = load_problem(ctx, popts, o->solver);  // builds the solver once: bad solver keys fail here
 
     rl::TrainOptions t;
     t.solver = o->solver;
@@ -73,7 +73,7 @@ void add_train_command(CLI::App& app, Context& ctx) {
     t.checkpoint_every = o->checkpoint_every;
     t.resume = resume;
     t.threads = o->threads;
-    t.stop = &g_stop;
+    t.stop = StopCondition(&g_stop);
     std::unique_ptr<Progress> bar;
     std::string last_status;
     t.progress = [&](long done, long total, const std::string& status) {
@@ -81,9 +81,6 @@ void add_train_command(CLI::App& app, Context& ctx) {
       last_status = status;
       if (done < total) bar->update(done, status);  // finish() draws the last line
     };
-    // Solver keys given with --set are read when the solver is built: build it once to check them
-    // before spending any time on training.
-    p->make_solver(o->solver);
     check_overrides(*p);
     std::signal(SIGINT, on_interrupt);
     std::signal(SIGTERM, on_interrupt);
@@ -92,7 +89,7 @@ void add_train_command(CLI::App& app, Context& ctx) {
     std::signal(SIGTERM, SIG_DFL);
     if (bar) bar->finish(last_status);
     const double rate = result.seconds > 0 ? static_cast<double>(result.env_steps) / result.seconds : 0.0;
-    if (result.interrupted) {
+    if (is_interrupted(result.status)) {
       fmt::print(stderr,
                  "interrupted after {} episodes; checkpoint written to {}/checkpoint.bin\n"
                  "continue with: mdp train {} --resume {} (same --seed and --set values)\n",

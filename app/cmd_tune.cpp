@@ -3,7 +3,7 @@
 #include <fmt/format.h>
 
 #include "app.hpp"
-#include "mdp/controllers.hpp"
+#include "mdp/controller_spec.hpp"
 #include "mdp/evaluate.hpp"
 #include "mdp/optim/tune.hpp"
 #include "mdp/progress.hpp"
@@ -16,6 +16,7 @@ void add_tune_command(CLI::App& app, Context& ctx) {
     ProblemOptions problem;
     std::string controller, out;
     optim::TuneOptions tune;
+    double max_seconds = 0.0;  // wall-clock budget (0: none)
     bool test = true, quiet = false, list = false;
   };
   auto o = std::make_shared<Opts>();
@@ -33,7 +34,7 @@ void add_tune_command(CLI::App& app, Context& ctx) {
       ->capture_default_str();
   cmd->add_option("--max-evals", o->tune.max_evals, "objective evaluations in all (the defaults' included)")
       ->capture_default_str();
-  cmd->add_option("--max-seconds", o->tune.max_seconds, "wall-clock budget, 0: none (results then depend on speed)")
+  cmd->add_option("--max-seconds", o->max_seconds, "wall-clock budget, 0: none (results then depend on speed)")
       ->capture_default_str();
   cmd->add_option("--global-share", o->tune.global_share, "share of the evaluations for the global stage")
       ->capture_default_str();
@@ -55,12 +56,13 @@ void add_tune_command(CLI::App& app, Context& ctx) {
     if (o->out.empty()) throw Error("mdp tune: --out FILE.yaml is required");
     Progress bar("tune " + o->controller, o->tune.max_evals, !o->quiet);
     auto opts = o->tune;
+    opts.stop = StopCondition(&ctx.stop, o->max_seconds);
     opts.progress = [&](long done, long, double best) { bar.update(done, fmt::format("best {:.6g}", best)); };
     const auto r = optim::tune_controller(*p, *c, o->controller, opts);
-    bar.finish(r.stopped_by);
+    bar.finish(std::string(to_string(r.status)));
     optim::write_tuned_file(o->out, r, opts);
     fmt::print("{}: {} evaluations in {:.1f} s (stopped by {}), {} training scenarios\n", o->controller, r.evals,
-               r.seconds, r.stopped_by, r.train_scenarios);
+               r.seconds, to_string(r.status), r.train_scenarios);
     fmt::print("training mean reward {:.6g} -> {:.6g}\n", r.train_before, r.train_after);
     for (std::size_t i = 0; i < r.best.size(); ++i)
       fmt::print("  {:<18} {:>10.4g} -> {:<10.4g} [{}, {}]\n", r.best[i].name, r.defaults[i].value, r.best[i].value,

@@ -144,9 +144,9 @@ JobResult run_job(Context& ctx, const SweepSpec& spec, const Job& job, int solve
     std::lock_guard lock(ctx.load_mutex);
     std::vector<Override> ov;
     for (const auto& s : job.sets) ov.push_back(parse_override(s));
-    problem = Problem::load(spec.problem_file, ctx.registry, std::move(ov));
+    problem = Problem::load(spec.problem_file, ctx.registry, std::move(ov), spec.solver);
   }
-  auto solver = problem->make_solver(spec.solver);
+  auto solver = problem->make_solver();
   check_overrides(*problem);
   std::filesystem::create_directories(job.dir);
   write_atomic(job.dir / "resolved.yaml", problem->resolved_yaml());
@@ -158,7 +158,7 @@ JobResult run_job(Context& ctx, const SweepSpec& spec, const Job& job, int solve
   opt.resume = true;
   opt.threads = solver_threads;
   SolveHooks hooks;
-  hooks.stop = &ctx.stop;
+  hooks.stop = StopCondition(&ctx.stop);
   if (progress) hooks.progress = [&progress](long d, long t, const std::string&) { progress(d, t); };
   SolveResult res;
   try {
@@ -172,7 +172,7 @@ JobResult run_job(Context& ctx, const SweepSpec& spec, const Job& job, int solve
     r.figures = nlohmann::json::object();
     return r;
   }
-  if (res.interrupted) throw Error(fmt::format("{}: interrupted; rerun the same command to resume", job.dir.string()));
+  if (is_interrupted(res.status)) throw Error(fmt::format("{}: interrupted; rerun the same command to resume", job.dir.string()));
   const auto eval = evaluate(*problem, *res.policy, job.point_label, problem->test_scenarios(), solver_threads);
   r.figures = figures_json(eval);
   r.train_seconds = res.seconds;

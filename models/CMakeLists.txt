@@ -22,10 +22,7 @@ target_include_directories(mdp_models PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
 )
 # Public headers include neither Eigen nor Boost; Eigen stays PUBLIC for users that want it.
-target_link_libraries(mdp_models PUBLIC Eigen3::Eigen PRIVATE Boost::headers)
-if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
-  target_compile_options(mdp_models PRIVATE -Wall -Wextra -Wpedantic)
-endif()
+target_link_libraries(mdp_models PUBLIC Eigen3::Eigen PRIVATE Boost::headers $<BUILD_INTERFACE:mdp_warnings>)
 
 include(GNUInstallDirs)
 install(TARGETS mdp_models EXPORT libmdpTargets

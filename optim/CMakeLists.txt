@@ -1,3 +1,3 @@
-add_library(mdp_optim src/tune.cpp src/solver.cpp)
-target_include_directories(mdp_optim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(mdp_optim PUBLIC mdp_core PRIVATE NLopt::nlopt_cxx)
+# mdp_optim: NLopt tuning of controller parameters, registered as the `nlopt-tune` solver.
+mdp_add_module(NAME mdp_optim EXPORT_NAME optim SOURCES src/tune.cpp src/solver.cpp
+  PUBLIC_DEPS mdp_core PRIVATE_DEPS NLopt::nlopt_cxx)

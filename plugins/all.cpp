@@ -1,11 +1,11 @@
 #include "mdp/plugins/all.hpp"
 
 #include "mdp/optim/register.hpp"
-#include "mdp/plugins/cabin.hpp"
-#include "mdp/plugins/classic.hpp"
-#include "mdp/plugins/controllers.hpp"
-#include "mdp/plugins/dp.hpp"
-#include "mdp/plugins/rl.hpp"
+#include "mdp/cabin/register.hpp"
+#include "mdp/classic/register.hpp"
+#include "mdp/controllers/register.hpp"
+#include "mdp/dp/oracle.hpp"
+#include "mdp/rl/register.hpp"
 
 namespace mdp {
 

@@ -1,4 +1,6 @@
 # Every folder under tests/ with a CMakeLists.txt is a test module (fuzz is built separately).
+# Every test target gets the project's warnings.
+link_libraries(mdp_warnings)
 file(GLOB children RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*)
 list(SORT children)
 foreach(child ${children})

@@ -4,8 +4,9 @@
 # paper's (table "Model constants"). See docs/cabin.md for the model and our readings of it.
 name: cabin-fan-noise
 description: The paper's cabin with the comfort/energy reward plus a fan-noise penalty from an out-of-tree plugin.
-# Built by: cmake -S examples/plugins/fan_noise -B examples/plugins/fan_noise/build -DCMAKE_PREFIX_PATH=<prefix>
-plugins: [../plugins/fan_noise/build/libmdp_fan_noise.so]
+# Built with the tree (`make build` puts it beside build/mdp); against an installed libmdp instead:
+#   cmake -S examples/plugins/fan_noise -B B -DCMAKE_PREFIX_PATH=<prefix>, then --set plugins=[B/libmdp_fan_noise.so]
+plugins: [../../build/libmdp_fan_noise.so]
 state:
   - {name: T_c, min: 0, max: 50, unit: degC}    # cabin air
   - {name: T_m, min: 0, max: 50, unit: degC}    # interior mass (also the mean radiant temperature)
@@ -76,3 +77,95 @@ metrics:
   time_to_comfort_s: {type: first_time, signal: comfort, unit: s}
   discomfort_Kh: {type: integral, signal: discomfort_K, scale: 0.000277777777777777777, unit: K h}
   mean_energy_w: {type: mean, signal: energy, unit: W}
+
+# What `mdp compare` reports for this problem (docs: REPRODUCTION.md, "What compare writes"): the
+# paper's table columns, the learning-curve panels, the cool-down and warm-up trajectories of the
+# equivalent temperature with the comfort band shaded, and the energy-comfort front (--front).
+report:
+  rank_by: mean_reward
+  note: |-
+    Average reward is the mean per-step reward; the paper's column is on another scale (below −1), so compare
+    with the paper through comfort, power and the ordering of the controllers.
+  table:
+    - {figure: mean_reward, label: average reward}
+    - {figure: comfort_fraction, label: "% time in comfort", scale: 100}
+    - {figure: mean_hvac_power_kw, label: average HVAC power (kW)}
+  learning_curve:
+    - {figure: mean_reward, label: mean reward per step}
+    - {figure: comfort_fraction, label: time in comfort (fraction)}
+    - {figure: mean_hvac_power_kw, label: mean HVAC power (kW)}
+  trajectories:
+    - name: cooldown
+      title: "Cool-down: cabin {T_c} °C, interior {T_m} °C, ambient {T_amb} °C (comfort band shaded)"
+      start: {T_c: 45, T_m: 45, T_amb: 20}
+      signal: T_e
+      label: equivalent temperature T_e (°C)
+      time: minutes
+      band_from: reward.base.comfort_band
+    - name: warmup
+      title: "Warm-up: cabin {T_c} °C, interior {T_m} °C, ambient {T_amb} °C (comfort band shaded)"
+      start: {T_c: 5, T_m: 5, T_amb: 5}
+      signal: T_e
+      label: equivalent temperature T_e (°C)
+      time: minutes
+      band_from: reward.base.comfort_band
+  front:
+    key: reward.base.energy_weight
+    logspace: [3, 4.5, 16]     # w = 10^3, 10^3.1, ..., 10^4.5
+    x: {figure: mean_hvac_power_kw, label: mean HVAC power (kW)}
+    y: {figure: comfort_fraction, label: time in comfort (%), scale: 100}
+    title: Energy–comfort trade-off on the test scenarios
+    points: "RL, log_{10} w = 3 … 4.5"
+
+# The paper's hand-coded controllers and learner (examples/cabin/paper.yaml), so that train,
+# tune, sweep and compare run on this problem as on the paper's.
+controllers:
+  bang-bang-air: {type: bang-bang, sensor: air}
+  bang-bang-avg: {type: bang-bang, sensor: avg}
+  bang-bang-et: {type: bang-bang, sensor: et}
+  proportional-air: {type: proportional, sensor: air}
+  proportional-avg: {type: proportional, sensor: avg}
+  proportional-et: {type: proportional, sensor: et}
+  commercial-air: {type: commercial, sensor: air}
+  commercial-avg: {type: commercial, sensor: avg}
+  commercial-et: {type: commercial, sensor: et}
+  fuzzy-air: {type: fuzzy, sensor: air, rules: fuzzy.fll}
+  fuzzy-avg: {type: fuzzy, sensor: avg, rules: fuzzy.fll}
+  fuzzy-et: {type: fuzzy, sensor: et, rules: fuzzy.fll}
+
+# The paper's learner (sections "Tile coding" and "Meta parameters"): Sarsa(lambda), replacing
+# traces, gamma 0.99, lambda 0.98, alpha 0.01 applied to every weight (alpha_per_tiling: false,
+# see docs/rl.md for why this reading), epsilon 0.16 for the first 95 % of 200,000 episodes of
+# 500 steps, then 0; weights start at 0. 30 tilings over the combined state and action: 10 over
+# (T_c, T_m, T_amb, T_i, v_i, A_r) and 20 over (T_c, T_i, v_i, A_r), the paper's intervals.
+solver:
+  type: sarsa-lambda
+  episodes: 200000
+  alpha: 0.01
+  alpha_per_tiling: false
+  gamma: 0.99
+  lambda: 0.98
+  epsilon: 0.16
+  epsilon_until: 0.95
+  epsilon_after: 0
+  traces: replacing
+  eval_every: 4000
+  tiles:
+    - name: all
+      tilings: 10
+      offsets: asymmetric
+      variables:
+        T_c: {min: 0, max: 50, intervals: 26}
+        T_m: {min: 10, max: 40, intervals: 7}
+        T_amb: {min: 0, max: 40, intervals: 7}
+        T_i: {min: 0, max: 60, intervals: 3}
+        v_i: {min: 1, max: 100, intervals: 3}
+        A_r: {min: 0, max: 1, intervals: 3}
+    - name: cabin-and-vent
+      tilings: 20
+      offsets: asymmetric
+      variables:
+        T_c: {min: 0, max: 50, intervals: 26}
+        T_i: {min: 0, max: 60, intervals: 3}
+        v_i: {min: 1, max: 100, intervals: 3}
+        A_r: {min: 0, max: 1, intervals: 3}

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <fstream>
 #include <sstream>
+#include <utility>
 
 #include <yaml-cpp/eventhandler.h>
 
@@ -308,7 +309,31 @@ std::string ConfigNode::position_of(const YAML::Node& n, const Override* o) cons
   return position(doc_->file, m.is_null() ? anchor_ : m);
 }
 
+void ConfigDocument::check_writable(std::string_view what) const {
+  if (frozen)
+    throw Error(fmt::format("{}: internal error: {} after the configuration was frozen (a loaded problem is "
+                            "read-only; build from ConfigNode::detached())",
+                            file, what));
+}
+
+ConfigNode ConfigNode::detached() const {
+  auto copy = std::make_shared<ConfigDocument>();
+  copy->file = doc_->file;
+  copy->base_dir = doc_->base_dir;
+  copy->overrides = doc_->overrides;
+  for (auto& o : copy->overrides) o.used = false;
+  copy->list_paths = doc_->list_paths;
+  ConfigNode c(node_, path_, std::move(copy));
+  c.anchor_ = anchor_;
+  c.origin_ = nullptr;
+  if (origin_)  // point at the copy's override, not the shared document's
+    for (const auto& o : c.doc_->overrides)
+      if (o.path == origin_->path) c.origin_ = &o;
+  return c;
+}
+
 ConfigNode::Lookup ConfigNode::lookup(std::string_view key) const {
+  if (doc_->frozen) doc_->check_writable(fmt::format("reading '{}'", key_path(key)));
   asked_->insert(std::string(key));
   Lookup l;
   const std::string full = key_path(key);
@@ -337,6 +362,17 @@ ConfigNode::Lookup ConfigNode::lookup(std::string_view key) const {
     }
   }
   return l;
+}
+
+std::optional<std::string> ConfigNode::peek(std::string_view key) const {
+  const std::string full = key_path(key);
+  for (const auto& o : doc_->overrides)
+    if (o.path == full) return o.value.IsScalar() ? std::optional<std::string>(o.value.Scalar()) : std::nullopt;
+  if (node_.IsMap())
+    for (auto it = node_.begin(); it != node_.end(); ++it)
+      if (it->first.Scalar() == key)
+        return it->second.IsScalar() ? std::optional<std::string>(it->second.Scalar()) : std::nullopt;
+  return std::nullopt;
 }
 
 std::string ConfigNode::where(std::string_view key) const {
@@ -378,7 +414,10 @@ void ConfigNode::fail_at(const Lookup& l, std::string_view key, const std::strin
   throw ConfigError(fmt::format("{}: {}: {}", position_of(l.node, l.override_), key_path(key), message));
 }
 
-void ConfigNode::mark_used(std::string_view key) const { doc_->consumed.insert(key_path(key)); }
+void ConfigNode::mark_used(std::string_view key) const {
+  if (doc_->frozen) doc_->check_writable(fmt::format("recording '{}'", key_path(key)));
+  doc_->consumed.insert(key_path(key));
+}
 
 void ConfigNode::record(std::string_view key, const YAML::Node& value) const {
   mark_used(key);
@@ -621,12 +660,12 @@ std::vector<ConfigNode> ConfigNode::list(std::string_view key, bool allow_empty)
   std::vector<ConfigNode> out;
   for (std::size_t i = 0; i < l.node.size(); ++i) {
     const std::string element = fmt::format("{}.{}", key, i);
-    if (!l.node[i].IsMap())
-      fail_at(Lookup{l.node[i], l.override_, true}, element,
-              fmt::format("expected a map of keys, got {}", scalar_text(l.node[i])));
-    ConfigNode c(l.node[i], key_path(element), doc_);
+    const YAML::Node item = std::as_const(l.node)[i];  // const access: never writes the shared tree
+    if (!item.IsMap())
+      fail_at(Lookup{item, l.override_, true}, element, fmt::format("expected a map of keys, got {}", scalar_text(item)));
+    ConfigNode c(item, key_path(element), doc_);
     c.origin_ = l.override_;
-    c.anchor_ = l.node[i].Mark();
+    c.anchor_ = item.Mark();
     out.push_back(std::move(c));
   }
   return out;

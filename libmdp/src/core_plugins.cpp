@@ -3,7 +3,7 @@
 
 #include <fmt/format.h>
 
-#include "mdp/controllers.hpp"
+#include "mdp/controller_spec.hpp"
 #include "mdp/problem.hpp"
 #include "mdp/registry.hpp"
 

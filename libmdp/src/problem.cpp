@@ -80,20 +80,21 @@ MetricSpec::Kind metric_kind(const std::string& s) {
 }  // namespace
 
 std::shared_ptr<const Problem> Problem::load(const std::filesystem::path& file, Registry& registry,
-                                             std::vector<Override> overrides) {
+                                             std::vector<Override> overrides, const std::string& solver_type) {
   auto root = ConfigNode::load_file(file, std::move(overrides));
-  auto p = build(root, registry);
+  auto p = build(root, registry, solver_type);
   const_cast<Problem&>(*p).source_file_ = file;
   return p;
 }
 
 std::shared_ptr<const Problem> Problem::load_string(const std::string& text, const std::string& display_name,
                                                     Registry& registry, std::vector<Override> overrides,
-                                                    std::filesystem::path base_dir) {
-  return build(ConfigNode::load_string(text, display_name, std::move(overrides), std::move(base_dir)), registry);
+                                                    std::filesystem::path base_dir, const std::string& solver_type) {
+  return build(ConfigNode::load_string(text, display_name, std::move(overrides), std::move(base_dir)), registry,
+               solver_type);
 }
 
-std::shared_ptr<const Problem> Problem::build(ConfigNode root, Registry& registry) {
+std::shared_ptr<const Problem> Problem::build(ConfigNode root, Registry& registry, const std::string& solver_type) {
   std::shared_ptr<Problem> p(new Problem());
   p->doc_ = root.shared_document();
   p->registry_ = &registry;
@@ -196,6 +197,7 @@ std::shared_ptr<const Problem> Problem::build(ConfigNode root, Registry& registr
     p->metrics_.push_back(s);
   }
   metrics.finish();
+  p->report_ = read_report_spec(root.optional_child("report"), *p);
 
   auto sc = root.optional_child("scenarios");
   auto read_set = [&](const char* key, std::uint64_t seed) {
@@ -218,12 +220,28 @@ std::shared_ptr<const Problem> Problem::build(ConfigNode root, Registry& registr
   for (const auto& k : ctrls.keys()) p->controller_nodes_.emplace_back(k, ctrls.child(k));
   ctrls.finish();
   for (const auto& [k, n] : p->controller_nodes_) registry.make_controller(*p, n);
-  if (root.has("solver")) {
-    p->solver_node_ = root.child("solver");
-    registry.make_solver(*p, *p->solver_node_);
-  }
+  p->read_solver(root, solver_type);
   root.finish();
+  // Everything is recorded now; from here on the problem is shared read-only (see ConfigDocument).
+  p->doc_->frozen = true;
   return p;
+}
+
+void Problem::read_solver(const ConfigNode& root, const std::string& type_override) {
+  const bool has_section = root.has("solver");
+  const auto file_type = has_section ? root.child("solver").peek("type") : std::nullopt;
+  if (!type_override.empty() && type_override != file_type) {
+    // Another solver than the file's: it reads its keys from --set solver.* overrides only.
+    YAML::Node section(YAML::NodeType::Map);
+    section["type"] = type_override;
+    solver_node_ = ConfigNode(section, "solver", doc_);
+  } else if (has_section) {
+    solver_node_ = root.child("solver");
+  } else {
+    return;
+  }
+  registry_->make_solver(*this, *solver_node_);
+  solver_type_ = solver_node_->string("type");
 }
 
 void Problem::draw_scenarios(std::vector<std::vector<double>>& out, const ScenarioSetSpec& spec) const {
@@ -250,24 +268,21 @@ std::vector<std::string> Problem::controller_names() const {
 
 std::unique_ptr<Controller> Problem::make_named_controller(const std::string& name) const {
   for (const auto& [k, n] : controller_nodes_)
-    if (k == name) return registry_->make_controller(*this, n);
+    if (k == name) return registry_->make_controller(*this, n.detached());
   throw Error(fmt::format("unknown controller '{}' (this problem declares: {}; or use constant:..., policy:FILE)", name,
                           fmt::join(controller_names(), ", ")));
 }
 
-std::string Problem::solver_type() const {
-  if (!solver_node_) return {};
-  return solver_node_->string("type");
+std::unique_ptr<Solver> Problem::make_solver() const {
+  if (!solver_node_) throw Error(fmt::format("{}: the problem has no 'solver' section", doc_->file));
+  return registry_->make_solver(*this, solver_node_->detached());
 }
 
-std::unique_ptr<Solver> Problem::make_solver(const std::string& type_override) const {
-  if (!type_override.empty() && (!solver_node_ || type_override != solver_type())) {
-    // Another solver than the file's: it reads its keys from --set solver.* overrides only.
-    ConfigNode empty(YAML::Node(YAML::NodeType::Map), "solver", doc_);
-    return registry_->make_solver(*this, empty, type_override);
-  }
-  if (!solver_node_) throw Error(fmt::format("{}: the problem has no 'solver' section", doc_->file));
-  return registry_->make_solver(*this, *solver_node_);
+std::unique_ptr<Solver> Problem::make_solver(const std::string& type) const {
+  if (type.empty() || type == solver_type_) return make_solver();
+  YAML::Node section(YAML::NodeType::Map);
+  section["type"] = type;
+  return registry_->make_solver(*this, ConfigNode(section, "solver", doc_).detached());
 }
 
 std::string Problem::resolved_yaml() const { return mdp::resolved_yaml(*doc_); }

@@ -100,9 +100,20 @@ std::unique_ptr<Controller> Registry::load_policy(const Problem& p, const std::f
 }
 
 void Registry::load_library(const std::filesystem::path& file) {
+  std::error_code ec;
+  const auto canonical = std::filesystem::canonical(file, ec);
+  if (!ec && loaded_paths_.count(canonical)) return;
   void* h = ::dlopen(file.c_str(), RTLD_NOW | RTLD_LOCAL);
   if (!h) throw Error(fmt::format("{}: cannot load plugin library: {}", file.string(), ::dlerror()));
-  libraries_.emplace_back(h, [](void* p) { ::dlclose(p); });
+  std::shared_ptr<void> handle(h, [](void* p) { ::dlclose(p); });
+  // The dynamic loader returns the same handle for the same file (by device and inode), however named.
+  for (const auto& l : libraries_)
+    if (l.get() == h) {
+      if (!ec) loaded_paths_.insert(canonical);
+      return;
+    }
+  libraries_.push_back(handle);
+  if (!ec) loaded_paths_.insert(canonical);
   auto fn = reinterpret_cast<mdp_register_plugins_fn>(::dlsym(h, "mdp_register_plugins"));
   if (!fn) throw Error(fmt::format("{}: plugin library has no mdp_register_plugins function", file.string()));
   fn(*this);

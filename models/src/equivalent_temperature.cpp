@@ -1,13 +1,14 @@
 #include "mdp/models/equivalent_temperature.hpp"
 
-#include <stdexcept>
 #include <string>
+
+#include "mdp/error.hpp"
 
 namespace mdp::models {
 
 namespace {
 void require(bool ok, const char* what) {
-  if (!ok) throw std::invalid_argument(std::string("EquivalentTemperatureModel: ") + what);
+  if (!ok) throw Error(std::string("EquivalentTemperatureModel: ") + what);
 }
 }  // namespace
 

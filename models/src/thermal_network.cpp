@@ -5,7 +5,6 @@
 #include <functional>
 #include <map>
 #include <sstream>
-#include <stdexcept>
 #include <utility>
 
 #include <boost/graph/adjacency_list.hpp>
@@ -14,6 +13,8 @@
 
 #include <Eigen/Dense>
 #include <unsupported/Eigen/MatrixFunctions>
+
+#include "mdp/error.hpp"
 
 namespace mdp::models {
 
@@ -24,7 +25,7 @@ template <class... Args>
   std::ostringstream os;
   os << "ThermalNetwork: ";
   (os << ... << args);
-  throw std::invalid_argument(os.str());
+  throw Error(os.str());
 }
 
 struct VertexProp {
@@ -300,10 +301,22 @@ std::size_t ThermalNetwork::port_index(std::string_view name) const {
   if (auto i = find_port_index(name)) return *i;
   fail("no port named '", name, "'");
 }
-const std::string& ThermalNetwork::dynamic_node_name(std::size_t i) const { return impl_->dyn_names.at(i); }
-const std::string& ThermalNetwork::boundary_node_name(std::size_t j) const { return impl_->bnd_names.at(j); }
-const std::string& ThermalNetwork::port_name(std::size_t p) const { return impl_->port_names.at(p); }
-double ThermalNetwork::capacity(std::size_t i) const { return impl_->capacity.at(i); }
+namespace {
+/// v[i], or an Error naming what was asked for (instead of std::vector::at's std::out_of_range).
+template <class V>
+const auto& checked(const V& v, std::size_t i, const char* what) {
+  if (i >= v.size()) fail("no ", what, " ", i, " (there are ", v.size(), ")");
+  return v[i];
+}
+}  // namespace
+const std::string& ThermalNetwork::dynamic_node_name(std::size_t i) const {
+  return checked(impl_->dyn_names, i, "dynamic node");
+}
+const std::string& ThermalNetwork::boundary_node_name(std::size_t j) const {
+  return checked(impl_->bnd_names, j, "boundary node");
+}
+const std::string& ThermalNetwork::port_name(std::size_t p) const { return checked(impl_->port_names, p, "port"); }
+double ThermalNetwork::capacity(std::size_t i) const { return checked(impl_->capacity, i, "dynamic node"); }
 
 void ThermalNetwork::check_inputs(const Inputs& u) const {
   const Impl& m = *impl_;

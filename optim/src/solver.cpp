@@ -1,7 +1,7 @@
 // The "nlopt-tune" solver: tuning a hand-coded controller, on the same footing as learning solvers.
 #include <fmt/format.h>
 
-#include "mdp/controllers.hpp"
+#include "mdp/controller_spec.hpp"
 #include "mdp/optim/register.hpp"
 #include "mdp/optim/tune.hpp"
 #include "mdp/problem.hpp"
@@ -29,7 +29,7 @@ class TuneSolver final : public Solver {
       node.fail("local", "expected a local (LN_*) algorithm or none");
     if (o_.global == "none" && o_.local == "none") node.fail("local", "algorithm and local cannot both be none");
     o_.max_evals = node.integer("max_evals", o_.max_evals, Range{1, 1e9});
-    o_.max_seconds = node.number("max_seconds", 0.0, Range::at_least(0));
+    max_seconds_ = node.number("max_seconds", 0.0, Range::at_least(0));
     o_.global_share = node.number("global_share", o_.global_share, Range::unit());
     o_.local_step = node.number("local_step", o_.local_step, Range{1e-6, 1});
     o_.train_scenarios = node.integer("train_scenarios", 0, Range{0, 1e9});
@@ -39,7 +39,7 @@ class TuneSolver final : public Solver {
   ParameterSet parameters() const override {
     ParameterSet s;
     s.add({"max_evals", static_cast<double>(o_.max_evals), 1, 1e9, true, "objective evaluations in all"});
-    s.add({"max_seconds", o_.max_seconds, 0, 1e9, false, "wall-clock budget (0: none)"});
+    s.add({"max_seconds", max_seconds_, 0, 1e9, false, "wall-clock budget (0: none)"});
     s.add({"global_share", o_.global_share, 0, 1, false, "share of the evaluations for the global stage"});
     s.add({"local_step", o_.local_step, 1e-6, 1, false, "initial local step, fraction of each range"});
     return s;
@@ -49,7 +49,7 @@ class TuneSolver final : public Solver {
     auto o = o_;
     o.seed = so.seed;
     o.threads = so.threads;
-    o.stop = hooks.stop;
+    o.stop = hooks.stop.with_time_limit(max_seconds_);
     if (hooks.progress)
       o.progress = [&](long done, long total, double best) {
         hooks.progress(done, total, fmt::format("best {:.6g}", best));
@@ -58,7 +58,7 @@ class TuneSolver final : public Solver {
     SolveResult out;
     out.policy = p.make_named_controller(controller_);
     out.policy->set_parameters(r.best.values());
-    out.interrupted = r.stopped_by == "interrupted";
+    out.status = r.status;
     out.episodes = r.evals;
     out.env_steps = r.env_steps;
     out.seconds = r.seconds;
@@ -73,6 +73,7 @@ class TuneSolver final : public Solver {
  private:
   std::string controller_;
   TuneOptions o_;
+  double max_seconds_ = 0.0;  ///< the solver section's wall-clock budget (0: none)
 };
 
 }  // namespace

@@ -5,11 +5,12 @@
 #include <cmath>
 #include <exception>
 #include <limits>
+#include <optional>
 
 #include <fmt/format.h>
 #include <nlopt.h>
 
-#include "mdp/controllers.hpp"
+#include "mdp/controller_spec.hpp"
 #include "mdp/evaluate.hpp"
 
 namespace mdp::optim {
@@ -52,17 +53,18 @@ struct Run {
   double best = -std::numeric_limits<double>::infinity();
   std::vector<double> best_values, best_unit;
   std::exception_ptr error;
-  std::string stopped_by;
+  std::optional<SolveStatus> stopped;  ///< set when a budget or the stop condition ended a stage
+  bool stage_budget_spent = false;
   nlopt_opt current = nullptr;
 
   double seconds() const { return std::chrono::duration<double>(Clock::now() - start).count(); }
   bool out_of_budget() {
-    if (opt.stop && opt.stop->load())
-      stopped_by = "interrupted";
+    if (opt.stop.interrupted())
+      stopped = SolveStatus::interrupted;
     else if (evals >= opt.max_evals)
-      stopped_by = "evaluations";
-    else if (opt.max_seconds > 0 && seconds() >= opt.max_seconds)
-      stopped_by = "time";
+      stopped = SolveStatus::evaluation_budget;
+    else if (opt.stop.timed_out())
+      stopped = SolveStatus::time_budget;
     else
       return false;
     return true;
@@ -108,7 +110,8 @@ struct Run {
   /// Runs one NLopt stage from the best point with at most `budget` evaluations.
   void stage(nlopt_algorithm algo, long budget, bool local) {
     if (budget <= 0 || free.empty() || out_of_budget()) return;
-    stopped_by.clear();
+    stopped.reset();
+    stage_budget_spent = false;
     const unsigned n = static_cast<unsigned>(free.size());
     nlopt_opt o = nlopt_create(algo, n);
     if (!o) throw Error("NLopt: cannot create the optimiser");
@@ -118,7 +121,7 @@ struct Run {
     nlopt_set_upper_bounds(o, one.data());
     nlopt_set_max_objective(o, &Run::objective, this);
     nlopt_set_maxeval(o, static_cast<int>(std::min<long>(budget, opt.max_evals - evals)));
-    if (opt.max_seconds > 0) nlopt_set_maxtime(o, std::max(1e-3, opt.max_seconds - seconds()));
+    if (opt.stop.has_deadline()) nlopt_set_maxtime(o, std::max(1e-3, opt.stop.seconds_left()));
     if (!local && budget < 30L * (n + 1)) {
       // Population methods default to 10-20 (n + 1) members, more than a small budget can even
       // draw once (CRS2 would be pure random search): use a third of the stage's budget.
@@ -139,13 +142,15 @@ struct Run {
     if (error) std::rethrow_exception(error);
     if (res < 0 && res != NLOPT_FORCED_STOP && res != NLOPT_ROUNDOFF_LIMITED)
       throw Error(fmt::format("NLopt {} failed: {}", nlopt_algorithm_to_string(algo), nlopt_result_to_string(res)));
-    if (stopped_by.empty()) {
-      if (res == NLOPT_MAXEVAL_REACHED)
-        stopped_by = evals >= opt.max_evals ? "evaluations" : "stage budget";
+    if (!stopped) {
+      if (res == NLOPT_MAXEVAL_REACHED && evals < opt.max_evals)
+        stage_budget_spent = true;  // the next stage may go on
+      else if (res == NLOPT_MAXEVAL_REACHED)
+        stopped = SolveStatus::evaluation_budget;
       else if (res == NLOPT_MAXTIME_REACHED)
-        stopped_by = "time";
+        stopped = SolveStatus::time_budget;
       else
-        stopped_by = "converged";
+        stopped = SolveStatus::converged;
     }
   }
 };
@@ -219,13 +224,12 @@ TuneResult tune_controller(const Problem& problem, const Controller& prototype, 
                         : !use_local ? rest
                                      : static_cast<long>(std::floor(options.global_share * rest));
   if (r.free.empty())
-    r.stopped_by = "nothing to tune";
+    r.stopped = SolveStatus::nothing_to_do;
   else if (rest == 0)
-    r.stopped_by = "evaluations";
+    r.stopped = SolveStatus::evaluation_budget;
   r.stage(g, g_budget, false);
   if (use_local) r.stage(l, options.max_evals - r.evals, true);
-  if (r.stopped_by.empty() || r.stopped_by == "stage budget")
-    r.stopped_by = r.evals >= options.max_evals ? "evaluations" : "converged";
+  if (!r.stopped) r.stopped = r.evals >= options.max_evals ? SolveStatus::evaluation_budget : SolveStatus::converged;
 
   r.proto->set_parameters(r.best_values);
   out.best = r.proto->parameters();
@@ -233,7 +237,7 @@ TuneResult tune_controller(const Problem& problem, const Controller& prototype, 
   out.evals = r.evals;
   out.env_steps = r.env_steps;
   out.seconds = r.seconds();
-  out.stopped_by = r.stopped_by;
+  out.status = *r.stopped;
   return out;
 }
 
@@ -241,7 +245,7 @@ void write_tuned_file(const std::filesystem::path& file, const TuneResult& r, co
   const auto comment = fmt::format(
       "tuned by NLopt {} then {}, seed {}, {} evaluations (stopped by {}); mean reward on {} training scenarios "
       "{:.9g} -> {:.9g}",
-      o.global, o.local, o.seed, r.evals, r.stopped_by, r.train_scenarios, r.train_before, r.train_after);
+      o.global, o.local, o.seed, r.evals, to_string(r.status), r.train_scenarios, r.train_before, r.train_after);
   write_parameter_file(file, r.controller, r.best, comment);
 }
 

@@ -1,4 +1,4 @@
-#include "fuzzy_engine.hpp"
+#include "mdp/controllers/fuzzy_engine.hpp"
 
 #include <algorithm>
 #include <cmath>

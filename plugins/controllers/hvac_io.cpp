@@ -1,4 +1,4 @@
-#include "hvac_io.hpp"
+#include "mdp/controllers/hvac_io.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -103,44 +103,6 @@ std::size_t HvacIo::action(const Observation& o, double flow, double vent) {
     components_[flap_dim_] = fixed_flap_;
   }
   return A.compose(components_);
-}
-
-std::size_t ParamTable::add(const ConfigNode& node, const std::string& name, double fallback, double min, double max,
-                            const std::string& description) {
-  const double v = node.number(name, fallback, Range{min, max});
-  return add_fixed_default(name, v, min, max, description);
-}
-
-std::size_t ParamTable::add_fixed_default(const std::string& name, double value, double min, double max,
-                                          const std::string& description) {
-  Parameter p;
-  p.name = name;
-  p.value = std::clamp(value, min, max);
-  p.min = min;
-  p.max = max;
-  p.description = description;
-  spec_.push_back(p);
-  values_.push_back(p.value);
-  return spec_.size() - 1;
-}
-
-ParameterSet ParamTable::set() const {
-  ParameterSet s;
-  for (std::size_t i = 0; i < spec_.size(); ++i) {
-    Parameter p = spec_[i];
-    p.value = values_[i];
-    s.add(std::move(p));
-  }
-  return s;
-}
-
-void ParamTable::assign(std::span<const double> v) {
-  if (v.size() != spec_.size())
-    throw Error(fmt::format("set_parameters: got {} values, the controller has {} parameters", v.size(), spec_.size()));
-  for (std::size_t i = 0; i < v.size(); ++i) {
-    if (std::isnan(v[i])) throw NumericError(fmt::format("set_parameters: {} is NaN", spec_[i].name));
-    values_[i] = std::clamp(v[i], spec_[i].min, spec_[i].max);
-  }
 }
 
 }  // namespace mdp::controllers

@@ -1,4 +1,4 @@
-#include "laws.hpp"
+#include "mdp/controllers/laws.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -14,22 +14,22 @@ class BandController : public HvacController {
 
   BandController(const Problem& p, const ConfigNode& node) : HvacController(p, node, {}) {
     const double t = node.number("target", 24.0);
-    params_.add(node, "target", t, t - 4.0, t + 4.0, "set point of the sensor, degC");
-    params_.add(node, "band", 1.0, 0.05, 5.0,
-                "half-width of the band around the target where the vent holds (bang-bang: and the fan is low), K");
-    params_.add(node, "fan_high", io_.flow_max(), io_.flow_min(), io_.flow_max(), "fan flow far from the target");
-    params_.add(node, "fan_low", io_.flow_min(), io_.flow_min(), io_.flow_max(), "fan flow at the target");
-    params_.add(node, "vent_heat", io_.vent_max(), io_.vent_min(), io_.vent_max(), "vent temperature when too cold");
-    params_.add(node, "vent_cool", io_.vent_min(), io_.vent_min(), io_.vent_max(), "vent temperature when too hot");
-    params_.add(node, "hold_offset", 0.0, -15.0, 15.0, "hold vent temperature minus target, K");
-    params_.add(node, "hold_gain", 0.0, 0.0, 20.0, "hold vent temperature per K of error, K/K");
+    declare(node, "target", t, t - 4.0, t + 4.0, "set point of the sensor, degC");
+    declare(node, "band", 1.0, 0.05, 5.0,
+            "half-width of the band around the target where the vent holds (bang-bang: and the fan is low), K");
+    declare(node, "fan_high", io_.flow_max(), io_.flow_min(), io_.flow_max(), "fan flow far from the target");
+    declare(node, "fan_low", io_.flow_min(), io_.flow_min(), io_.flow_max(), "fan flow at the target");
+    declare(node, "vent_heat", io_.vent_max(), io_.vent_min(), io_.vent_max(), "vent temperature when too cold");
+    declare(node, "vent_cool", io_.vent_min(), io_.vent_min(), io_.vent_max(), "vent temperature when too hot");
+    declare(node, "hold_offset", 0.0, -15.0, 15.0, "hold vent temperature minus target, K");
+    declare(node, "hold_gain", 0.0, 0.0, 20.0, "hold vent temperature per K of error, K/K");
   }
 
   /// Error e = target - T_s (positive: too cold) and the vent temperature for it.
   double vent(double e) const {
-    if (e > params_[band]) return params_[vent_heat];
-    if (e < -params_[band]) return params_[vent_cool];
-    return params_[target] + params_[hold_offset] + params_[hold_gain] * e;
+    if (e > params_.value(band)) return params_.value(vent_heat);
+    if (e < -params_.value(band)) return params_.value(vent_cool);
+    return params_.value(target) + params_.value(hold_offset) + params_.value(hold_gain) * e;
   }
 };
 
@@ -37,8 +37,8 @@ class BangBang final : public BandController {
  public:
   BangBang(const Problem& p, const ConfigNode& node) : BandController(p, node) {}
   std::size_t act(const Observation& o) override {
-    const double e = params_[target] - io_.sensor(o);
-    const double fan = std::fabs(e) > params_[band] ? params_[fan_high] : params_[fan_low];
+    const double e = params_.value(target) - io_.sensor(o);
+    const double fan = std::fabs(e) > params_.value(band) ? params_.value(fan_high) : params_.value(fan_low);
     return io_.action(o, fan, vent(e));
   }
   std::unique_ptr<Controller> clone() const override { return std::make_unique<BangBang>(*this); }
@@ -48,12 +48,12 @@ class BangBang final : public BandController {
 class Proportional final : public BandController {
  public:
   Proportional(const Problem& p, const ConfigNode& node) : BandController(p, node) {
-    scale_ = params_.add(node, "fan_scale", 10.0, 0.1, 50.0, "e-folding error of the fan curve, K");
+    scale_ = declare(node, "fan_scale", 10.0, 0.1, 50.0, "e-folding error of the fan curve, K");
   }
   std::size_t act(const Observation& o) override {
-    const double e = params_[target] - io_.sensor(o);
-    const double fan =
-        params_[fan_high] - (params_[fan_high] - params_[fan_low]) * std::exp(-std::fabs(e) / params_[scale_]);
+    const double e = params_.value(target) - io_.sensor(o);
+    const double fan = params_.value(fan_high) - (params_.value(fan_high) - params_.value(fan_low)) *
+                                                     std::exp(-std::fabs(e) / params_.value(scale_));
     return io_.action(o, fan, vent(e));
   }
   std::unique_ptr<Controller> clone() const override { return std::make_unique<Proportional>(*this); }
@@ -70,24 +70,25 @@ class Commercial final : public HvacController {
   enum : std::size_t { target, dead_band, fan_high, fan_low, fan_scale, vent_gain, ambient_gain, vent_max, vent_min };
   Commercial(const Problem& p, const ConfigNode& node) : HvacController(p, node, {StateRole::ambient}) {
     const double t = node.number("target", 24.0);
-    params_.add(node, "target", t, t - 4.0, t + 4.0, "set point of the sensor, degC");
-    params_.add(node, "dead_band", 1.0, 0.0, 5.0, "error below which the fan stays at fan_low, K");
-    params_.add(node, "fan_high", io_.flow_max(), io_.flow_min(), io_.flow_max(), "fan flow the curve tends to");
-    params_.add(node, "fan_low", io_.flow_min(), io_.flow_min(), io_.flow_max(), "fan flow inside the dead band");
-    params_.add(node, "fan_scale", 20.0, 0.1, 60.0, "e-folding error of the fan curve beyond the dead band, K");
-    params_.add(node, "vent_gain", 4.0, 0.0, 30.0, "outlet temperature per K of error, K/K");
-    params_.add(node, "ambient_gain", 0.3, 0.0, 3.0, "outlet temperature per K of (target - ambient), K/K");
-    params_.add(node, "vent_max", io_.vent_max(), io_.vent_min(), io_.vent_max(), "highest outlet temperature");
-    params_.add(node, "vent_min", io_.vent_min(), io_.vent_min(), io_.vent_max(), "lowest outlet temperature");
+    declare(node, "target", t, t - 4.0, t + 4.0, "set point of the sensor, degC");
+    declare(node, "dead_band", 1.0, 0.0, 5.0, "error below which the fan stays at fan_low, K");
+    declare(node, "fan_high", io_.flow_max(), io_.flow_min(), io_.flow_max(), "fan flow the curve tends to");
+    declare(node, "fan_low", io_.flow_min(), io_.flow_min(), io_.flow_max(), "fan flow inside the dead band");
+    declare(node, "fan_scale", 20.0, 0.1, 60.0, "e-folding error of the fan curve beyond the dead band, K");
+    declare(node, "vent_gain", 4.0, 0.0, 30.0, "outlet temperature per K of error, K/K");
+    declare(node, "ambient_gain", 0.3, 0.0, 3.0, "outlet temperature per K of (target - ambient), K/K");
+    declare(node, "vent_max", io_.vent_max(), io_.vent_min(), io_.vent_max(), "highest outlet temperature");
+    declare(node, "vent_min", io_.vent_min(), io_.vent_min(), io_.vent_max(), "lowest outlet temperature");
   }
   std::size_t act(const Observation& o) override {
-    const double e = params_[target] - io_.sensor(o);
-    const double over = std::max(0.0, std::fabs(e) - params_[dead_band]);
-    const double fan =
-        params_[fan_low] + (params_[fan_high] - params_[fan_low]) * (1.0 - std::exp(-over / params_[fan_scale]));
-    double vent = params_[target] + params_[vent_gain] * e +
-                  params_[ambient_gain] * (params_[target] - io_.state(o, StateRole::ambient));
-    vent = std::min(std::max(vent, params_[vent_min]), params_[vent_max]);  // not std::clamp: min may exceed max
+    const double e = params_.value(target) - io_.sensor(o);
+    const double over = std::max(0.0, std::fabs(e) - params_.value(dead_band));
+    const double fan = params_.value(fan_low) + (params_.value(fan_high) - params_.value(fan_low)) *
+                                                    (1.0 - std::exp(-over / params_.value(fan_scale)));
+    double vent = params_.value(target) + params_.value(vent_gain) * e +
+                  params_.value(ambient_gain) * (params_.value(target) - io_.state(o, StateRole::ambient));
+    vent = std::min(std::max(vent, params_.value(vent_min)),
+                    params_.value(vent_max));  // not std::clamp: min may exceed max
     return io_.action(o, fan, vent);
   }
   std::unique_ptr<Controller> clone() const override { return std::make_unique<Commercial>(*this); }

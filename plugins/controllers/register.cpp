@@ -1,7 +1,7 @@
-#include "mdp/plugins/controllers.hpp"
+#include "mdp/controllers/register.hpp"
 
-#include "fuzzy.hpp"
-#include "laws.hpp"
+#include "mdp/controllers/fuzzy.hpp"
+#include "mdp/controllers/laws.hpp"
 
 namespace mdp::controllers {
 

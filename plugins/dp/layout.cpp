@@ -1,4 +1,4 @@
-#include "layout.hpp"
+#include "mdp/dp/layout.hpp"
 
 #include <algorithm>
 #include <cmath>

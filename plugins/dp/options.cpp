@@ -4,7 +4,7 @@
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
-#include "mdp/plugins/dp.hpp"
+#include "mdp/dp/oracle.hpp"
 
 namespace mdp::dp {
 namespace {

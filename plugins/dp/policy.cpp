@@ -1,4 +1,4 @@
-#include "policy.hpp"
+#include "mdp/dp/policy.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -67,7 +67,7 @@ std::shared_ptr<const PolicyData> build_policy_data(const Problem& problem, cons
   std::atomic<bool> stopped{false};
   std::mutex progress_mu;
   parallel_for(count, outer, [&](std::size_t s, int w) {
-    if (hooks && hooks->stop && hooks->stop->load()) {
+    if (hooks && hooks->stop()) {
       stopped = true;
       return;
     }

@@ -1,4 +1,4 @@
-#include "policy_file.hpp"
+#include "mdp/dp/policy_file.hpp"
 
 #include <cstring>
 

@@ -1,4 +1,4 @@
-#include "slice_solver.hpp"
+#include "mdp/dp/slice_solver.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -6,9 +6,9 @@
 
 #include "mdp/error.hpp"
 #include "mdp/io.hpp"
-#include "mdp/plugins/dp.hpp"
-#include "policy.hpp"
-#include "policy_file.hpp"
+#include "mdp/dp/oracle.hpp"
+#include "mdp/dp/policy.hpp"
+#include "mdp/dp/policy_file.hpp"
 
 namespace mdp::dp {
 namespace {
@@ -32,7 +32,7 @@ class DpSolver final : public Solver {
     SolveResult res;
     auto data = build_policy_data(problem, options_, so.threads, &hooks);
     if (!data) {
-      res.interrupted = true;
+      res.status = hooks.stop.status();
       res.seconds = seconds_since(t0);
       return res;
     }

@@ -1,23 +1,20 @@
-#include "mdp/plugins/rl/train.hpp"
+#include "mdp/rl/train.hpp"
 
-#include <mutex>
+#include <fmt/format.h>
 
+#include "mdp/error.hpp"
 #include "mdp/io.hpp"
 
 namespace mdp::rl {
 
 SolveResult train_to_dir(const Problem& problem, const std::filesystem::path& dir, const TrainOptions& options) {
-  // Building a solver records into the problem's shared configuration document: one at a time.
-  static std::mutex config_mutex;
-  std::unique_ptr<Solver> solver;
-  std::string resolved;
-  {
-    std::lock_guard lock(config_mutex);
-    solver = problem.make_solver(options.solver);
-    resolved = problem.resolved_yaml();
-  }
+  if (!options.solver.empty() && options.solver != problem.solver_type())
+    throw Error(fmt::format("train: the problem was loaded for solver '{}', not '{}' (pass the type to Problem::load)",
+                            problem.solver_type(), options.solver));
+  // The problem is immutable: the solver is built from a private copy of its section, from any thread.
+  auto solver = problem.make_solver();
   std::filesystem::create_directories(dir);
-  write_atomic(dir / "resolved.yaml", resolved);
+  write_atomic(dir / "resolved.yaml", problem.resolved_yaml());
   SolveOptions o;
   o.seed = options.seed;
   o.out_dir = dir;

@@ -7,7 +7,7 @@
 #include <thread>
 
 #include "cabin_fixture.hpp"
-#include "fuzzy_engine.hpp"
+#include "mdp/controllers/fuzzy_engine.hpp"
 #include "mdp/io.hpp"
 
 namespace mdp::test {

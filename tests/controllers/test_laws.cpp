@@ -3,7 +3,7 @@
 #include <cmath>
 
 #include "cabin_fixture.hpp"
-#include "mdp/controllers.hpp"
+#include "mdp/controller_spec.hpp"
 
 namespace mdp::test {
 namespace {

@@ -3,7 +3,7 @@
 #include <filesystem>
 
 #include "cabin_fixture.hpp"
-#include "mdp/controllers.hpp"
+#include "mdp/controller_spec.hpp"
 #include "mdp/io.hpp"
 
 namespace mdp::test {

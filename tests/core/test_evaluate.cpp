@@ -11,7 +11,7 @@
 #include <stdexcept>
 #include <thread>
 
-#include "mdp/controllers.hpp"
+#include "mdp/controller_spec.hpp"
 #include "mdp/evaluate.hpp"
 #include "mdp/parallel.hpp"
 #include "mdp/plugins/all.hpp"

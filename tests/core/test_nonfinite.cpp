@@ -6,7 +6,7 @@
 
 #include <fmt/format.h>
 
-#include "mdp/controllers.hpp"
+#include "mdp/controller_spec.hpp"
 #include "mdp/evaluate.hpp"
 #include "mdp/plugins/all.hpp"
 #include "mdp/problem.hpp"

@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "mdp/controllers.hpp"
+#include "mdp/controller_spec.hpp"
 #include "mdp/evaluate.hpp"
 #include "mdp/plugins/all.hpp"
 #include "mdp/problem.hpp"

@@ -4,10 +4,10 @@
 
 #include <limits>
 
-#include "mdp/controllers.hpp"
+#include "mdp/controller_spec.hpp"
 #include "mdp/evaluate.hpp"
 #include "mdp/plugins/all.hpp"
-#include "mdp/plugins/dp.hpp"
+#include "mdp/dp/oracle.hpp"
 
 namespace mdp::dp {
 namespace {

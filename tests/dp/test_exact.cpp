@@ -1,7 +1,7 @@
 // DP against brute force on the tiny integrator (exact grid), and bounds on a non-aligned grid.
 #include <gtest/gtest.h>
 
-#include "mdp/plugins/dp.hpp"
+#include "mdp/dp/oracle.hpp"
 #include "tiny_problem.hpp"
 
 namespace mdp::dp {

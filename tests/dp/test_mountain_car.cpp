@@ -4,7 +4,7 @@
 
 #include "mdp/evaluate.hpp"
 #include "mdp/plugins/all.hpp"
-#include "mdp/plugins/dp.hpp"
+#include "mdp/dp/oracle.hpp"
 
 namespace mdp::dp {
 namespace {

@@ -4,10 +4,10 @@
 #include <filesystem>
 #include <fstream>
 
-#include "mdp/controllers.hpp"
+#include "mdp/controller_spec.hpp"
 #include "mdp/error.hpp"
 #include "mdp/io.hpp"
-#include "mdp/plugins/dp.hpp"
+#include "mdp/dp/oracle.hpp"
 #include "tiny_problem.hpp"
 
 namespace mdp::dp {
@@ -117,13 +117,13 @@ TEST_F(Solver, ConstantGridSolverStopsWhenAsked) {
   auto solver = p->make_solver("dynamic-programming");
   std::atomic<bool> stop{true};
   SolveHooks hooks;
-  hooks.stop = &stop;
+  hooks.stop = StopCondition(&stop);
   const auto res = solver->solve(*p, SolveOptions{}, hooks);
-  EXPECT_TRUE(res.interrupted);
+  EXPECT_EQ(res.status, SolveStatus::interrupted);
   EXPECT_FALSE(res.policy);
   stop = false;
   const auto ok = solver->solve(*p, SolveOptions{}, hooks);
-  EXPECT_FALSE(ok.interrupted);
+  EXPECT_EQ(ok.status, SolveStatus::completed);
   ASSERT_TRUE(ok.policy);
 }
 

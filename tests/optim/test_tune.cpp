@@ -8,7 +8,7 @@
 #include <filesystem>
 #include <thread>
 
-#include "mdp/controllers.hpp"
+#include "mdp/controller_spec.hpp"
 #include "mdp/evaluate.hpp"
 #include "mdp/io.hpp"
 #include "mdp/optim/tune.hpp"
@@ -111,7 +111,7 @@ TEST_F(TuneTest, EvaluationBudget) {
   for (long n : {2L, 9L, 31L}) {
     const auto r = optim::tune_controller(*problem, "commercial-et", small(n));
     EXPECT_EQ(r.evals, n);
-    EXPECT_EQ(r.stopped_by, "evaluations");
+    EXPECT_EQ(r.status, mdp::SolveStatus::evaluation_budget);
   }
   auto o = small(9);
   o.local = "none";
@@ -123,11 +123,11 @@ TEST_F(TuneTest, EvaluationBudget) {
 
 TEST_F(TuneTest, TimeBudget) {
   auto o = small(1000000);
-  o.max_seconds = 0.4;
+  o.stop = mdp::StopCondition(nullptr, 0.4);
   const auto t0 = std::chrono::steady_clock::now();
   const auto r = optim::tune_controller(*problem, "bang-bang-air", o);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  EXPECT_EQ(r.stopped_by, "time");
+  EXPECT_EQ(r.status, mdp::SolveStatus::time_budget);
   EXPECT_GT(r.evals, 1);
   // At most one evaluation (well under a second here, even under sanitizers) past the limit.
   const double per_eval = r.seconds / static_cast<double>(r.evals);
@@ -139,10 +139,10 @@ TEST_F(TuneTest, TimeBudget) {
 TEST_F(TuneTest, StopFlagReturnsTheBestSoFar) {
   std::atomic<bool> stop{true};
   auto o = small(50);
-  o.stop = &stop;
+  o.stop = mdp::StopCondition(&stop);
   const auto r = optim::tune_controller(*problem, "bang-bang-air", o);
   EXPECT_EQ(r.evals, 1);
-  EXPECT_EQ(r.stopped_by, "interrupted");
+  EXPECT_EQ(r.status, mdp::SolveStatus::interrupted);
   EXPECT_EQ(r.best.values(), r.defaults.values());
 }
 

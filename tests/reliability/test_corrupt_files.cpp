@@ -5,11 +5,11 @@
 // `mdp train --resume` as a user would hit it.
 #include <gtest/gtest.h>
 
-#include "mdp/controllers.hpp"
+#include "mdp/controller_spec.hpp"
 #include "mdp/io.hpp"
 #include "mdp/plugins/all.hpp"
-#include "mdp/plugins/rl/checkpoint.hpp"
-#include "mdp/plugins/rl/q_function.hpp"
+#include "mdp/rl/checkpoint.hpp"
+#include "mdp/rl/q_function.hpp"
 #include "mdp/rng.hpp"
 #include "process.hpp"
 

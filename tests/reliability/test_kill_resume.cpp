@@ -11,8 +11,8 @@
 
 #include "mdp/io.hpp"
 #include "mdp/plugins/all.hpp"
-#include "mdp/plugins/rl/checkpoint.hpp"
-#include "mdp/plugins/rl/q_function.hpp"
+#include "mdp/rl/checkpoint.hpp"
+#include "mdp/rl/q_function.hpp"
 #include "mdp/rng.hpp"
 #include "process.hpp"
 

@@ -11,11 +11,11 @@
 #include <stdexcept>
 
 #include "common.hpp"
-#include "mdp/controllers.hpp"
+#include "mdp/controller_spec.hpp"
 #include "mdp/io.hpp"
-#include "mdp/plugins/rl/checkpoint.hpp"
-#include "mdp/plugins/rl/td_learner.hpp"
-#include "mdp/plugins/rl/train.hpp"
+#include "mdp/rl/checkpoint.hpp"
+#include "mdp/rl/td_learner.hpp"
+#include "mdp/rl/train.hpp"
 
 namespace mdp::rl {
 namespace {
@@ -72,12 +72,12 @@ TEST_P(EverySolver, ResumeAfterStopAndAfterCrashIsByteIdentical) {
   train_to_dir(*p, full, o);
   std::atomic<bool> stop{false};
   auto s = o;
-  s.stop = &stop;
+  s.stop = mdp::StopCondition(&stop);
   s.progress = [&](long done, long, const std::string&) {
     if (done == 23) stop = true;
   };
   auto r = train_to_dir(*p, part, s);
-  EXPECT_TRUE(r.interrupted);
+  EXPECT_EQ(r.status, mdp::SolveStatus::interrupted);
   EXPECT_EQ(r.episodes, 23);
   auto c = o;
   c.resume = true;

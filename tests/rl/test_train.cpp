@@ -8,10 +8,10 @@
 #include <thread>
 
 #include "common.hpp"
-#include "mdp/controllers.hpp"
+#include "mdp/controller_spec.hpp"
 #include "mdp/io.hpp"
-#include "mdp/plugins/rl/checkpoint.hpp"
-#include "mdp/plugins/rl/train.hpp"
+#include "mdp/rl/checkpoint.hpp"
+#include "mdp/rl/train.hpp"
 
 namespace mdp::rl {
 namespace {
@@ -100,18 +100,18 @@ TEST(Train, ResumeAfterStopIsByteIdentical) {
   // Stop after episode 23: a checkpoint is written at the boundary and no policy.
   std::atomic<bool> stop{false};
   auto s = o;
-  s.stop = &stop;
+  s.stop = mdp::StopCondition(&stop);
   s.progress = [&](long done, long, const std::string&) {
     if (done == 23) stop = true;
   };
   auto r = train_to_dir(*p, part, s);
-  EXPECT_TRUE(r.interrupted);
+  EXPECT_EQ(r.status, mdp::SolveStatus::interrupted);
   EXPECT_EQ(r.episodes, 23);
   EXPECT_FALSE(std::filesystem::exists(part / "policy.bin"));
   auto c = o;
   c.resume = true;
   r = train_to_dir(*p, part, c);
-  EXPECT_FALSE(r.interrupted);
+  EXPECT_EQ(r.status, mdp::SolveStatus::completed);
   EXPECT_EQ(bytes(full / "policy.bin"), bytes(part / "policy.bin"));
   EXPECT_EQ(bytes(full / "learning_curve.csv"), bytes(part / "learning_curve.csv"));
 }

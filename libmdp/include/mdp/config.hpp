@@ -41,7 +41,10 @@ struct Override {
   bool used = false;
 };
 
-/// State shared by all nodes of one loaded document.
+/// State shared by all nodes of one loaded document. Reading a key records into it (what was
+/// asked, the resolved tree, which overrides were used); once `frozen`, any such write throws
+/// mdp::Error, so a document shared between threads (a loaded Problem's) is never written. Later
+/// builds read through ConfigNode::detached(), which records into a private copy.
 struct ConfigDocument {
   std::string file;                ///< as shown in messages
   std::filesystem::path base_dir;  ///< relative file names resolve against this
@@ -49,6 +52,9 @@ struct ConfigDocument {
   YAML::Node resolved = YAML::Node(YAML::NodeType::Map);  ///< every value used
   std::set<std::string> consumed;                         ///< full paths read
   std::set<std::string> list_paths;                       ///< paths read as lists (their elements resolve as sequences)
+  bool frozen = false;                                    ///< no more recording: writes throw
+  /// Throws mdp::Error naming `what` when frozen.
+  void check_writable(std::string_view what) const;
 };
 
 /// Limits on a problem document, checked before and while parsing so that hostile or broken input
@@ -76,12 +82,19 @@ class ConfigNode {
   const std::string& path() const { return path_; }
   std::string key_path(std::string_view key) const;
   const ConfigDocument& document() const { return *doc_; }
+  /// The same node over a private copy of its document (file, overrides, lists read): reading it
+  /// records there and never into this one, so a frozen, shared document can build again, from
+  /// any thread. The YAML tree itself is shared and only read.
+  ConfigNode detached() const;
   std::shared_ptr<ConfigDocument> shared_document() const { return doc_; }
   bool is_map() const;
   bool is_sequence() const;
   bool is_defined() const;
 
   bool has(std::string_view key) const;
+  /// The scalar text of a present key (overrides applied) without recording it: for choosing
+  /// between sections before one is read. Empty when absent or not a scalar.
+  std::optional<std::string> peek(std::string_view key) const;
   double number(std::string_view key, Range range = {}) const;
   double number(std::string_view key, double fallback, Range range = {}) const;
   std::int64_t integer(std::string_view key, Range range = {}) const;

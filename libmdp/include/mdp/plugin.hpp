@@ -13,6 +13,7 @@
 #include "mdp/params.hpp"
 #include "mdp/rng.hpp"
 #include "mdp/space.hpp"
+#include "mdp/stop.hpp"
 
 namespace mdp {
 
@@ -84,7 +85,7 @@ class Controller {
 /// Progress and hooks a solver reports through.
 struct SolveHooks {
   std::function<void(long done, long total, const std::string& status)> progress;
-  std::atomic<bool>* stop = nullptr;  ///< set by Ctrl-C: checkpoint and return
+  StopCondition stop;  ///< Ctrl-C and/or a deadline: checkpoint and return with its status
 };
 
 struct SolveOptions {
@@ -96,9 +97,16 @@ struct SolveOptions {
   int threads = 1;  ///< threads a solver may use internally
 };
 
+/// A change in a solver's own schedule worth marking on its learning curve (an exploration switch,
+/// a step-size change), at the episode where it takes effect.
+struct ScheduleEvent {
+  long episode = 0;
+  std::string label;  ///< e.g. "ε 0.1 → 0.01"
+};
+
 struct SolveResult {
   std::unique_ptr<Controller> policy;
-  bool interrupted = false;
+  SolveStatus status = SolveStatus::completed;
   long episodes = 0;  ///< episodes (or evaluations) done
   long env_steps = 0;
   double seconds = 0.0;
@@ -110,6 +118,8 @@ class Solver {
  public:
   virtual ~Solver() = default;
   virtual ParameterSet parameters() const { return {}; }
+  /// The schedule events a solve with these settings passes through (empty: none).
+  virtual std::vector<ScheduleEvent> schedule() const { return {}; }
   virtual SolveResult solve(const Problem& problem, const SolveOptions& options, const SolveHooks& hooks) = 0;
 };
 

@@ -14,6 +14,7 @@
 #include "mdp/config.hpp"
 #include "mdp/plugin.hpp"
 #include "mdp/registry.hpp"
+#include "mdp/report_spec.hpp"
 #include "mdp/rng.hpp"
 #include "mdp/space.hpp"
 
@@ -65,12 +66,18 @@ struct ScenarioSetSpec {
 class Problem {
  public:
   /// Loads a problem file. Throws ConfigError naming FILE:LINE:COL and key on any bad input.
+  /// `solver_type`, when given and not the file's, replaces the solver section with one of that
+  /// type that reads its keys from `--set solver.*` overrides only (`mdp train --solver TYPE`).
+  /// Loading records every value used into the configuration document, then freezes it: the
+  /// problem is immutable and may be shared by threads.
   static std::shared_ptr<const Problem> load(const std::filesystem::path& file, Registry& registry,
-                                             std::vector<Override> overrides = {});
+                                             std::vector<Override> overrides = {},
+                                             const std::string& solver_type = {});
   /// Same, from text (tests, fuzzing). `base_dir` resolves relative file names.
   static std::shared_ptr<const Problem> load_string(const std::string& text, const std::string& display_name,
                                                     Registry& registry, std::vector<Override> overrides = {},
-                                                    std::filesystem::path base_dir = {});
+                                                    std::filesystem::path base_dir = {},
+                                                    const std::string& solver_type = {});
 
   const std::string& name() const { return name_; }
   const std::filesystem::path& source_file() const { return source_file_; }
@@ -105,12 +112,20 @@ class Problem {
   /// Named controllers declared in the problem (e.g. "bang-bang-air").
   std::vector<std::string> controller_names() const;
   std::unique_ptr<Controller> make_named_controller(const std::string& name) const;
-  /// The solver section (or `type_override` with an empty section).
-  std::unique_ptr<Solver> make_solver(const std::string& type_override = {}) const;
-  std::string solver_type() const;
+  /// A new controller / solver built from a private copy of its section (ConfigNode::detached):
+  /// safe from any thread; nothing is recorded into the problem.
+  /// The solver of the file's section (or of the type given to load()).
+  std::unique_ptr<Solver> make_solver() const;
+  /// A solver of `type` (the file's own section when it is that type; else an empty section that
+  /// reads `--set solver.*` only, and which the problem's resolved configuration does not show:
+  /// to record it, pass the type to load()).
+  std::unique_ptr<Solver> make_solver(const std::string& type) const;
+  const std::string& solver_type() const { return solver_type_; }
   /// Resolved configuration: every value the problem and its plugins used, defaults included.
   std::string resolved_yaml() const;
   const ConfigDocument& config() const { return *doc_; }
+  /// What reports of this problem show (the `report:` section, or defaults).
+  const ReportSpec& report() const { return report_; }
 
   // --- episodes -----------------------------------------------------------------------------
   Episode make_episode(std::uint64_t seed = 0) const;
@@ -126,7 +141,8 @@ class Problem {
 
  private:
   Problem() = default;
-  static std::shared_ptr<const Problem> build(ConfigNode root, Registry& registry);
+  static std::shared_ptr<const Problem> build(ConfigNode root, Registry& registry, const std::string& solver_type);
+  void read_solver(const ConfigNode& root, const std::string& type_override);
   void draw_scenarios(std::vector<std::vector<double>>& out, const ScenarioSetSpec& spec) const;
   [[noreturn]] void non_finite(const Episode& ep, const char* what, const std::string& name, double v) const;
 
@@ -153,6 +169,8 @@ class Problem {
   std::uint64_t space_hash_ = 0;
   std::vector<std::pair<std::string, ConfigNode>> controller_nodes_;
   std::optional<ConfigNode> solver_node_;
+  ReportSpec report_;
+  std::string solver_type_;  ///< empty: no solver section
   std::shared_ptr<ConfigDocument> doc_;
   Registry* registry_ = nullptr;
 };

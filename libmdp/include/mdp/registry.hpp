@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <functional>
 #include <map>
+#include <set>
 #include <memory>
 #include <string>
 #include <vector>
@@ -65,6 +66,9 @@ class Registry {
   bool has_solver(const std::string& name) const { return solvers_.count(name) > 0; }
 
   /// dlopen()s a plugin library and calls its `extern "C" void mdp_register_plugins(mdp::Registry&)`.
+  /// Idempotent: a library already loaded into this registry (by any path to the same file) is
+  /// not registered again, so a problem naming it may be loaded any number of times. It writes
+  /// the registry: not concurrently with other use of it.
   void load_library(const std::filesystem::path& file);
 
   /// Kind -> (name -> description), for `mdp list`.
@@ -73,6 +77,7 @@ class Registry {
  private:
   // Declared first so it is destroyed last: factories may hold code from these libraries.
   std::vector<std::shared_ptr<void>> libraries_;  ///< keeps dlopen handles alive
+  std::set<std::filesystem::path> loaded_paths_;  ///< canonical paths of the libraries loaded
   std::map<std::string, Entry<ModelFactory<Transition>>> transitions_;
   std::map<std::string, Entry<ModelFactory<Reward>>> rewards_;
   std::map<std::string, Entry<ModelFactory<Sensor>>> sensors_;

@@ -1,5 +1,5 @@
 // Registers the cabin module's plugins.
-#include "mdp/plugins/cabin.hpp"
+#include "mdp/cabin/register.hpp"
 
 #include "mdp/cabin/comfort_reward.hpp"
 #include "mdp/cabin/et_sensor.hpp"

@@ -12,7 +12,7 @@
 
 #include "mdp/parallel.hpp"
 #include "mdp/plugins/all.hpp"
-#include "mdp/plugins/dp.hpp"
+#include "mdp/dp/oracle.hpp"
 
 namespace {
 // CPU seconds of this process (all threads): on a shared machine wall time says little.

@@ -36,11 +36,11 @@ struct EquivalentTemperatureModel {
   /// Occupant air speed (m/s) for a vent flow (l/s).
   [[nodiscard]] double air_speed(double vent_flow_lps) const noexcept { return vent_flow_lps * flow_to_air_speed; }
 
-  /// Throws std::invalid_argument unless clothing_clo >= 0, flow_to_air_speed >= 0,
+  /// Throws mdp::Error unless clothing_clo >= 0, flow_to_air_speed >= 0,
   /// threshold >= 0 and all are finite.
   void validate() const;
 
-  /// Element-wise T_e over equal-length spans (throws std::invalid_argument on a size mismatch).
+  /// Element-wise T_e over equal-length spans (throws mdp::Error on a size mismatch).
   void evaluate(std::span<const double> t_air, std::span<const double> t_radiant, std::span<const double> vent_flow_lps,
                 std::span<double> out) const;
 };

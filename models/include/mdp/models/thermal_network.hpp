@@ -122,7 +122,7 @@ struct Matrix {
 ///
 ///   Q_h,p = I_p (T_i,p - T_ret) - (1 - A_r,p) I_p (T_fresh - T_ret).
 ///
-/// Construction validates the spec and throws std::invalid_argument naming the
+/// Construction validates the spec and throws mdp::Error naming the
 /// offending node/edge/port: empty or duplicate names, unknown nodes, C <= 0,
 /// negative or non-finite conductances, self loops, edges between two boundary
 /// nodes, sources or ports on boundary nodes, no boundary node, and any dynamic
@@ -138,7 +138,7 @@ class ThermalNetwork {
   [[nodiscard]] std::size_t boundary_node_count() const noexcept;
   [[nodiscard]] std::size_t port_count() const noexcept;
 
-  /// Index lookups; the throwing versions throw std::invalid_argument.
+  /// Index lookups; the throwing versions throw mdp::Error.
   [[nodiscard]] std::optional<std::size_t> find_dynamic_index(std::string_view name) const;
   [[nodiscard]] std::optional<std::size_t> find_boundary_index(std::string_view name) const;
   [[nodiscard]] std::optional<std::size_t> find_port_index(std::string_view name) const;
@@ -173,7 +173,7 @@ class ThermalNetwork {
   /// Unchecked, allocation-free variant of heat_pump_power.
   [[nodiscard]] double heat_pump_power_unchecked(std::size_t port, const double* x, const Inputs& u) const noexcept;
 
-  /// Throws std::invalid_argument if sizes/values of x or u do not fit this network.
+  /// Throws mdp::Error if sizes/values of x or u do not fit this network.
   void check_inputs(const Inputs& u) const;
   void check_state(std::span<const double> x) const;
 

@@ -14,6 +14,7 @@
 #include "mdp/params.hpp"
 #include "mdp/plugin.hpp"
 #include "mdp/problem.hpp"
+#include "mdp/stop.hpp"
 
 namespace mdp::optim {
 
@@ -21,7 +22,6 @@ struct TuneOptions {
   std::string global = "GN_CRS2_LM";  ///< NLopt derivative-free global algorithm (GN_*), or "none"
   std::string local = "LN_SBPLX";     ///< NLopt derivative-free local algorithm (LN_*), or "none"
   long max_evals = 600;               ///< objective evaluations in all, the defaults' included
-  double max_seconds = 0.0;           ///< wall-clock budget; 0: none (with it, results depend on speed)
   double global_share = 0.6;          ///< share of max_evals the global stage may use
   double local_step = 0.1;            ///< local stage's initial step, as a fraction of each range
   std::uint64_t seed = 1;             ///< NLopt's generator (CRS2, ESCH, ISRES, ... are randomised)
@@ -30,7 +30,7 @@ struct TuneOptions {
   std::vector<std::string> fixed;     ///< parameters held at their starting values
   /// Called after every evaluation (from the tuning thread).
   std::function<void(long evals, long max_evals, double best)> progress;
-  const std::atomic<bool>* stop = nullptr;  ///< when set: stop and return the best so far
+  StopCondition stop;  ///< Ctrl-C and/or a deadline (with one, results depend on speed): return the best so far
 };
 
 struct TuneResult {
@@ -43,7 +43,7 @@ struct TuneResult {
   long train_scenarios = 0;   ///< training scenarios each evaluation ran
   long env_steps = 0;         ///< environment steps simulated
   double seconds = 0.0;
-  std::string stopped_by;  ///< "evaluations", "time", "converged", "interrupted" or "nothing to tune"
+  SolveStatus status = SolveStatus::completed;  ///< evaluation/time budget, converged, interrupted, nothing_to_do
 };
 
 /// Tunes the named controller of `problem`.

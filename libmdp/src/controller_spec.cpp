@@ -1,4 +1,4 @@
-#include "mdp/controllers.hpp"
+#include "mdp/controller_spec.hpp"
 
 #include <cmath>
 

@@ -8,7 +8,6 @@
 #include <vector>
 
 #include "mdp/config.hpp"
-#include "mdp/params.hpp"
 #include "mdp/plugin.hpp"
 #include "mdp/problem.hpp"
 
@@ -51,27 +50,6 @@ class HvacIo {
   std::size_t fixed_flap_ = 0;           ///< component for fresh/half/full
   std::vector<std::size_t> components_;  ///< scratch, one per action dimension
   double flow_min_ = 0, flow_max_ = 0, vent_min_ = 0, vent_max_ = 0;
-};
-
-/// Named, bounded parameters with their current values; set() clamps and rounds.
-class ParamTable {
- public:
-  /// Adds a parameter whose default the YAML key `name` may override (checked against bounds).
-  std::size_t add(const ConfigNode& node, const std::string& name, double fallback, double min, double max,
-                  const std::string& description);
-  /// Adds a parameter without a YAML key (default given by the caller).
-  std::size_t add_fixed_default(const std::string& name, double value, double min, double max,
-                                const std::string& description);
-  double operator[](std::size_t i) const { return values_[i]; }
-  double& operator[](std::size_t i) { return values_[i]; }
-  ParameterSet set() const;
-  /// Clamps each value to its bounds; throws Error when the count differs.
-  void assign(std::span<const double> v);
-  std::size_t size() const { return spec_.size(); }
-
- private:
-  std::vector<Parameter> spec_;
-  std::vector<double> values_;
 };
 
 }  // namespace mdp::controllers

@@ -6,7 +6,7 @@
 #include <memory>
 
 #include "mdp/plugin.hpp"
-#include "mdp/plugins/dp.hpp"
+#include "mdp/dp/oracle.hpp"
 
 namespace mdp::dp {
 

@@ -3,9 +3,9 @@
 // `mdp sweep` run several of these on parallel threads. Trainings share nothing mutable (each has
 // its own solver, generators, weights and folder) and each is deterministic given its seed.
 //
-// Thread safety: building a solver reads the problem's configuration document, which records what
-// was read; train_to_dir serialises that step (and the resolved.yaml snapshot) with a mutex, so
-// several trainings may share one const Problem. Give each training its own `dir`, and pass
+// Thread safety: the Problem is immutable (its configuration document is frozen once loaded) and the
+// solver is built from a private copy of its section, so several trainings may share one const
+// Problem with no lock. Give each training its own `dir`, and pass
 // `threads = 1` when running trainings side by side (the evaluator otherwise uses all cores).
 #include <atomic>
 #include <cstdint>
@@ -19,13 +19,13 @@
 namespace mdp::rl {
 
 struct TrainOptions {
-  std::string solver;  ///< solver type; empty: the problem's `solver:` section
+  std::string solver;  ///< expected solver type (empty: any); the problem's own, see Problem::load
   std::uint64_t seed = 1;
-  long eval_every = 0;                ///< 0: solver.eval_every, else episodes / 50
-  long checkpoint_every = 0;          ///< 0: no periodic checkpoints (Ctrl-C still writes one)
-  bool resume = false;                ///< continue from DIR/checkpoint.bin when it exists
-  int threads = 1;                    ///< threads for evaluating the learning curve (<= 0: all cores)
-  std::atomic<bool>* stop = nullptr;  ///< when set: checkpoint at the next episode boundary and return
+  long eval_every = 0;        ///< 0: solver.eval_every, else episodes / 50
+  long checkpoint_every = 0;  ///< 0: no periodic checkpoints (Ctrl-C still writes one)
+  bool resume = false;        ///< continue from DIR/checkpoint.bin when it exists
+  int threads = 1;            ///< threads for evaluating the learning curve (<= 0: all cores)
+  StopCondition stop;         ///< when it fires: checkpoint at the next episode boundary and return
   std::function<void(long done, long total, const std::string& status)> progress;
 };
 
@@ -33,7 +33,7 @@ struct TrainOptions {
 /// wall_seconds per curve row: training-thread CPU and wall time summed over resumed segments),
 /// DIR/policy.bin (unless stopped) and DIR/checkpoint.bin (every checkpoint_every episodes and when
 /// stopped). Any registered tile-coded learning solver: sarsa-lambda, q-lambda, expected-sarsa,
-/// true-online-sarsa (see mdp/plugins/rl/training.hpp). Throws mdp::Error on bad
+/// true-online-sarsa (see mdp/rl/training.hpp). Throws mdp::Error on bad
 /// input, mdp::NumericError when learning diverges (no non-finite weights are ever written).
 SolveResult train_to_dir(const Problem& problem, const std::filesystem::path& dir, const TrainOptions& options);
 

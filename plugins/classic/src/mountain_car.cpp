@@ -6,7 +6,7 @@
 
 #include <fmt/format.h>
 
-#include "mdp/plugins/classic.hpp"
+#include "mdp/classic/register.hpp"
 #include "mdp/registry.hpp"
 
 namespace mdp::classic {

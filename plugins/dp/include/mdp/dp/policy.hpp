@@ -9,9 +9,9 @@
 #include <span>
 #include <vector>
 
-#include "layout.hpp"
+#include "mdp/dp/layout.hpp"
 #include "mdp/plugin.hpp"
-#include "slice_solver.hpp"
+#include "mdp/dp/slice_solver.hpp"
 
 namespace mdp::dp {
 

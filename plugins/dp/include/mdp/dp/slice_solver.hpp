@@ -7,7 +7,7 @@
 #include <span>
 #include <vector>
 
-#include "layout.hpp"
+#include "mdp/dp/layout.hpp"
 
 namespace mdp::dp {
 

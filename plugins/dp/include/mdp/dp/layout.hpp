@@ -8,7 +8,7 @@
 #include <span>
 #include <vector>
 
-#include "mdp/plugins/dp.hpp"
+#include "mdp/dp/oracle.hpp"
 #include "mdp/problem.hpp"
 
 namespace mdp::dp {

@@ -1,0 +1,66 @@
+#pragma once
+// What a report of a problem (`mdp compare`) shows: the KPI columns of the table, the figure the
+// rows are ranked by, the learning-curve panels, trajectory plots (start states, signal, a shaded
+// band) and a trade-off front. Read from the problem file's optional `report:` section, so the
+// generic program carries no problem's names; without a section the defaults suit any problem.
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace mdp {
+
+class ConfigNode;
+class Problem;
+
+/// An evaluation figure (mean_reward, return, steps, r_<term> or a metric) with its label.
+struct ReportFigure {
+  std::string figure;
+  std::string label;
+  double scale = 1.0;  ///< shown value = scale × figure (e.g. 100 for a percentage)
+};
+
+/// One trajectory plot: a signal against time from one start state, for each reported controller.
+struct TrajectoryPlot {
+  enum class TimeAxis { steps, seconds, minutes };
+  std::string name;           ///< file name under plots/
+  std::string title;          ///< "{VAR}" stands for the start value of state variable VAR
+  std::vector<double> start;  ///< the whole start state; empty: the first test scenario
+  std::string signal;         ///< state variable, action, info, reward info, r_<term> or reward
+  std::string label;          ///< y axis
+  TimeAxis time = TimeAxis::seconds;
+  std::optional<std::array<double, 2>> band;  ///< shaded [low, high] (e.g. a comfort band)
+};
+
+/// Learners trained along one configuration key, plotted as two figures against each other with
+/// the other rows as labelled points (the energy-comfort front of `mdp compare --front`).
+struct FrontSpec {
+  std::string key;             ///< the configuration key swept, e.g. reward.energy_weight
+  std::vector<double> values;  ///< its values
+  bool log_labels = false;     ///< label points 10^{log10 value} (values given by logspace)
+  ReportFigure x, y;
+  std::string title;
+  std::string points_title;  ///< legend entry of the learners' points
+};
+
+struct ReportSpec {
+  /// Rows are sorted (worst first) and families' best rows chosen by this figure; higher is better.
+  std::string rank_by = "mean_reward";
+  /// KPI columns of the results table; empty: every figure as mean ± CI in a text table.
+  std::vector<ReportFigure> table;
+  /// A paragraph under the table's heading (e.g. how the figures relate to a paper's).
+  std::string note;
+  /// Panels of the learning-curve plot (default: rank_by).
+  std::vector<ReportFigure> learning_curve;
+  /// Default: one plot of the first state variable from the first test scenario.
+  std::vector<TrajectoryPlot> trajectories;
+  std::optional<FrontSpec> front;
+};
+
+/// Reads a `report:` section (an empty view when absent: the defaults) strictly: every name is
+/// checked against `problem` (figures, state variables, signals), errors are FILE:LINE:COL. A band
+/// may be given as numbers or as `band_from: key.path`, a pair of numbers the problem has already
+/// read (e.g. reward.comfort_band), so a --set of that key moves the band too.
+ReportSpec read_report_spec(const ConfigNode& section, const Problem& problem);
+
+}  // namespace mdp
