@@ -1,5 +1,5 @@
 # libmdp physics models: lumped RC thermal network + comfort metrics.
-# Depends only on Eigen3 and Boost (header-only Boost.Graph).
+# Depends only on Eigen3, Boost (header-only Boost.Graph) and libmdp's header-only mdp/error.hpp.
 if(NOT TARGET Eigen3::Eigen)
   find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 endif()
@@ -23,6 +23,8 @@ target_include_directories(mdp_models PUBLIC
 )
 # Public headers include neither Eigen nor Boost; Eigen stays PUBLIC for users that want it.
 target_link_libraries(mdp_models PUBLIC Eigen3::Eigen PRIVATE Boost::headers $<BUILD_INTERFACE:mdp_warnings>)
+# The models throw mdp::Error; mdp/error.hpp is header-only, so the core's headers suffice (no link to libmdp).
+target_include_directories(mdp_models PRIVATE $<TARGET_PROPERTY:mdp_core,INTERFACE_INCLUDE_DIRECTORIES>)
 
 include(GNUInstallDirs)
 install(TARGETS mdp_models EXPORT libmdpTargets

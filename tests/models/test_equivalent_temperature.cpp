@@ -4,7 +4,7 @@
 
 #include <array>
 #include <cmath>
-#include <stdexcept>
+#include "mdp/error.hpp"
 
 namespace {
 
@@ -49,7 +49,7 @@ TEST(EquivalentTemperature, ParametersAreHonoured) {
   EXPECT_DOUBLE_EQ(et(20.0, 30.0, 2.0), 25.0);  // 0.1 m/s -> first branch
   EXPECT_NO_THROW(et.validate());
   et.clothing_clo = -1.0;
-  EXPECT_THROW(et.validate(), std::invalid_argument);
+  EXPECT_THROW(et.validate(), mdp::Error);
 }
 
 TEST(EquivalentTemperature, EvaluateOverSpans) {
@@ -59,7 +59,7 @@ TEST(EquivalentTemperature, EvaluateOverSpans) {
   et.evaluate(ta, tr, v, out);
   for (std::size_t i = 0; i < 3; ++i) EXPECT_DOUBLE_EQ(out[i], et(ta[i], tr[i], v[i]));
   std::array<double, 2> small{};
-  EXPECT_THROW(et.evaluate(ta, tr, v, small), std::invalid_argument);
+  EXPECT_THROW(et.evaluate(ta, tr, v, small), mdp::Error);
 }
 
 }  // namespace

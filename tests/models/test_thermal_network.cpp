@@ -9,9 +9,9 @@
 #include <cmath>
 #include <cstdio>
 #include <random>
-#include <stdexcept>
 #include <string>
 #include <vector>
+#include "mdp/error.hpp"
 
 namespace {
 
@@ -60,7 +60,8 @@ TEST(ThermalNetwork, CountsAndLookup) {
   EXPECT_EQ(net.boundary_index("ambient"), 0u);
   EXPECT_EQ(net.port_index("vent"), 0u);
   EXPECT_FALSE(net.find_dynamic_index("ambient").has_value());
-  EXPECT_THROW((void)net.dynamic_index("nope"), std::invalid_argument);
+  EXPECT_THROW((void)net.dynamic_index("nope"), mdp::Error);
+  EXPECT_THROW((void)net.dynamic_node_name(net.dynamic_node_count()), mdp::Error);  // not std::out_of_range
   EXPECT_EQ(net.dynamic_node_name(1), "mass");
   EXPECT_DOUBLE_EQ(net.capacity(0), kCc);
 }
@@ -392,8 +393,8 @@ ThermalNetworkSpec valid_spec() {
 void expect_invalid(ThermalNetworkSpec s, const std::string& needle) {
   try {
     const ThermalNetwork net(std::move(s));
-    ADD_FAILURE() << "expected std::invalid_argument mentioning '" << needle << "'";
-  } catch (const std::invalid_argument& e) {
+    ADD_FAILURE() << "expected mdp::Error mentioning '" << needle << "'";
+  } catch (const mdp::Error& e) {
     EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
   }
 }
@@ -479,21 +480,21 @@ TEST(ThermalNetworkValidation, BadInputsThrow) {
   const ThermalNetwork net = paper_cabin();
   const std::array<double, 2> x{20.0, 20.0};
   const std::array<double, 1> bad_flow{-1.0};
-  EXPECT_THROW((void)net.A(bad_flow), std::invalid_argument);
+  EXPECT_THROW((void)net.A(bad_flow), mdp::Error);
   const std::array<double, 2> two_flows{1.0, 2.0};
-  EXPECT_THROW((void)net.A(two_flows), std::invalid_argument);
+  EXPECT_THROW((void)net.A(two_flows), mdp::Error);
   const PaperInputs bad_ar(20.0, 1.0, 10.0, 1.5);
-  EXPECT_THROW((void)net.heat_pump_power(0, x, bad_ar.view()), std::invalid_argument);
+  EXPECT_THROW((void)net.heat_pump_power(0, x, bad_ar.view()), mdp::Error);
   const PaperInputs ok(20.0, 1.0, 10.0, 0.5);
-  EXPECT_THROW((void)net.heat_pump_power(3, x, ok.view()), std::invalid_argument);
+  EXPECT_THROW((void)net.heat_pump_power(3, x, ok.view()), mdp::Error);
   const std::array<double, 1> x_short{20.0};
-  EXPECT_THROW((void)net.derivative(x_short, ok.view()), std::invalid_argument);
-  EXPECT_THROW(ZohStepper(net, 0.0, {{1.0}}), std::invalid_argument);
-  EXPECT_THROW(ZohStepper(net, 1.0, {}), std::invalid_argument);
+  EXPECT_THROW((void)net.derivative(x_short, ok.view()), mdp::Error);
+  EXPECT_THROW(ZohStepper(net, 0.0, {{1.0}}), mdp::Error);
+  EXPECT_THROW(ZohStepper(net, 1.0, {}), mdp::Error);
   const ZohStepper zoh(net, 1.0, {{1.0}});
   const std::array<double, 1> missing{2.0};
   EXPECT_FALSE(zoh.find_flow_index(missing).has_value());
-  EXPECT_THROW((void)zoh.flow_index(missing), std::invalid_argument);
+  EXPECT_THROW((void)zoh.flow_index(missing), mdp::Error);
 }
 
 }  // namespace
