@@ -176,7 +176,8 @@ std::shared_ptr<const Problem> Problem::build(ConfigNode root, Registry& registr
     s.signal = m.string("signal");
     s.scale = m.number("scale", 1.0);
     s.unit = m.string("unit", "");
-    auto find_in = [&](const std::vector<std::string>& names, int src) {
+    using Src = MetricSpec::Source;
+    auto find_in = [&](const std::vector<std::string>& names, Src src) {
       for (std::size_t i = 0; i < names.size(); ++i)
         if (names[i] == s.signal) {
           s.source = src;
@@ -188,9 +189,10 @@ std::shared_ptr<const Problem> Problem::build(ConfigNode root, Registry& registr
     std::vector<std::string> terms;
     for (const auto& t : p->term_names_) terms.push_back("r_" + t);
     if (!(s.signal == "reward"
-              ? (s.source = 5, true)
-              : find_in(p->state_.names(), 0) || find_in(p->actions_.names(), 1) || find_in(p->info_names_, 2) ||
-                    find_in(p->reward_info_names_, 3) || find_in(terms, 4)))
+              ? (s.source = Src::reward, true)
+              : find_in(p->state_.names(), Src::state) || find_in(p->actions_.names(), Src::action) ||
+                    find_in(p->info_names_, Src::info) || find_in(p->reward_info_names_, Src::reward_info) ||
+                    find_in(terms, Src::term)))
       m.fail("signal",
              fmt::format("unknown signal '{}' (state, action, info, reward info, r_<term> or reward)", s.signal));
     m.finish();
@@ -395,20 +397,16 @@ Observation Problem::observe(Episode& ep) const {
 }
 
 double Problem::signal(const Episode& ep, const MetricSpec& m) const {
+  using Src = MetricSpec::Source;
   switch (m.source) {
-    case 0:
-      return ep.x[m.index];
-    case 1:
-      return ep.action[m.index];
-    case 2:
-      return ep.info[m.index];
-    case 3:
-      return ep.reward_info[m.index];
-    case 4:
-      return ep.terms[m.index];
-    default:
-      return ep.reward;
+    case Src::state: return ep.x[m.index];
+    case Src::action: return ep.action[m.index];
+    case Src::info: return ep.info[m.index];
+    case Src::reward_info: return ep.reward_info[m.index];
+    case Src::term: return ep.terms[m.index];
+    case Src::reward: return ep.reward;
   }
+  return ep.reward;
 }
 
 }  // namespace mdp

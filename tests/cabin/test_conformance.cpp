@@ -27,9 +27,15 @@ std::vector<std::string> example_problems() {
 
 bool needs_plugin_library(const std::string& file) { return static_cast<bool>(YAML::LoadFile(file)["plugins"]); }
 
+/// The example plugin is built with the tree (MDP_FAN_NOISE), wherever this build folder is.
+std::vector<std::string> plugin_sets(const std::string& file) {
+  if (!needs_plugin_library(file)) return {};
+  return {fmt::format("plugins=[{}]", MDP_FAN_NOISE)};
+}
+
 // All test scenarios with seeded random actions, as CSV-like text.
 std::string trajectories(const std::string& file, std::uint64_t seed) {
-  auto P = load(file);
+  auto P = load(file, plugin_sets(file));
   std::string out;
   auto ep = P->make_episode(seed);
   for (std::size_t sc = 0; sc < P->test_scenarios().size(); ++sc) {
@@ -56,15 +62,13 @@ std::string trajectories(const std::string& file, std::uint64_t seed) {
 class ExampleProblem : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(ExampleProblem, SameSeedGivesIdenticalTrajectories) {
-  if (needs_plugin_library(GetParam())) GTEST_SKIP() << "needs an out-of-tree plugin library";
   const auto a = trajectories(GetParam(), 42), b = trajectories(GetParam(), 42);
   EXPECT_FALSE(a.empty());
   EXPECT_TRUE(a == b) << GetParam();
 }
 
 TEST_P(ExampleProblem, RandomActionsStayLegalAndFinite) {
-  if (needs_plugin_library(GetParam())) GTEST_SKIP() << "needs an out-of-tree plugin library";
-  auto P = load(GetParam());
+  auto P = load(GetParam(), plugin_sets(GetParam()));
   const std::uint64_t seed = 2024;
   mdp::Rng rng(seed), starts(seed + 1);
   auto ep = P->make_episode(seed);

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 
 #include <fmt/format.h>
 
@@ -56,5 +58,28 @@ TEST(OutOfTreePlugin, FanNoisePenaltyChangesRewardsByItsAmount) {
       ASSERT_EQ(a.x, b.x);
     }
   }
+  fs::remove_all(tmp);
+}
+
+// find_package(libmdp) gives the plugin modules too: a program linking libmdp::plugins builds against
+// the installed package and finds every bundled plugin.
+TEST(InstalledPackage, ExportsEveryModule) {
+  if (std::getenv("MDP_SANITIZED")) GTEST_SKIP() << "the installed-package build is checked in the plain build";
+  const fs::path tmp = fs::temp_directory_path() / fmt::format("mdp-consumer-test-{}", ::getpid());
+  fs::remove_all(tmp);
+  fs::create_directories(tmp);
+  const std::string steps = fmt::format(
+      "'{0}' --install '{1}' --prefix '{2}/prefix' > '{2}/install.log' 2>&1 && "
+      "'{0}' -S '{3}/tests/plugin/consumer' -B '{2}/b' -DCMAKE_PREFIX_PATH='{2}/prefix' -DCMAKE_BUILD_TYPE=Release "
+      "> '{2}/configure.log' 2>&1 && '{0}' --build '{2}/b' > '{2}/build.log' 2>&1 && "
+      "'{2}/b/mdp_consumer' '{3}/examples/cabin/paper.yaml' > '{2}/run.log' 2>&1",
+      MDP_CMAKE, MDP_BUILD_DIR, tmp.string(), MDP_SOURCE_DIR);
+  ASSERT_EQ(std::system(steps.c_str()), 0) << "see the logs in " << tmp;
+  std::ifstream in(tmp / "run.log");
+  const std::string out((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  for (const char* line : {"solver sarsa-lambda", "solver q-lambda", "solver dynamic-programming", "solver nlopt-tune",
+                           "transition thermal-network", "transition mountain-car", "controller fuzzy",
+                           "problem cabin-paper solver sarsa-lambda"})
+    EXPECT_NE(out.find(line), std::string::npos) << line << " not in:\n" << out;
   fs::remove_all(tmp);
 }

@@ -53,9 +53,10 @@ struct MetricSpec {
   std::string signal;
   double scale = 1.0;
   std::string unit;
-  // resolved reference into an Episode
-  int source = 0;  ///< 0 state(end of step) 1 action 2 info 3 reward_info 4 term 5 reward
-  std::size_t index = 0;
+  /// Where the signal lives in an Episode after a step.
+  enum class Source { state, action, info, reward_info, term, reward };
+  Source source = Source::state;  ///< state: at the end of the step
+  std::size_t index = 0;          ///< into that vector (unused for reward)
 };
 
 struct ScenarioSetSpec {

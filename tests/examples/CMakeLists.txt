@@ -1,0 +1,11 @@
+# Every example works after the README's build, as a new user would run it (the `mdp` binary).
+add_executable(test_examples test_examples.cpp)
+target_include_directories(test_examples PRIVATE ${PROJECT_SOURCE_DIR}/tests/app)
+target_link_libraries(test_examples PRIVATE GTest::gtest_main)
+add_dependencies(test_examples mdp)
+if(TARGET mdp_fan_noise)
+  add_dependencies(test_examples mdp_fan_noise)
+endif()
+target_compile_definitions(test_examples PRIVATE MDP_SOURCE_DIR="${PROJECT_SOURCE_DIR}" MDP_BINARY="$<TARGET_FILE:mdp>"
+  MDP_FAN_NOISE="$<$<TARGET_EXISTS:mdp_fan_noise>:$<TARGET_FILE:mdp_fan_noise>>")
+gtest_discover_tests(test_examples DISCOVERY_TIMEOUT 60 PROPERTIES LABELS threaded TIMEOUT 900)
