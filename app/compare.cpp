@@ -17,7 +17,7 @@
 #include "mdp/optim/tune.hpp"
 #include "mdp/parallel.hpp"
 #include "mdp/plugins/dp.hpp"
-#include "mdp/plugins/rl/sarsa.hpp"
+#include "mdp/rl/learning_config.hpp"
 #include "mdp/plugins/rl/train.hpp"
 #include "mdp/progress.hpp"
 #include "numeric_csv.hpp"
@@ -519,7 +519,7 @@ void run_compare(Context& ctx, const CompareOptions& o) {
     const int ecol = c0.col("epsilon");
     try {
       const auto sn = P->config().resolved["solver"];
-      rl::SarsaConfig sc;
+      rl::LearningConfig sc;
       if (sn && sn["episodes"]) {
         sc.episodes = sn["episodes"].as<long>();
         if (sn["epsilon_until"]) sc.epsilon_until = sn["epsilon_until"].as<double>();

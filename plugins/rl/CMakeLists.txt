@@ -1,7 +1,7 @@
-add_library(mdp_rl register.cpp tile_coder.cpp q_function.cpp sarsa.cpp block_sum.cpp sarsa_solver.cpp train.cpp
-            training.cpp td_learner.cpp td_solvers.cpp)
-target_include_directories(mdp_rl PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/../include)
-target_link_libraries(mdp_rl PUBLIC mdp_core)
+mdp_add_module(NAME mdp_rl EXPORT_NAME rl
+  SOURCES register.cpp tile_coder.cpp q_function.cpp learning_config.cpp row_kernels.cpp trace_store.cpp td_learner.cpp
+          td_solver.cpp training.cpp train.cpp
+  PUBLIC_DEPS mdp_core)
 
 if(MDP_BUILD_BENCH)
   add_executable(mdp-rl-bench bench/bench_learn.cpp)

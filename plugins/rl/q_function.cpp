@@ -1,6 +1,6 @@
-#include "mdp/plugins/rl/q_function.hpp"
+#include "mdp/rl/q_function.hpp"
 
-#include "block_sum.hpp"
+#include "row_kernels.hpp"
 
 #include <cmath>
 #include <cstring>

@@ -1,13 +1,9 @@
-#include "mdp/plugins/rl.hpp"
+#include "mdp/rl/register.hpp"
 
-#include "mdp/plugins/rl/sarsa.hpp"
-#include "mdp/plugins/rl/td_learner.hpp"
+#include "mdp/rl/td_solver.hpp"
 
 namespace mdp::rl {
 
-void register_plugins(Registry& registry) {
-  register_sarsa(registry);
-  register_td_solvers(registry);
-}
+void register_plugins(Registry& registry) { register_td_solvers(registry); }
 
 }  // namespace mdp::rl

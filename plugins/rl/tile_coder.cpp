@@ -1,4 +1,4 @@
-#include "mdp/plugins/rl/tile_coder.hpp"
+#include "mdp/rl/tile_coder.hpp"
 
 #include <algorithm>
 #include <cmath>

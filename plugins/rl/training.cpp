@@ -1,6 +1,6 @@
-// The shared training loop of the tile-coded learning solvers (see training.hpp), their common
-// configuration keys, and the checkpoint file.
-#include "mdp/plugins/rl/training.hpp"
+// The shared training loop of the tile-coded learning solvers (see training.hpp) and the checkpoint
+// file.
+#include "mdp/rl/training.hpp"
 
 #include <time.h>
 
@@ -13,67 +13,10 @@
 #include "mdp/error.hpp"
 #include "mdp/evaluate.hpp"
 #include "mdp/io.hpp"
-#include "mdp/plugins/rl/checkpoint.hpp"
-#include "mdp/plugins/rl/q_function.hpp"
+#include "mdp/rl/checkpoint.hpp"
+#include "mdp/rl/q_function.hpp"
 
 namespace mdp::rl {
-
-// --- configuration --------------------------------------------------------------------------------
-
-SarsaConfig read_learning_config(const Problem& p, const ConfigNode& n, const LearningKeys& keys) {
-  SarsaConfig c;
-  c.tiles = read_tiling_groups(n, "tiles", p.state_space(), p.actions());
-  c.episodes = static_cast<long>(n.integer("episodes", 1000, Range{1, 1e12}));
-  c.alpha_raw = n.number("alpha", 0.1, Range::positive());
-  c.alpha_per_tiling = n.boolean("alpha_per_tiling", false);
-  c.settings.lambda = n.number("lambda", keys.lambda_default, Range::unit());
-  c.settings.gamma = n.number("gamma", p.discount(), Range::unit());
-  if (keys.traces) {
-    c.traces = n.choice("traces", {"replacing", "accumulating"}, "replacing");
-    c.settings.accumulating = c.traces == "accumulating";
-  } else {
-    // Dutch traces are part of the algorithm: the key may only name them (so a file written for
-    // sarsa-lambda with `traces: replacing` is refused, not silently changed).
-    c.traces = n.choice("traces", {"dutch"}, "dutch");
-    c.settings.accumulating = false;
-  }
-  c.epsilon = n.number("epsilon", 0.1, Range::unit());
-  if (n.has("epsilon_until_episode")) {
-    if (n.has("epsilon_until"))
-      n.fail("epsilon_until_episode", "give either epsilon_until (a fraction) or epsilon_until_episode, not both");
-    c.epsilon_until_episode = static_cast<long>(n.integer("epsilon_until_episode", Range{0, 1e12}));
-  } else {
-    c.epsilon_until = n.number("epsilon_until", 0.95, Range::unit());
-  }
-  c.epsilon_after = n.number("epsilon_after", 0.0, Range::unit());
-  c.eval_every = static_cast<long>(n.integer("eval_every", 0, Range{0, 1e12}));
-  c.settings.max_abs = n.number("divergence_bound", 1e9, Range::positive());
-  c.settings.init = n.number("initial_weight", 0.0);
-  std::size_t tilings = 0;
-  for (const auto& g : c.tiles) tilings += g.tilings;
-  c.settings.alpha = c.alpha_per_tiling ? c.alpha_raw / static_cast<double>(tilings) : c.alpha_raw;
-  return c;
-}
-
-std::string describe_learning_config(const SarsaConfig& c, std::string_view name) {
-  std::size_t tilings = 0;
-  for (const auto& g : c.tiles) tilings += g.tilings;
-  return fmt::format(
-      "{}: {} tilings in {} groups, alpha {:g}{} (per weight {:g}), gamma {:g}, lambda {:g}, "
-      "{} traces, epsilon {:g} for episodes < {} then {:g}, {} episodes",
-      name, tilings, c.tiles.size(), c.alpha_raw, c.alpha_per_tiling ? "/tilings" : "", c.settings.alpha,
-      c.settings.gamma, c.settings.lambda, c.traces, c.epsilon, c.epsilon_switch(), c.epsilon_after, c.episodes);
-}
-
-ParameterSet learning_parameters(const SarsaConfig& c) {
-  ParameterSet s;
-  s.add({"alpha", c.alpha_raw, 0.0, 10.0, false, "step size (see alpha_per_tiling)"});
-  s.add({"lambda", c.settings.lambda, 0.0, 1.0, false, "trace decay"});
-  s.add({"gamma", c.settings.gamma, 0.0, 1.0, false, "discount"});
-  s.add({"epsilon", c.epsilon, 0.0, 1.0, false, "exploration rate until the switch"});
-  s.add({"episodes", static_cast<double>(c.episodes), 1.0, 1e12, true, "training episodes"});
-  return s;
-}
 
 double thread_cpu_seconds() noexcept {
   timespec ts{};
@@ -162,11 +105,11 @@ constexpr const char* timing_header = "episode,env_steps,cpu_seconds,wall_second
 
 }  // namespace
 
-SolveResult train_loop(const Problem& p, const SolveOptions& o, const SolveHooks& hooks, const TrainingSpec& spec,
-                       LearnerRef& learner) {
+SolveResult train_learner(const Problem& p, const SolveOptions& o, const SolveHooks& hooks, const TrainingSpec& spec,
+                          TdLearner& learner) {
   const auto t0 = std::chrono::steady_clock::now();
   const double cpu0 = thread_cpu_seconds();
-  const SarsaConfig& cfg = *spec.config;
+  const LearningConfig& cfg = *spec.config;
   const std::uint64_t base = derive_seed(p.solver_seed(), o.seed);
   Rng starts(derive_seed(base, 1)), explore(derive_seed(base, 2));
   Episode ep = p.make_episode(derive_seed(base, 3));
@@ -238,9 +181,9 @@ SolveResult train_loop(const Problem& p, const SolveOptions& o, const SolveHooks
   std::vector<double> x0(p.state_space().size());
   SolveResult result;
   while (done < total) {
-    if (hooks.stop && hooks.stop->load()) {
+    if (hooks.stop()) {
       save_checkpoint();
-      result.interrupted = true;
+      result.status = hooks.stop.status();
       break;
     }
     const double eps = cfg.epsilon_at(done);
@@ -272,7 +215,7 @@ SolveResult train_loop(const Problem& p, const SolveOptions& o, const SolveHooks
   result.episodes = done;
   result.env_steps = learner.stats().steps;
   auto q = snapshot();
-  if (write && !result.interrupted) {
+  if (write && result.status == SolveStatus::completed) {
     result.policy_file = o.out_dir / "policy.bin";
     save_policy(result.policy_file, p, *q, spec.description + fmt::format(", seed {}", o.seed));
   }

@@ -8,10 +8,11 @@
 
 #include <unistd.h>
 
+#include "../common/temp_dir.hpp"
 #include "mdp/plugins/all.hpp"
-#include "mdp/plugins/rl/sarsa.hpp"
-#include "mdp/plugins/rl/train.hpp"
 #include "mdp/problem.hpp"
+#include "mdp/rl/td_solver.hpp"
+#include "mdp/rl/train.hpp"
 
 namespace mdp::rl::test {
 
@@ -31,8 +32,8 @@ inline std::shared_ptr<const Problem> mountain_car(std::vector<std::string> sets
 }
 
 /// The sarsa-lambda settings of a problem loaded from a file (its solver section, read again).
-inline SarsaConfig solver_config(const Problem& p) {
-  return SarsaConfig::read(p, ConfigNode::load_file(p.source_file()).child("solver"));
+inline LearningConfig solver_config(const Problem& p) {
+  return LearningConfig::read(p, ConfigNode::load_file(p.source_file()).child("solver"));
 }
 
 /// Training options of the rl tests: the seed, a learning-curve row every 10 episodes, one thread.
@@ -44,12 +45,11 @@ inline TrainOptions train_options(std::uint64_t seed = 1) {
   return t;
 }
 
-/// A fresh, empty temporary folder for one test.
+/// A fresh, empty temporary folder for one test, removed when the test program exits (each test
+/// runs as its own program under ctest).
 inline std::filesystem::path temp_dir(const std::string& name) {
-  auto d = std::filesystem::temp_directory_path() / ("mdp_rl_test_" + name + "_" + std::to_string(::getpid()));
-  std::filesystem::remove_all(d);
-  std::filesystem::create_directories(d);
-  return d;
+  static std::vector<std::unique_ptr<mdp::test::TempDir>> dirs;
+  return dirs.emplace_back(std::make_unique<mdp::test::TempDir>("rl-" + name))->path();
 }
 
 /// Runs `mdp train ARGS --out DIR` (stderr to DIR/err.txt) in the background, sends it one SIGINT

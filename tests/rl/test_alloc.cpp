@@ -6,7 +6,7 @@
 #include <new>
 
 #include "common.hpp"
-#include "mdp/plugins/rl/td_learner.hpp"
+#include "mdp/rl/td_learner.hpp"
 
 namespace {
 std::atomic<bool> counting{false};
@@ -47,35 +47,29 @@ long allocations_in_episodes(const Problem& p, Learner& l, double epsilon) {
   return allocations.load();
 }
 
-long allocations_in_episodes(const Problem& p, double epsilon) {
+long allocations_in_episodes(const Problem& p, TdAlgorithm a, double epsilon) {
   const auto cfg = test::solver_config(p);
-  SarsaLearner l(p, TileCoder(cfg.tiles, p.state_space(), p.actions()), cfg.settings);
+  TdLearner l(p, TileCoder(cfg.tiles, p.state_space(), p.actions()), cfg.settings, a);
   return allocations_in_episodes(p, l, epsilon);
 }
 
 TEST(NoAllocation, MountainCarEpisodes) {
   auto p = test::mountain_car();
-  EXPECT_EQ(allocations_in_episodes(*p, 0.0), 0);
-  EXPECT_EQ(allocations_in_episodes(*p, 0.2), 0);
+  EXPECT_EQ(allocations_in_episodes(*p, TdAlgorithm::sarsa, 0.0), 0);
+  EXPECT_EQ(allocations_in_episodes(*p, TdAlgorithm::sarsa, 0.2), 0);
 }
 
 TEST(NoAllocation, CabinEpisodes) {
   auto p = Problem::load(std::string(MDP_SOURCE_DIR) + "/examples/cabin/paper.yaml", test::registry());
-  EXPECT_EQ(allocations_in_episodes(*p, 0.16), 0);
-}
-
-long td_allocations_in_episodes(const Problem& p, TdAlgorithm a, double epsilon) {
-  const auto cfg = test::solver_config(p);
-  TdLearner l(p, TileCoder(cfg.tiles, p.state_space(), p.actions()), cfg.settings, a);
-  return allocations_in_episodes(p, l, epsilon);
+  EXPECT_EQ(allocations_in_episodes(*p, TdAlgorithm::sarsa, 0.16), 0);
 }
 
 TEST(NoAllocation, OtherLearnersMountainCarAndCabin) {
   auto mc = test::mountain_car();
   auto cabin = Problem::load(std::string(MDP_SOURCE_DIR) + "/examples/cabin/paper.yaml", test::registry());
   for (auto a : {TdAlgorithm::q_lambda, TdAlgorithm::expected_sarsa, TdAlgorithm::true_online_sarsa}) {
-    EXPECT_EQ(td_allocations_in_episodes(*mc, a, 0.2), 0) << algorithm_name(a);
-    EXPECT_EQ(td_allocations_in_episodes(*cabin, a, 0.16), 0) << algorithm_name(a);
+    EXPECT_EQ(allocations_in_episodes(*mc, a, 0.2), 0) << algorithm_name(a);
+    EXPECT_EQ(allocations_in_episodes(*cabin, a, 0.16), 0) << algorithm_name(a);
   }
 }
 

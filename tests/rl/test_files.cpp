@@ -3,8 +3,9 @@
 
 #include "common.hpp"
 #include "mdp/io.hpp"
-#include "mdp/plugins/rl/checkpoint.hpp"
-#include "mdp/plugins/rl/train.hpp"
+#include "mdp/rl/checkpoint.hpp"
+#include "mdp/rl/q_function.hpp"
+#include "mdp/rl/train.hpp"
 
 namespace mdp::rl {
 namespace {

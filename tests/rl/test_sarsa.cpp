@@ -5,16 +5,16 @@
 #include <cmath>
 
 #include "common.hpp"
-#include "mdp/plugins/rl/sarsa.hpp"
+#include "mdp/rl/td_solver.hpp"
 
 namespace mdp::rl {
 namespace {
 
 // Sutton & Barto §12.7 (binary features) with a full trace vector: the reference. Same selection
-// rule and generator use as SarsaLearner (epsilon draw, then uniform tie-breaking).
+// rule and generator use as TdLearner (epsilon draw, then uniform tie-breaking).
 class NaiveSarsa {
  public:
-  NaiveSarsa(const Problem& p, const TileCoder& c, const SarsaSettings& s)
+  NaiveSarsa(const Problem& p, const TileCoder& c, const TdSettings& s)
       : p_(p), c_(c), s_(s), w(c.size(), s.init), z_(c.size(), 0.0) {}
 
   double run_episode(Episode& ep, std::span<const double> x0, double eps, Rng& rng) {
@@ -77,7 +77,7 @@ class NaiveSarsa {
 
   const Problem& p_;
   const TileCoder& c_;
-  SarsaSettings s_;
+  TdSettings s_;
 
  public:
   std::vector<double> w;
@@ -99,12 +99,12 @@ TEST_P(LazyVsNaive, SameWeights) {
   auto p = test::mountain_car({"horizon=" + std::to_string(c.horizon)});
   const auto cfg = test::solver_config(*p);
   TileCoder coder(cfg.tiles, p->state_space(), p->actions());
-  SarsaSettings s;
+  TdSettings s;
   s.alpha = c.alpha / 8;
   s.gamma = 1.0;
   s.lambda = c.lambda;
   s.accumulating = c.accumulating;
-  SarsaLearner lazy(*p, coder, s);
+  TdLearner lazy(*p, coder, s, TdAlgorithm::sarsa);
   NaiveSarsa naive(*p, coder, s);
   Rng starts(7), r1(8), r2(8);
   Episode e1 = p->make_episode(9), e2 = p->make_episode(9);
@@ -139,7 +139,7 @@ TEST(Sarsa, MountainCarLearns) {
   // about 115-140 in Figure 10.2's range). 300 episodes here to stay quick; 200-300 is as good.
   auto p = test::mountain_car();
   const auto cfg = test::solver_config(*p);
-  SarsaLearner l(*p, TileCoder(cfg.tiles, p->state_space(), p->actions()), cfg.settings);
+  TdLearner l(*p, TileCoder(cfg.tiles, p->state_space(), p->actions()), cfg.settings, TdAlgorithm::sarsa);
   Rng starts(1), rng(2);
   Episode ep = p->make_episode(3);
   std::vector<double> x0(2);

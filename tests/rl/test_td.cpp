@@ -7,8 +7,8 @@
 #include <cmath>
 
 #include "common.hpp"
-#include "mdp/plugins/rl/sarsa.hpp"
-#include "mdp/plugins/rl/td_learner.hpp"
+#include "mdp/rl/td_learner.hpp"
+#include "mdp/rl/td_solver.hpp"
 
 namespace mdp::rl {
 namespace {
@@ -18,7 +18,7 @@ namespace {
 // Sarsa(lambda)). Same selection rule and generator use as the learners.
 class NaiveTd {
  public:
-  NaiveTd(const Problem& p, const TileCoder& c, const SarsaSettings& s, TdAlgorithm a)
+  NaiveTd(const Problem& p, const TileCoder& c, const TdSettings& s, TdAlgorithm a)
       : p_(p), c_(c), s_(s), a_(a), w(c.size(), s.init), z_(c.size(), 0.0) {}
 
   double run_episode(Episode& ep, std::span<const double> x0, double eps, Rng& rng) {
@@ -115,7 +115,7 @@ class NaiveTd {
 
   const Problem& p_;
   const TileCoder& c_;
-  SarsaSettings s_;
+  TdSettings s_;
   TdAlgorithm a_;
 
  public:
@@ -132,8 +132,8 @@ struct Case {
   int horizon;
 };
 
-SarsaSettings settings_of(const Case& c) {
-  SarsaSettings s;
+TdSettings settings_of(const Case& c) {
+  TdSettings s;
   s.alpha = c.alpha / 8;
   s.gamma = 1.0;
   s.lambda = c.lambda;
@@ -199,7 +199,7 @@ TEST(LazyTdVsNaiveHashed, CollidingCellsWithinOneStep) {
                                "solver.tiles=[{tilings: 8, hash: 61, variables: {position: {intervals: 8}, velocity: "
                                "{intervals: 8}, throttle: {intervals: 2}}}]"});
   const auto solver = p->make_solver();
-  const auto& cfg = dynamic_cast<const SarsaLambdaSolver&>(*solver).config();
+  const auto& cfg = dynamic_cast<const TdSolver&>(*solver).config();
   TileCoder coder(cfg.tiles, p->state_space(), p->actions());
   ASSERT_TRUE(coder.hashed());
   {  // collisions within one feature vector do happen at this size
@@ -226,7 +226,7 @@ TEST(LazyTdVsNaiveHashed, CollidingCellsWithinOneStep) {
   for (auto algo : {Q, E, T, TdAlgorithm::sarsa})
     for (bool acc : {false, true}) {
       if (acc && algo == T) continue;
-      SarsaSettings s;
+      TdSettings s;
       s.alpha = 0.1 / 8;
       s.gamma = 1.0;
       s.lambda = 0.9;
@@ -247,13 +247,13 @@ TEST(LazyTdVsNaiveHashed, CollidingCellsWithinOneStep) {
     }
 }
 
-// Runs `a` and Sarsa(lambda) (the optimised SarsaLearner) side by side; returns max |dw| / max |w|.
-double against_sarsa(TdAlgorithm a, SarsaSettings s, double epsilon, int episodes, bool expect_same = true) {
+// Runs `a` and Sarsa(lambda) side by side; returns max |dw| / max |w|.
+double against_sarsa(TdAlgorithm a, TdSettings s, double epsilon, int episodes, bool expect_same = true) {
   auto p = test::mountain_car();
   const auto cfg = test::solver_config(*p);
   TileCoder coder(cfg.tiles, p->state_space(), p->actions());
   TdLearner td(*p, coder, s, a);
-  SarsaLearner sarsa(*p, coder, s);
+  TdLearner sarsa(*p, coder, s, TdAlgorithm::sarsa);
   Rng starts(3), r1(4), r2(4);
   Episode e1 = p->make_episode(5), e2 = p->make_episode(5);
   std::vector<double> x0(2);
@@ -276,8 +276,8 @@ double against_sarsa(TdAlgorithm a, SarsaSettings s, double epsilon, int episode
   return rel;
 }
 
-SarsaSettings mc_settings(double lambda, bool accumulating = false, double alpha8 = 0.5) {
-  SarsaSettings s;
+TdSettings mc_settings(double lambda, bool accumulating = false, double alpha8 = 0.5) {
+  TdSettings s;
   s.alpha = alpha8 / 8;
   s.gamma = 1.0;
   s.lambda = lambda;
@@ -302,11 +302,6 @@ TEST(TdIdentities, TrueOnlineWithLambdaZeroIsOneStepSarsa) {
   EXPECT_LE(against_sarsa(T, mc_settings(0.0), 0.1, 20), 1e-12);
 }
 
-TEST(TdIdentities, OurSarsaIsTheOptimisedSarsa) {
-  EXPECT_LE(against_sarsa(TdAlgorithm::sarsa, mc_settings(0.9), 0.1, 20), 1e-12);
-  EXPECT_LE(against_sarsa(TdAlgorithm::sarsa, mc_settings(0.9, true, 0.3), 0.1, 12), 1e-12);
-}
-
 TEST(TdIdentities, ExplorationMakesThemDiffer) {
   // Sanity: with exploration (and lambda > 0) the algorithms are really different.
   EXPECT_GT(against_sarsa(Q, mc_settings(0.9), 0.1, 10, false), 1e-6);
@@ -325,15 +320,15 @@ TEST(TrueOnline, HandComputedDutchTraces) {
   auto p = test::mountain_car(
       {"horizon=2", "solver.tiles=[{tilings: 1, variables: {position: {intervals: 1}, velocity: {intervals: 1}}}]"});
   const auto solver = p->make_solver();
-  const auto& cfg = dynamic_cast<const SarsaLambdaSolver&>(*solver).config();
-  SarsaSettings s;
+  const auto& cfg = dynamic_cast<const TdSolver&>(*solver).config();
+  TdSettings s;
   s.alpha = 0.25;
   s.gamma = 0.9;
   s.lambda = 0.5;
   TileCoder coder(cfg.tiles, p->state_space(), p->actions());
   ASSERT_EQ(coder.size(), 4u);  // (1 + 1) x (1 + 1) cells
   TdLearner to(*p, coder, s, T);
-  SarsaLearner sarsa(*p, coder, s);
+  TdLearner sarsa(*p, coder, s, TdAlgorithm::sarsa);
   Rng starts(1), r1(2), r2(2);
   Episode e1 = p->make_episode(3), e2 = p->make_episode(3);
   std::vector<double> x0(2);

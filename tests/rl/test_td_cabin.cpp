@@ -8,8 +8,8 @@
 #include <cstdio>
 
 #include "common.hpp"
-#include "mdp/plugins/rl/sarsa.hpp"
-#include "mdp/plugins/rl/td_learner.hpp"
+#include "mdp/rl/td_learner.hpp"
+#include "mdp/rl/td_solver.hpp"
 
 namespace mdp::rl {
 namespace {
@@ -19,7 +19,7 @@ namespace {
 // changes no value: 0 * anything stays 0). Same selection rule and generator use as TdLearner.
 class TextbookTd {
  public:
-  TextbookTd(const Problem& p, const TileCoder& c, const SarsaSettings& s, bool expected)
+  TextbookTd(const Problem& p, const TileCoder& c, const TdSettings& s, bool expected)
       : p_(p), c_(c), s_(s), expected_(expected), w(c.size(), s.init), z_(c.size(), 0.0) {}
 
   double run_episode(Episode& ep, std::span<const double> x0, double eps, Rng& rng) {
@@ -105,7 +105,7 @@ class TextbookTd {
 
   const Problem& p_;
   const TileCoder& c_;
-  SarsaSettings s_;
+  TdSettings s_;
   bool expected_;
 
  public:

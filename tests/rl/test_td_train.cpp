@@ -14,6 +14,7 @@
 #include "mdp/controller_spec.hpp"
 #include "mdp/io.hpp"
 #include "mdp/rl/checkpoint.hpp"
+#include "mdp/rl/q_function.hpp"
 #include "mdp/rl/td_learner.hpp"
 #include "mdp/rl/train.hpp"
 
@@ -169,7 +170,7 @@ TEST(TdSolvers, CheckpointsDoNotCrossSolvers) {
   const auto d = test::temp_dir("tcross");
   std::atomic<bool> stop{true};
   auto o = train_options(1);
-  o.stop = &stop;
+  o.stop = mdp::StopCondition(&stop);
   auto p = test::mountain_car({"solver.episodes=20"});
   train_to_dir(*p, d, o);
   ASSERT_TRUE(std::filesystem::exists(d / "checkpoint.bin"));

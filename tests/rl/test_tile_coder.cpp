@@ -3,7 +3,7 @@
 
 #include "common.hpp"
 #include "mdp/error.hpp"
-#include "mdp/plugins/rl/tile_coder.hpp"
+#include "mdp/rl/tile_coder.hpp"
 
 namespace mdp::rl {
 namespace {

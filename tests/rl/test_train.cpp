@@ -11,6 +11,7 @@
 #include "mdp/controller_spec.hpp"
 #include "mdp/io.hpp"
 #include "mdp/rl/checkpoint.hpp"
+#include "mdp/rl/q_function.hpp"
 #include "mdp/rl/train.hpp"
 
 namespace mdp::rl {
@@ -140,7 +141,7 @@ TEST(Train, ResumeRefusesOtherSettings) {
   const auto d = test::temp_dir("other");
   std::atomic<bool> stop{true};
   auto o = train_options(1);
-  o.stop = &stop;
+  o.stop = mdp::StopCondition(&stop);
   train_to_dir(*p, d, o);
   ASSERT_TRUE(std::filesystem::exists(d / "checkpoint.bin"));
   auto q = test::mountain_car({"solver.episodes=20", "solver.lambda=0.8"});

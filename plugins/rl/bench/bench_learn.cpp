@@ -11,9 +11,9 @@
 #include <fmt/format.h>
 
 #include "mdp/plugins/all.hpp"
-#include "mdp/plugins/rl/q_function.hpp"
-#include "mdp/plugins/rl/sarsa.hpp"
 #include "mdp/problem.hpp"
+#include "mdp/rl/q_function.hpp"
+#include "mdp/rl/td_solver.hpp"
 
 namespace {
 
@@ -54,8 +54,8 @@ int main(int argc, char** argv) {
     register_all_plugins(reg);
     auto p = Problem::load(argv[1], reg, ov);
     auto solver = p->make_solver();
-    const auto* s = dynamic_cast<const rl::SarsaLambdaSolver*>(solver.get());
-    if (!s) throw Error("the problem's solver is not sarsa-lambda");
+    const auto* s = dynamic_cast<const rl::TdSolver*>(solver.get());
+    if (!s) throw Error("the problem's solver is not a tile-coded TD learner");
     const auto& cfg = s->config();
     const double eps = epsilon >= 0 ? epsilon : cfg.epsilon;
     rl::TileCoder coder(cfg.tiles, p->state_space(), p->actions());
@@ -63,7 +63,7 @@ int main(int argc, char** argv) {
                coder.size(), 8.0 * static_cast<double>(coder.size()) / 1e6, coder.actions(), eps);
 
     // 1. the learning loop (what `mdp train` runs between evaluations)
-    rl::SarsaLearner learner(*p, coder, cfg.settings);
+    rl::TdLearner learner(*p, coder, cfg.settings, s->algorithm());
     Rng starts(1), explore(2);
     Episode ep = p->make_episode(3);
     std::vector<double> x0(p->state_space().size());

@@ -19,10 +19,10 @@
 
 #include "mdp/evaluate.hpp"
 #include "mdp/plugins/all.hpp"
-#include "mdp/plugins/rl/sarsa.hpp"
-#include "mdp/plugins/rl/td_learner.hpp"
-#include "mdp/plugins/rl/training.hpp"
 #include "mdp/problem.hpp"
+#include "mdp/rl/td_learner.hpp"
+#include "mdp/rl/td_solver.hpp"
+#include "mdp/rl/training.hpp"
 
 namespace {
 
@@ -106,7 +106,7 @@ int main(int argc, char** argv) {
     Registry reg;
     register_all_plugins(reg);
     auto p = Problem::load(argv[1], reg);
-    auto cfg = rl::SarsaConfig::read(*p, ConfigNode::load_file(p->source_file()).child("solver"));
+    auto cfg = rl::LearningConfig::read(*p, ConfigNode::load_file(p->source_file()).child("solver"));
     if (!traces.empty()) cfg.settings.accumulating = traces == "accumulating";
     const std::string trace_name = algo == rl::TdAlgorithm::true_online_sarsa ? "dutch"
                                    : cfg.settings.accumulating                ? "accumulating"
@@ -129,13 +129,8 @@ int main(int argc, char** argv) {
         rl::TileCoder coder(cfg.tiles, p->state_space(), p->actions());
         std::vector<double> steps;
         try {
-          if (algo == rl::TdAlgorithm::sarsa) {
-            rl::SarsaLearner l(*p, coder, set);
-            steps = run(l, *p, base, episodes, epsilon);
-          } else {
-            rl::TdLearner l(*p, coder, set, algo);
-            steps = run(l, *p, base, episodes, epsilon);
-          }
+          rl::TdLearner l(*p, coder, set, algo);
+          steps = run(l, *p, base, episodes, epsilon);
         } catch (const NumericError&) {  // a diverged run is counted, and left out of the means
           ++diverged;
           continue;

@@ -11,15 +11,13 @@
 #include <fmt/format.h>
 
 #include "mdp/plugins/all.hpp"
-#include "mdp/plugins/rl/sarsa.hpp"
-#include "mdp/plugins/rl/td_learner.hpp"
-#include "mdp/plugins/rl/training.hpp"
 #include "mdp/problem.hpp"
+#include "mdp/rl/td_learner.hpp"
+#include "mdp/rl/training.hpp"
 
 namespace {
 
-template <class L>
-double ns_per_step(L& l, const mdp::Problem& p, long episodes, double epsilon, double& mean_return) {
+double ns_per_step(mdp::rl::TdLearner& l, const mdp::Problem& p, long episodes, double epsilon, double& mean_return) {
   using namespace mdp;
   Rng starts(1), explore(2);
   Episode ep = p.make_episode(3);
@@ -61,7 +59,7 @@ int main(int argc, char** argv) {
     Registry reg;
     register_all_plugins(reg);
     auto p = Problem::load(argv[1], reg);
-    const auto cfg = rl::SarsaConfig::read(*p, ConfigNode::load_file(p->source_file()).child("solver"));
+    const auto cfg = rl::LearningConfig::read(*p, ConfigNode::load_file(p->source_file()).child("solver"));
     const double eps = epsilon >= 0 ? epsilon : cfg.epsilon;
     const rl::TileCoder coder(cfg.tiles, p->state_space(), p->actions());
     fmt::print(
@@ -70,23 +68,16 @@ int main(int argc, char** argv) {
         p->name(), coder.tilings(), coder.size(), coder.actions(), eps, episodes, repeat);
     const rl::TdAlgorithm algos[] = {rl::TdAlgorithm::sarsa, rl::TdAlgorithm::q_lambda, rl::TdAlgorithm::expected_sarsa,
                                      rl::TdAlgorithm::true_online_sarsa};
-    std::vector<double> lo(5, std::numeric_limits<double>::infinity()), hi(5, 0.0), ret(5, 0.0);
-    for (int r = 0; r < repeat; ++r) {
-      {  // the optimised SarsaLearner of sarsa-lambda
-        rl::SarsaLearner l(*p, coder, cfg.settings);
-        const double ns = ns_per_step(l, *p, episodes, eps, ret[0]);
-        lo[0] = std::min(lo[0], ns), hi[0] = std::max(hi[0], ns);
-      }
+    std::vector<double> lo(4, std::numeric_limits<double>::infinity()), hi(4, 0.0), ret(4, 0.0);
+    for (int r = 0; r < repeat; ++r)
       for (int k = 0; k < 4; ++k) {
         rl::TdLearner l(*p, coder, cfg.settings, algos[k]);
-        const double ns = ns_per_step(l, *p, episodes, eps, ret[k + 1]);
-        lo[k + 1] = std::min(lo[k + 1], ns), hi[k + 1] = std::max(hi[k + 1], ns);
+        const double ns = ns_per_step(l, *p, episodes, eps, ret[k]);
+        lo[k] = std::min(lo[k], ns), hi[k] = std::max(hi[k], ns);
       }
-    }
-    const char* names[] = {"sarsa-lambda (SarsaLearner)", "sarsa (TdLearner)", "q-lambda", "expected-sarsa",
-                           "true-online-sarsa"};
-    for (int k = 0; k < 5; ++k)
-      fmt::print("  {:<28} {:>8.0f} / {:<8.0f} mean return {:.4g}\n", names[k], lo[k], hi[k], ret[k]);
+    for (int k = 0; k < 4; ++k)
+      fmt::print("  {:<28} {:>8.0f} / {:<8.0f} mean return {:.4g}\n", rl::algorithm_name(algos[k]), lo[k], hi[k],
+                 ret[k]);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 2;

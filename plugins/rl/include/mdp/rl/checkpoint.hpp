@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include "mdp/plugins/rl/sarsa.hpp"
+#include "mdp/rl/td_learner.hpp"
 
 namespace mdp::rl {
 

@@ -18,8 +18,8 @@
 #include <vector>
 
 #include "mdp/plugin.hpp"
-#include "mdp/plugins/rl/tile_coder.hpp"
 #include "mdp/problem.hpp"
+#include "mdp/rl/tile_coder.hpp"
 
 namespace mdp::rl {
 

@@ -1,34 +1,29 @@
-// The q-lambda, expected-sarsa and true-online-sarsa solvers: configuration and registration.
+// The tile-coded TD solvers: configuration, fingerprint and registration.
+#include "mdp/rl/td_solver.hpp"
+
 #include <memory>
 
-#include <fmt/format.h>
-
 #include "mdp/io.hpp"
-#include "mdp/plugins/rl/td_learner.hpp"
-#include "mdp/plugins/rl/training.hpp"
-#include "mdp/registry.hpp"
+#include "mdp/rl/q_function.hpp"
+#include "mdp/rl/training.hpp"
 
 namespace mdp::rl {
 
-namespace {
-LearningKeys keys_of(TdAlgorithm a) {
+LearningKeys learning_keys(TdAlgorithm a) {
   LearningKeys k;
   k.traces = a != TdAlgorithm::true_online_sarsa;
   k.lambda_default = a == TdAlgorithm::expected_sarsa ? 0.0 : 0.9;
   return k;
 }
-}  // namespace
 
 TdSolver::TdSolver(const Problem& p, const ConfigNode& n, TdAlgorithm algorithm)
-    : algo_(algorithm), cfg_(read_learning_config(p, n, keys_of(algorithm))) {
+    : algo_(algorithm), cfg_(LearningConfig::read(p, n, learning_keys(algorithm))) {
   TileCoder check(cfg_.tiles, p.state_space(), p.actions());  // fail at load time, not at train time
-  // The algorithm's name is hashed in, so a checkpoint of one solver never resumes another.
-  fingerprint_ = fnv1a(algorithm_name(algo_), fnv1a(resolved_yaml(p.config())));
+  // sarsa-lambda's fingerprint is unchanged from before the other solvers existed, so its older
+  // checkpoints resume; the others hash their name in, so a checkpoint never resumes another solver.
+  const std::uint64_t config = fnv1a(resolved_yaml(p.config()));
+  fingerprint_ = algo_ == TdAlgorithm::sarsa ? config : fnv1a(algorithm_name(algo_), config);
 }
-
-ParameterSet TdSolver::parameters() const { return learning_parameters(cfg_); }
-
-std::string TdSolver::describe() const { return describe_learning_config(cfg_, algorithm_name(algo_)); }
 
 SolveResult TdSolver::solve(const Problem& p, const SolveOptions& o, const SolveHooks& hooks) {
   TdLearner learner(p, TileCoder(cfg_.tiles, p.state_space(), p.actions()), cfg_.settings, algo_);
@@ -42,6 +37,8 @@ void register_td_solvers(Registry& r) {
     const char* help;
   };
   const Entry entries[] = {
+      {TdAlgorithm::sarsa,
+       "Sarsa(lambda) with tile coding over state and action, exact lazy replacing/accumulating traces"},
       {TdAlgorithm::q_lambda, "Watkins's Q(lambda) with tile coding: max target, traces cut after exploratory actions"},
       {TdAlgorithm::expected_sarsa,
        "Expected Sarsa (lambda = 0: one-step) with tile coding: the epsilon-greedy policy's expected value as target"},
@@ -52,6 +49,11 @@ void register_td_solvers(Registry& r) {
     r.add_solver(std::string(algorithm_name(a)), e.help,
                  [a](const Problem& p, const ConfigNode& n) { return std::make_unique<TdSolver>(p, n, a); });
   }
+  r.add_policy_loader(std::string(policy_magic, 8),
+                      "tile-coded Q-function (sarsa-lambda and the other tile-coded learners), greedy policy",
+                      [](const Problem& p, const std::filesystem::path& f) {
+                        return std::make_unique<GreedyPolicy>(load_policy_file(p, f));
+                      });
 }
 
 }  // namespace mdp::rl

@@ -1,15 +1,15 @@
 #pragma once
-// The hot reduction of greedy selection: column sums of two row-major matrices.
+// The vectorised kernels of the TD learners' cached rows (trace_store.hpp) and of the greedy
+// policy: column sums, a row's regather, a rebase or cut of every row. Each is built for AVX-512,
+// AVX2 and baseline x86-64 (SSE2) and chosen once at run time; every version adds the same numbers
+// in the same order (element-wise operations only, no fused multiply-add), so results are identical.
 #include <cstddef>
 #include <cstdint>
-
-#include "mdp/plugins/rl/tile_coder.hpp"
 
 namespace mdp::rl::detail {
 
 /// qa[j] = sum_t cu[t * stride + j] and qb[j] likewise, for j < stride (a multiple of 8), summed in
-/// t order from 0.0. Built for AVX-512, AVX2 and baseline x86-64 (SSE2) and chosen once at run time; every
-/// version adds the same numbers in the same order (vertical adds only), so results are identical.
+/// t order from 0.0.
 void block_sums(const double* cu, const double* cb, std::size_t tilings, std::size_t stride, double* qa,
                 double* qb) noexcept;
 
@@ -17,33 +17,15 @@ void block_sums(const double* cu, const double* cb, std::size_t tilings, std::si
 void block_sums(const double* cu, std::size_t tilings, std::size_t stride, double* qa) noexcept;
 
 /// Regathers one cached row: for a < n, nu = ub[off[a]] and nb = bb[off[a]]; then su[a] += nu - cu[a],
-/// sb[a] += nb - cb[a], cu[a] = nu, cb[a] = nb. AVX2 gathers where available (chosen once at run
-/// time), else scalar; the arithmetic is element-wise, so every version gives the same bits.
+/// sb[a] += nb - cb[a], cu[a] = nu, cb[a] = nb (AVX2 gathers where available).
 void regather_row(const double* ub, const double* bb, const std::uint64_t* off, std::size_t n, double* cu, double* cb,
                   double* su, double* sb) noexcept;
 
-/// The learners' cached rows (sarsa.hpp, td_learner.hpp): per tiling t, row t of cu/cb (stride
-/// doubles) holds the (u, b) of every action's cell at state part cached_sp[t]; su/sb are the
-/// running per-action sums of the rows.
-struct Rows {
-  const TileCoder& coder;
-  const double* u;
-  const double* b;
-  std::size_t stride;
-  std::uint64_t* cached_sp;
-  double* cu;
-  double* cb;
-  double* su;
-  double* sb;
-};
+/// A rebase of n cached cells (a multiple of 8): cu += cb * D, cb *= p.
+void rebase_rows(double* cu, double* cb, std::size_t n, double D, double p) noexcept;
 
-/// Makes the rows those of state parts sp. Without valid sums (episode start, new weights) every
-/// row is gathered and summed exactly in tiling order; otherwise dense rows whose state part
-/// changed are regathered (hashed ones always) and the sums move by the differences, recomputed
-/// exactly at least every 256 calls so their drift stays bounded for any lambda. `regathers`
-/// counts the dense rows gathered.
-void refresh_rows(const Rows& r, const std::uint64_t* sp, bool& sums_valid, unsigned& since_exact,
-                  long& regathers) noexcept;
+/// A cut of every trace in n cached cells: cu += cb * D, cb = 0.
+void cut_rows(double* cu, double* cb, std::size_t n, double D) noexcept;
 
 /// max(q[0], ..., q[n - 1]) (n >= 1), in four independent chains (the maximum is exact in any order).
 inline double max_value(const double* q, std::size_t n) noexcept {
