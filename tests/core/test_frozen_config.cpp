@@ -53,17 +53,20 @@ TEST(FrozenConfig, LoadedProblemIsFrozenAndBuildingFromItRecordsNothing) {
   EXPECT_NE(resolved.find("alpha: 0.02"), std::string::npos);  // recorded while loading
   for (const auto& name : p->controller_names()) EXPECT_TRUE(p->make_named_controller(name));
   EXPECT_TRUE(p->make_solver());
-  EXPECT_TRUE(p->make_solver("q-lambda"));
+  EXPECT_TRUE(p->make_solver("sarsa-lambda"));  // the file's own type: its section
   EXPECT_EQ(p->resolved_yaml(), resolved);
 }
 
 TEST(FrozenConfig, ASolverTypeGivenAtLoadIsBuiltAndRecorded) {
   Registry registry;
   register_all_plugins(registry);
+  // Another type than the file's reads --set solver.* only (the file's section is not its own).
   const auto p = Problem::load(std::string(MDP_SOURCE_DIR) + "/examples/cabin/paper.yaml", registry,
-                               {parse_override("solver.lambda=0.5")}, "q-lambda");
-  EXPECT_EQ(p->solver_type(), "q-lambda");
-  EXPECT_NE(p->resolved_yaml().find("type: q-lambda"), std::string::npos);
+                               {parse_override("solver.controller=bang-bang-avg")}, "nlopt-tune");
+  EXPECT_EQ(p->solver_type(), "nlopt-tune");
+  const auto resolved = p->resolved_yaml();
+  EXPECT_NE(resolved.find("type: nlopt-tune"), std::string::npos) << resolved;
+  EXPECT_EQ(resolved.find("lambda"), std::string::npos) << resolved;
   EXPECT_NO_THROW(ConfigNode::check_overrides_used(p->config()));
   EXPECT_TRUE(p->make_solver());
 }

@@ -26,10 +26,11 @@ struct Solver : ::testing::Test {
     fs::create_directories(dir);
   }
   void TearDown() override { fs::remove_all(dir); }
-  std::shared_ptr<const Problem> load(const std::string& yaml, std::vector<std::string> sets = {}) {
+  std::shared_ptr<const Problem> load(const std::string& yaml, std::vector<std::string> sets = {},
+                                      const std::string& solver_type = {}) {
     std::vector<Override> ov;
     for (const auto& s : sets) ov.push_back(parse_override(s));
-    return Problem::load_string(yaml, "tiny.yaml", registry, std::move(ov));
+    return Problem::load_string(yaml, "tiny.yaml", registry, std::move(ov), {}, solver_type);
   }
   std::string error_of(const std::function<void()>& f) {
     try {
@@ -64,10 +65,11 @@ TEST_F(Solver, OptionsAreStrict) {
               load(base + "solver: {type: dynamic-programming, grid: {x: 11}, constants: grid}\n");
             }).find("needs a point count for 'c'"),
             std::string::npos);
-  // --set solver.grid.VAR works with --solver when the file has no solver section.
-  auto p = load(base, {"solver.grid.x=11", "solver.hold=2"});
-  EXPECT_NO_THROW(p->make_solver("dynamic-programming"));
-  ConfigNode::check_overrides_used(p->config());
+  // --set solver.grid.VAR works with --solver when the file has no solver section: the type given
+  // at load builds the solver then, so its keys count as used.
+  auto p = load(base, {"solver.grid.x=11", "solver.hold=2"}, "dynamic-programming");
+  EXPECT_NO_THROW(p->make_solver());
+  EXPECT_NO_THROW(ConfigNode::check_overrides_used(p->config()));
 }
 
 TEST_F(Solver, PolicyFileRoundTripAndRefusal) {
