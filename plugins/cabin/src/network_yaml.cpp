@@ -162,7 +162,7 @@ BoundNetwork read_network(const ConfigNode& node, const StateSpace& state, const
     }
   try {
     models::ThermalNetwork check(spec);  // the model's own validation (connectivity, ...)
-  } catch (const std::invalid_argument& e) {
+  } catch (const Error& e) {
     node.fail("nodes", fmt::format("invalid network: {}", e.what()));
   }
   return out;
