@@ -37,6 +37,9 @@ void add_compare_command(CLI::App& app, Context& ctx) {
   cmd->add_option("--solver-set", o->solver_sets,
                   "an override for one --solvers entry only: SOLVER:key.path=value (repeatable), "
                   "e.g. true-online-sarsa:solver.traces=dutch");
+  cmd->add_option("--include", o->includes,
+                  "rows of another run: RESULTS.json[:ROW,ROW...] (its scenarios.csv beside it; the same problem and "
+                  "test scenarios), added to the tables (repeatable)");
   cmd->add_option("--set", o->sets, "override a configuration value: key.path=value (repeatable)");
   cmd->callback([&ctx, o] {
     install_stop_handler(ctx);

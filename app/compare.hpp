@@ -27,6 +27,9 @@ struct CompareOptions {
   /// --solver-set NAME:key.path=value: an override for one listed learning solver only (e.g. a key
   /// the shared solver section sets that this solver reads differently).
   std::vector<std::string> solver_sets;
+  /// --include RESULTS.json[:ROW,ROW...]: rows of another run (results.json with its scenarios.csv
+  /// beside it, on the same problem and test scenarios) added to the table and the JSON.
+  std::vector<std::string> includes;
 };
 
 void run_compare(Context& ctx, const CompareOptions& options);

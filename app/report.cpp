@@ -21,6 +21,14 @@ std::string figure_unit(const Problem& p, const std::string& figure) {
   return {};
 }
 
+std::uint32_t scenarios_crc32(const Problem& p, const std::string& scenario_set) {
+  if (scenario_set != "test" && scenario_set != "train") return 0;
+  std::string text;  // shortest round-trip decimal forms: the same on every platform
+  for (const auto& x : scenario_set == "test" ? p.test_scenarios() : p.train_scenarios())
+    for (double v : x) text += fmt::format("{} ", v);
+  return crc32(text);
+}
+
 std::string report_table(const Problem& p, std::span<const EvalSummary> rows) {
   const auto figs = report_figures(p);
   std::size_t name_w = 10;
@@ -57,6 +65,7 @@ nlohmann::json report_json(const Problem& p, std::span<const EvalSummary> rows, 
   j["problem_file"] = p.source_file().string();
   j["scenario_set"] = scenario_set;
   j["scenarios"] = rows.empty() ? 0 : rows.front().scenarios.size();
+  if (const auto crc = scenarios_crc32(p, scenario_set)) j["scenarios_crc32"] = crc;
   j["figures"] = nlohmann::json::array();
   for (const auto& f : figure_names(p)) j["figures"].push_back({{"name", f}, {"unit", figure_unit(p, f)}});
   j["controllers"] = nlohmann::json::array();

@@ -123,3 +123,42 @@ solver:
         T_i: {min: 0, max: 60, intervals: 3}
         v_i: {min: 1, max: 100, intervals: 3}
         A_r: {min: 0, max: 1, intervals: 3}
+
+# What `mdp compare` reports for this problem (docs: REPRODUCTION.md, "What compare writes"): the
+# paper's table columns, the learning-curve panels, the cool-down and warm-up trajectories of the
+# equivalent temperature with the comfort band shaded, and the energy-comfort front (--front).
+report:
+  rank_by: mean_reward
+  note: |-
+    Average reward is the mean per-step reward; the paper's column is on another scale (below −1), so compare
+    with the paper through comfort, power and the ordering of the controllers.
+  table:
+    - {figure: mean_reward, label: average reward}
+    - {figure: comfort_fraction, label: "% time in comfort", scale: 100}
+    - {figure: mean_hvac_power_kw, label: average HVAC power (kW)}
+  learning_curve:
+    - {figure: mean_reward, label: mean reward per step}
+    - {figure: comfort_fraction, label: time in comfort (fraction)}
+    - {figure: mean_hvac_power_kw, label: mean HVAC power (kW)}
+  trajectories:
+    - name: cooldown
+      title: "Cool-down: cabin {T_c} °C, interior {T_m} °C, ambient {T_amb} °C (comfort band shaded)"
+      start: {T_c: 45, T_m: 45, T_amb: 20}
+      signal: T_e
+      label: equivalent temperature T_e (°C)
+      time: minutes
+      band_from: reward.comfort_band
+    - name: warmup
+      title: "Warm-up: cabin {T_c} °C, interior {T_m} °C, ambient {T_amb} °C (comfort band shaded)"
+      start: {T_c: 5, T_m: 5, T_amb: 5}
+      signal: T_e
+      label: equivalent temperature T_e (°C)
+      time: minutes
+      band_from: reward.comfort_band
+  front:
+    key: reward.energy_weight
+    logspace: [3, 4.5, 16]     # w = 10^3, 10^3.1, ..., 10^4.5
+    x: {figure: mean_hvac_power_kw, label: mean HVAC power (kW)}
+    y: {figure: comfort_fraction, label: time in comfort (%), scale: 100}
+    title: Energy–comfort trade-off on the test scenarios
+    points: "RL, log_{10} w = 3 … 4.5"

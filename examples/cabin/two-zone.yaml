@@ -82,3 +82,23 @@ metrics:
 
 # controllers: (hand-coded controllers: added by the controllers engineer)
 # solver: (the learning solver: added by the RL engineer)
+
+# What `mdp compare` reports (it needs a `solver:` section too): the paper's columns, the
+# learning-curve panels and the front zone's equivalent temperature in a cool-down.
+report:
+  table:
+    - {figure: mean_reward, label: average reward}
+    - {figure: comfort_fraction, label: "% time in comfort", scale: 100}
+    - {figure: mean_hvac_power_kw, label: average HVAC power (kW)}
+  learning_curve:
+    - {figure: mean_reward, label: mean reward per step}
+    - {figure: comfort_fraction, label: time in comfort (fraction)}
+    - {figure: mean_hvac_power_kw, label: mean HVAC power (kW)}
+  trajectories:
+    - name: cooldown
+      title: "Cool-down: front {T_f} °C, rear {T_r} °C, interior {T_m} °C, ambient {T_amb} °C (comfort band shaded)"
+      start: {T_f: 45, T_r: 45, T_m: 45, T_amb: 20}
+      signal: T_e_front
+      label: front equivalent temperature (°C)
+      time: minutes
+      band_from: reward.comfort_band

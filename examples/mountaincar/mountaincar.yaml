@@ -47,3 +47,22 @@ solver:
         position: {min: -1.2, max: 0.5, intervals: 8}
         velocity: {min: -0.07, max: 0.07, intervals: 8}
         throttle: {min: -1, max: 1, intervals: 2}
+
+# What `mdp compare` reports: every step costs -1, so the mean reward per step is -1 for every
+# controller; rows are ranked by the return (minus the steps to the goal) instead.
+report:
+  rank_by: return
+  table:
+    - {figure: return, label: return}
+    - {figure: steps, label: steps to the goal (or the cap)}
+    - {figure: final_position, label: final position}
+  learning_curve:
+    - {figure: return, label: return per episode}
+    - {figure: steps, label: steps per episode}
+  trajectories:
+    - name: from-the-valley
+      title: "From the valley floor: position {position}, velocity {velocity}"
+      start: {position: -0.5, velocity: 0}
+      signal: position
+      label: position
+      time: steps

@@ -63,13 +63,19 @@ std::vector<std::string> signal_names(const Problem& p) {
 
 /// The value an already-read key holds in the resolved configuration (defaults and --set included).
 YAML::Node resolved_at(const ConfigDocument& doc, const std::string& path) {
-  YAML::Node n = doc.resolved;
+  // Read through const views and reset(): a Node's operator= and non-const operator[] would write
+  // into the (frozen) document.
+  YAML::Node cur;
+  cur.reset(doc.resolved);
   std::stringstream ss(path);
   for (std::string part; std::getline(ss, part, '.');) {
-    if (!n.IsMap() || !n[part]) return YAML::Node(YAML::NodeType::Undefined);
-    n = n[part];
+    const YAML::Node& view = cur;
+    if (!view.IsMap()) return YAML::Node(YAML::NodeType::Undefined);
+    const YAML::Node next = view[part];
+    if (!next.IsDefined()) return YAML::Node(YAML::NodeType::Undefined);
+    cur.reset(next);
   }
-  return n;
+  return cur;
 }
 
 std::array<double, 2> band_of(const ConfigNode& n, const ConfigDocument& doc) {
@@ -135,7 +141,8 @@ FrontSpec read_front(const ConfigNode& n, const Problem& p) {
     const auto l = n.numbers("logspace");
     if (l.size() != 3 || l[2] < 2 || l[2] != std::floor(l[2]) || l[2] > 1000)
       n.fail("logspace", "three numbers: first and last exponent (base 10) and a count of 2 to 1000");
-    for (int i = 0; i < static_cast<int>(l[2]); ++i) f.values.push_back(std::pow(10.0, l[0] + (l[1] - l[0]) * i / (l[2] - 1)));
+    for (int i = 0; i < static_cast<int>(l[2]); ++i)
+      f.values.push_back(std::pow(10.0, l[0] + (l[1] - l[0]) * i / (l[2] - 1)));
     f.log_labels = true;
   }
   if (f.values.empty()) n.fail("values", "at least one value");

@@ -9,3 +9,10 @@ target_link_libraries(test_app PRIVATE mdp_plugins_all nlohmann_json::nlohmann_j
 target_compile_definitions(test_app PRIVATE MDP_SOURCE_DIR="${PROJECT_SOURCE_DIR}" MDP_BINARY="$<TARGET_FILE:mdp>")
 add_dependencies(test_app mdp)
 gtest_discover_tests(test_app DISCOVERY_TIMEOUT 60 PROPERTIES LABELS threaded TIMEOUT 600)
+
+# No function in app/ over 150 lines (issue 16), checked so it stays true.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME app_function_length COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/function_length.py
+                                            --max 150 ${PROJECT_SOURCE_DIR}/app)
+endif()

@@ -14,6 +14,7 @@
 
 #include "app_util.hpp"
 #include "mdp/plugins/all.hpp"
+#include "mdp/problem.hpp"
 #include "mdp/registry.hpp"
 
 namespace mdp::apptest {
@@ -282,26 +283,34 @@ TEST(Compare, QuickRunWritesEveryOutputWellFormed) {
   std::vector<std::string> plots{"learning_curve", "cooldown", "warmup", "solver_benchmark"};
   if (B.alpha) plots.push_back("alpha");
   for (const auto& p : plots) expect_plot(out / "plots", p);
-  // The ε switch is marked where the schedule puts it (epsilon_until 0.95 of the episodes), not at
-  // the evaluation row before it, and only when the curve shows ε changing (with few episodes it
-  // may have a single row).
+  // The learning curve names the solver and marks the schedule events the solver reports (the ε
+  // switch at epsilon_until 0.95 of the episodes), each where the curve spans it.
   {
     const auto gp = slurp(out / "plots" / "learning_curve.gp");
+    EXPECT_NE(gp.find("sarsa-lambda learning curve on the test scenarios"), std::string::npos) << gp;
+    EXPECT_EQ(gp.find("Sarsa(λ)"), std::string::npos);
     std::istringstream csv(slurp(out / "rl" / "seed1" / "learning_curve.csv"));
     std::string line;
     std::getline(csv, line);
     ASSERT_EQ(line.rfind("episode,epsilon,", 0), 0u) << line;
-    std::set<std::string> eps;
+    std::vector<double> episodes;
     while (std::getline(csv, line))
-      if (!line.empty()) eps.insert(split(line, ',').at(1));
-    const auto arrow = fmt::format("set arrow 1 from {}, graph 0", std::lround(0.95 * B.episodes));
-    if (eps.size() > 1) {
-      EXPECT_NE(gp.find(arrow), std::string::npos) << gp;
-    } else {
-      EXPECT_EQ(gp.find("set arrow 1 from"), std::string::npos) << gp;  // ("unset arrow 1" is always there)
+      if (!line.empty()) episodes.push_back(std::stod(split(line, ',').at(0)));
+    ASSERT_FALSE(episodes.empty());
+    Registry reg;
+    register_all_plugins(reg);
+    auto P = Problem::load(cabin_file(), reg, {parse_override(fmt::format("solver.episodes={}", B.episodes))});
+    int marked = 0;
+    for (const auto& e : P->make_solver()->schedule()) {
+      EXPECT_EQ(e.episode, std::lround(0.95 * B.episodes)) << e.label;  // the file's epsilon_until
+      const auto d = static_cast<double>(e.episode);
+      if (d < episodes.front() || d > episodes.back()) continue;
+      ++marked;
+      EXPECT_NE(gp.find(fmt::format("set arrow {} from {}, graph 0", marked, e.episode)), std::string::npos) << gp;
     }
+    if (marked == 0) EXPECT_EQ(gp.find("set arrow 1 from"), std::string::npos) << gp;  // ("unset arrow" is there)
     if (!sanitized()) {
-      EXPECT_GT(eps.size(), 1u);  // the Release budget's curve does show it
+      EXPECT_GT(marked, 0);  // the Release budget's curve spans the ε switch
     }
   }
   if (B.alpha) {

@@ -1,0 +1,215 @@
+// Stage 1 of `mdp compare`: decide and check everything before anything runs, so a bad option,
+// override or problem file fails in seconds, not after an hour of training.
+#include <algorithm>
+#include <map>
+
+#include <fmt/format.h>
+
+#include "compare_stages.hpp"
+#include "mdp/io.hpp"
+#include "mdp/parallel.hpp"
+
+namespace mdp::app {
+namespace {
+
+bool has_set(const std::vector<std::string>& sets, const std::string& key) {
+  for (const auto& s : sets)
+    if (s.rfind(key + "=", 0) == 0) return true;
+  return false;
+}
+
+/// Loads the problem with `sets` and checks every override named a key the problem read.
+std::shared_ptr<const Problem> load_checked(Context& ctx, const std::string& file,
+                                            const std::vector<std::string>& sets) {
+  std::vector<Override> ov;
+  for (const auto& s : sets) ov.push_back(parse_override(s));
+  auto p = Problem::load(file, ctx.registry, std::move(ov));
+  if (p->solver_type().empty()) throw Error(fmt::format("{}: compare needs a 'solver' section to train RL", file));
+  check_overrides(*p);
+  return p;
+}
+
+/// State variables that move under a constant action (the ones a DP grid must cover); the rest
+/// (e.g. ambient temperature) are constant over an episode.
+std::vector<std::string> moving_variables(const Problem& p) {
+  auto ep = p.make_episode();
+  const auto& x0 = p.test_scenarios().front();
+  p.reset(ep, x0);
+  std::vector<bool> moved(x0.size(), false);
+  for (int t = 0; t < std::min(p.horizon(), 50) && !ep.terminated; ++t) {
+    p.step(ep, p.initial_action_index());
+    for (std::size_t i = 0; i < x0.size(); ++i)
+      if (ep.x[i] != x0[i]) moved[i] = true;
+  }
+  std::vector<std::string> out;
+  for (std::size_t i = 0; i < x0.size(); ++i)
+    if (moved[i]) out.push_back(p.state_space()[i].name);
+  return out;
+}
+
+/// --solver-set NAME:key=value, grouped by solver.
+std::map<std::string, std::vector<std::string>> solver_sets(const CompareOptions& o) {
+  std::map<std::string, std::vector<std::string>> out;
+  for (const auto& a : o.solver_sets) {
+    const auto colon = a.find(':');
+    if (colon == std::string::npos || colon == 0 || a.find('=', colon) == std::string::npos)
+      throw Error(fmt::format("--solver-set {}: expected SOLVER:key.path=value", a));
+    const auto name = a.substr(0, colon);
+    if (std::find(o.solvers.begin(), o.solvers.end(), name) == o.solvers.end())
+      throw Error(fmt::format("--solver-set {}: '{}' is not listed in --solvers", a, name));
+    if (name == "nlopt-tune" || name == "dynamic-programming")
+      throw Error(fmt::format("--solver-set {}: only learning solvers take settings here", a));
+    out[name].push_back(a.substr(colon + 1));
+  }
+  return out;
+}
+
+LearnerEntry make_learner(const std::string& name, std::shared_ptr<const Problem> p, const std::filesystem::path& dir,
+                          int seeds) {
+  LearnerEntry l;
+  l.name = name;
+  l.problem = std::move(p);
+  l.schedule = l.problem->make_solver()->schedule();
+  for (int k = 0; k < seeds; ++k) l.dirs.push_back(dir / fmt::format("seed{}", k + 1));
+  return l;
+}
+
+std::string registered_solvers(const Problem& p) {
+  std::string known;
+  const auto catalogue = p.registry().catalogue();  // (a named copy: iterating a temporary's member dangles)
+  for (const auto& [n, d] : catalogue.at("solver")) known += (known.empty() ? "" : ", ") + n;
+  return known;
+}
+
+/// The solver benchmark (--solvers): each entry checked, each other learning solver planned as a
+/// learner with the same solver section (episodes, step sizes, tiles, ...) and another type.
+void plan_bench(Context& ctx, ComparePlan& plan) {
+  const auto& o = plan.options;
+  const auto& P = *plan.problem;
+  auto per_solver = solver_sets(o);
+  for (const auto& name : o.solvers) {
+    for (const auto& b : plan.bench)
+      if (b.name == name) throw Error(fmt::format("--solvers: '{}' is listed twice", name));
+    BenchItem b{name, BenchItem::Kind::learning, 0};
+    if (name == "nlopt-tune") {
+      if (!o.tune) throw Error("--solvers nlopt-tune: needs the tuned baselines (drop --no-tune)");
+      b.kind = BenchItem::Kind::tuning;
+    } else if (name == "dynamic-programming") {
+      if (!o.optimal || !P.registry().has_solver(name))
+        throw Error("--solvers dynamic-programming: needs the oracle (drop --no-optimal)");
+      b.kind = BenchItem::Kind::oracle;
+    } else if (!P.registry().has_solver(name)) {
+      throw Error(fmt::format("--solvers {}: unknown solver (registered: {})", name, registered_solvers(P)));
+    } else if (name == P.solver_type() && !per_solver.count(name)) {
+      auto l = plan.learners.front();  // the problem's own solver: `rl`'s trainings serve
+      l.name = name;
+      l.trains = false;
+      b.learner = plan.learners.size();
+      plan.learners.push_back(std::move(l));
+    } else {
+      auto s2 = plan.sets;
+      put_set(s2, "solver.type=" + name);
+      for (const auto& a : per_solver[name]) put_set(s2, a);  // what this learner reads differently
+      b.learner = plan.learners.size();
+      plan.learners.push_back(
+          make_learner(name, load_checked(ctx, o.problem_file, s2), o.out / "solvers" / name, o.seeds));
+    }
+    plan.bench.push_back(std::move(b));
+  }
+}
+
+/// --include FILE[:ROW,ROW...].
+std::vector<ImportEntry> plan_imports(const CompareOptions& o) {
+  std::vector<ImportEntry> out;
+  for (const auto& a : o.includes) {
+    ImportEntry e;
+    const auto colon = a.rfind(':');
+    const bool has_rows = colon != std::string::npos && a.find(".json", colon) == std::string::npos;
+    e.results = has_rows ? a.substr(0, colon) : a;
+    if (has_rows) {
+      std::string row;
+      for (char c : a.substr(colon + 1) + ",")
+        if (c != ',') {
+          row += c;
+        } else if (!row.empty()) {
+          e.rows.push_back(row);
+          row.clear();
+        }
+      if (e.rows.empty()) throw Error(fmt::format("--include {}: no row names after ':'", a));
+    }
+    if (!std::filesystem::is_regular_file(e.results))
+      throw Error(fmt::format("--include {}: no file {}", a, e.results.string()));
+    out.push_back(std::move(e));
+  }
+  return out;
+}
+
+}  // namespace
+
+std::string_view to_string(RowKind kind) {
+  switch (kind) {
+    case RowKind::learned:
+      return "learned";
+    case RowKind::learned_mean:
+      return "learned_mean";
+    case RowKind::controller:
+      return "controller";
+    case RowKind::tuned:
+      return "tuned";
+    case RowKind::oracle:
+      return "oracle";
+    case RowKind::imported:
+      return "imported";
+  }
+  return "?";
+}
+
+std::string_view to_string(BenchItem::Kind kind) {
+  switch (kind) {
+    case BenchItem::Kind::learning:
+      return "learning";
+    case BenchItem::Kind::tuning:
+      return "tuning";
+    case BenchItem::Kind::oracle:
+      return "oracle";
+  }
+  return "?";
+}
+
+ComparePlan make_plan(Context& ctx, const CompareOptions& o) {
+  std::filesystem::create_directories(o.out);
+  ComparePlan plan;
+  plan.options = o;
+  plan.sets = o.sets;
+  if (o.quick && !has_set(plan.sets, "solver.episodes")) put_set(plan.sets, "solver.episodes=3000");
+  plan.problem = load_checked(ctx, o.problem_file, plan.sets);
+  const auto& P = *plan.problem;
+  write_atomic(o.out / "resolved.yaml", P.resolved_yaml());
+  plan.threads = o.threads > 0 ? o.threads : hardware_threads();
+  plan.tune_evals = o.tune_evals > 0 ? o.tune_evals : (o.quick ? 12 : 120);
+  plan.learners.push_back(make_learner("rl", plan.problem, o.out / "rl", o.seeds));
+  plan_bench(ctx, plan);
+  for (const auto& l : plan.learners)
+    if (l.source == LearnerEntry::Source::tuned)
+      throw Error(fmt::format("{}: tuned learners are not built yet (issue 18)", l.name));
+  plan.controllers = P.controller_names();
+  if (o.tune)
+    for (const auto& n : plan.controllers)
+      if (!P.make_named_controller(n)->parameters().empty())  // (nothing to tune otherwise)
+        plan.tunings.push_back({n, o.out / "tuned" / (n + ".yaml"), o.out / "tuned" / (n + ".cost.json")});
+  std::sort(plan.tunings.begin(), plan.tunings.end(),  // the @tuned rows in name order, as they always were
+            [](const TuneEntry& a, const TuneEntry& b) { return a.controller < b.controller; });
+  if (o.optimal && P.registry().has_solver("dynamic-programming")) {
+    dp::DpOptions d;
+    for (const auto& v : moving_variables(P)) d.grid.push_back({v, o.quick ? 26 : 51});
+    d.hold = 10;
+    plan.oracle = d;
+  }
+  plan.imports = plan_imports(o);
+  if (o.front && !P.report().front)
+    throw Error(fmt::format("--front: {} has no report.front section (the key to sweep and the two figures to plot)",
+                            o.problem_file));
+  return plan;
+}
+
+}  // namespace mdp::app

@@ -1,0 +1,210 @@
+// Stage 4 of `mdp compare`, its plots: the learning curve (the panels the report spec names, the
+// solver's own schedule events marked) and the trajectory plots the report spec declares.
+#include <algorithm>
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "compare_stages.hpp"
+#include "mdp/controller_spec.hpp"
+#include "mdp/io.hpp"
+#include "numeric_csv.hpp"
+#include "plot.hpp"
+
+namespace mdp::app {
+namespace {
+
+/// plots/learning_curve.dat: per curve row, each panel's seeds, mean and mean ± 1.96 sd over seeds.
+std::string curve_data(const std::vector<NumericCsv>& curves, const std::vector<ReportFigure>& panels) {
+  std::string dat = "# episode";
+  for (const auto& p : panels) {
+    const auto col = p.figure + "_mean";
+    for (std::size_t k = 0; k < curves.size(); ++k) dat += fmt::format(" {}_seed{}", col, k + 1);
+    dat += fmt::format(" {}_mean {}_lo {}_hi", col, col, col);
+  }
+  dat += "\n";
+  const auto& c0 = curves.front();
+  for (std::size_t r = 0; r < c0.rows.size(); ++r) {
+    dat += fmt::format("{}", c0.rows[r][0]);
+    for (const auto& p : panels) {
+      std::vector<double> v;
+      for (const auto& c : curves)
+        if (r < c.rows.size()) v.push_back(c.rows[r][static_cast<std::size_t>(c.col(p.figure + "_mean"))]);
+      for (double x : v) dat += fmt::format(" {}", x);
+      const auto a = aggregate(v);
+      dat += fmt::format(" {} {} {}", a.mean, a.mean - 1.96 * a.stddev, a.mean + 1.96 * a.stddev);
+    }
+    dat += "\n";
+  }
+  return dat;
+}
+
+void learning_curve(const ComparePlan& plan, const std::filesystem::path& plots) {
+  const auto& rl = plan.learners.front();
+  const auto& panels = plan.problem->report().learning_curve;
+  std::vector<NumericCsv> curves;
+  for (const auto& d : rl.dirs) curves.push_back(read_numeric_csv(d / "learning_curve.csv"));
+  const auto& c0 = curves.front();
+  for (const auto& p : panels)
+    if (c0.col(p.figure + "_mean") < 0)
+      throw Error(fmt::format("report.learning_curve: no column {}_mean in {}", p.figure,
+                              (rl.dirs.front() / "learning_curve.csv").string()));
+  write_atomic(plots / "learning_curve.dat", curve_data(curves, panels));
+  // The solver's schedule events, each where it takes effect, when the curve spans it.
+  std::string marks;
+  const double first = c0.rows.empty() ? 0 : c0.rows.front()[0], last = c0.rows.empty() ? -1 : c0.rows.back()[0];
+  int n = 0;
+  for (const auto& e : rl.schedule) {
+    const auto at = static_cast<double>(e.episode);
+    if (at < first || at > last) continue;
+    ++n;
+    marks += fmt::format(
+        "set arrow {0} from {1}, graph 0 to {1}, graph 1 nohead dt 2 lc rgb '#aa0000'\n"
+        "set label {0} {2} at {1}, graph 0.92 offset 0.5,0 tc rgb '#aa0000'\n",
+        n, at, gp_quote(e.label));
+  }
+  const int seeds = static_cast<int>(curves.size());
+  std::string body = fmt::format(
+      "set multiplot layout {},1 title {}\n", panels.size(),
+      gp_quote(fmt::format("{} learning curve on the test scenarios ({} seeds)", rl.problem->solver_type(), seeds)));
+  const int per = seeds + 3;
+  for (std::size_t pi = 0; pi < panels.size(); ++pi) {
+    const int base = 2 + static_cast<int>(pi) * per;
+    body += fmt::format("set xlabel 'episode'\nset ylabel {}\n", gp_quote(panels[pi].label)) + marks;
+    body +=
+        fmt::format("plot 'learning_curve.dat' using 1:{}:{} with filledcurves lc rgb '#c6dbef' title 'mean ± 1.96 sd'",
+                    base + seeds + 1, base + seeds + 2);
+    for (int k = 0; k < seeds; ++k)
+      body +=
+          fmt::format(", '' using 1:{} with lines lw 1 lc rgb '#9ecae1' dt {} title 'seed {}'", base + k, k + 2, k + 1);
+    body += fmt::format(", '' using 1:{} with lines lw 2.5 lc rgb '#08519c' title 'mean'\n", base + seeds);
+    body += "unset arrow\nunset label\n";
+  }
+  body += "unset multiplot\n";
+  render_plot(plots, "learning_curve", body, 1000, 300 * static_cast<int>(panels.size()) + 80);
+}
+
+/// Reads a trajectory's signal out of an episode after each step.
+std::function<double(const Episode&)> signal_reader(const Problem& p, const std::string& signal) {
+  auto in = [&](const std::vector<std::string>& names) -> long {
+    const auto it = std::find(names.begin(), names.end(), signal);
+    return it == names.end() ? -1 : it - names.begin();
+  };
+  std::vector<std::string> terms;
+  for (const auto& t : p.term_names()) terms.push_back("r_" + t);
+  if (signal == "reward") return [](const Episode& ep) { return ep.reward; };
+  if (const auto i = in(p.state_space().names()); i >= 0) return [i](const Episode& ep) { return ep.x[i]; };
+  if (const auto i = in(p.actions().names()); i >= 0) return [i](const Episode& ep) { return ep.action[i]; };
+  if (const auto i = in(p.info_names()); i >= 0) return [i](const Episode& ep) { return ep.info[i]; };
+  if (const auto i = in(p.reward_info_names()); i >= 0) return [i](const Episode& ep) { return ep.reward_info[i]; };
+  if (const auto i = in(terms); i >= 0) return [i](const Episode& ep) { return ep.terms[i]; };
+  throw Error(fmt::format("no signal '{}' to plot", signal));  // (the report spec checked it at load)
+}
+
+struct Trajectory {
+  std::string name;
+  std::vector<double> t, value;
+};
+
+Trajectory trace(const Problem& p, Controller& c, const std::string& name, const TrajectoryPlot& plot,
+                 std::span<const double> x0) {
+  Trajectory tr{name, {}, {}};
+  const auto read = signal_reader(p, plot.signal);
+  const double dt = plot.time == TrajectoryPlot::TimeAxis::steps ? 1.0 : p.dt();
+  const double unit = plot.time == TrajectoryPlot::TimeAxis::minutes ? 60.0 : 1.0;
+  StepObserver obs = [&](const Episode& ep, const StepOutcome&) {
+    tr.t.push_back(ep.t * dt / unit);
+    tr.value.push_back(read(ep));
+  };
+  auto ep = p.make_episode(derive_seed(p.solver_seed(), 1'000'000));
+  run_episode(p, c, ep, x0, &obs);
+  return tr;
+}
+
+/// "{VAR}" in a title replaced by the start value of state variable VAR.
+std::string fill_title(const Problem& p, std::string title, std::span<const double> x0) {
+  const auto names = p.state_space().names();
+  for (std::size_t i = 0; i < names.size(); ++i)
+    for (auto at = title.find("{" + names[i] + "}"); at != std::string::npos; at = title.find("{" + names[i] + "}"))
+      title.replace(at, names[i].size() + 2, fmt::format("{:g}", x0[i]));
+  return title;
+}
+
+/// Who a trajectory plot shows: RL's best seed, each family's best row, as (label, controller spec).
+std::vector<std::pair<std::string, std::string>> plotted_rows(const ComparePlan& plan, const CompareResults& res) {
+  const auto& by = plan.problem->report().rank_by;
+  const auto& rl = plan.learners.front();
+  std::size_t best_seed = 0;
+  for (std::size_t k = 1; k < rl.dirs.size(); ++k)
+    if (res.find(fmt::format("rl-seed{}", k + 1))->at(by).mean >
+        res.find(fmt::format("rl-seed{}", best_seed + 1))->at(by).mean)
+      best_seed = k;
+  std::vector<std::pair<std::string, std::string>> who;
+  who.emplace_back(fmt::format("rl (seed {})", best_seed + 1),
+                   "policy:" + (rl.dirs[best_seed] / "policy.bin").string());
+  for (const auto& b : family_bests(plan, res)) {
+    const EvalSummary* e = b.untuned;
+    if (b.tuned && (!e || b.tuned->at(by).mean > e->at(by).mean)) e = b.tuned;
+    if (!e) continue;
+    const auto base = e->controller.substr(0, e->controller.find('@'));
+    std::string spec = base;
+    for (const auto& t : plan.tunings)
+      if (e == b.tuned && t.controller == base) spec = base + "@" + t.file.string();
+    who.emplace_back(e->controller, spec);
+  }
+  return who;
+}
+
+void trajectory_plot(const ComparePlan& plan, const RunOutputs& run, const CompareResults& res,
+                     const TrajectoryPlot& plot, const std::filesystem::path& plots) {
+  const auto& P = *plan.problem;
+  const std::vector<double> x0 = plot.start.empty() ? P.test_scenarios().front() : plot.start;
+  std::vector<Trajectory> trs;
+  for (const auto& [name, spec] : plotted_rows(plan, res)) {
+    auto c = make_controller(P, spec);
+    trs.push_back(trace(P, *c.controller, name, plot, x0));
+  }
+  if (run.oracle) trs.push_back(trace(P, *run.oracle->controller, "optimal (DP)", plot, x0));
+  const char* axis = plot.time == TrajectoryPlot::TimeAxis::steps     ? "steps"
+                     : plot.time == TrajectoryPlot::TimeAxis::minutes ? "minutes"
+                                                                      : "seconds";
+  std::string dat = fmt::format("# {}", axis);
+  for (const auto& t : trs) dat += " " + gp_quote(t.name);
+  dat += "\n";
+  const auto longest = std::max_element(trs.begin(), trs.end(), [](const Trajectory& a, const Trajectory& b) {
+    return a.t.size() < b.t.size();  // episodes that reach a goal end early
+  });
+  for (std::size_t i = 0; i < longest->t.size(); ++i) {
+    dat += fmt::format("{}", longest->t[i]);
+    for (const auto& t : trs) dat += fmt::format(" {}", i < t.value.size() ? t.value[i] : std::nan(""));
+    dat += "\n";
+  }
+  write_atomic(plots / (plot.name + ".dat"), dat);
+  const char* xlabel = plot.time == TrajectoryPlot::TimeAxis::steps     ? "step"
+                       : plot.time == TrajectoryPlot::TimeAxis::minutes ? "time (min)"
+                                                                        : "time (s)";
+  std::string body = fmt::format("set title {}\nset xlabel '{}'\nset ylabel {}\n",
+                                 gp_quote(fill_title(P, plot.title, x0)), xlabel, gp_quote(plot.label));
+  if (plot.band)
+    body += fmt::format(
+        "set object 1 rect from graph 0, first {} to graph 1, first {} fc rgb '#d9f0d3' fs solid 0.6 noborder "
+        "behind\n",
+        (*plot.band)[0], (*plot.band)[1]);
+  body += "plot ";
+  for (std::size_t k = 0; k < trs.size(); ++k)
+    body += fmt::format("{}'{}.dat' using 1:{} with lines lw {} title {} noenhanced", k ? ", " : "", plot.name, k + 2,
+                        k == 0 ? 2.5 : 1.5, gp_quote(trs[k].name));
+  body += "\n";
+  render_plot(plots, plot.name, body);
+}
+
+}  // namespace
+
+void write_plots(const ComparePlan& plan, const RunOutputs& run, const CompareResults& results) {
+  const auto plots = plan.options.out / "plots";
+  std::filesystem::create_directories(plots);
+  learning_curve(plan, plots);
+  for (const auto& t : plan.problem->report().trajectories) trajectory_plot(plan, run, results, t, plots);
+}
+
+}  // namespace mdp::app

@@ -1,0 +1,248 @@
+// Stage 4 of `mdp compare`, its tables: results.json, scenarios.csv, table.md and the solver
+// benchmark's solvers.md. Which KPIs the table shows and which figure ranks the rows come from the
+// problem's report spec.
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include <fmt/format.h>
+
+#include "compare_solvers.hpp"
+#include "compare_stages.hpp"
+#include "mdp/io.hpp"
+#include "report.hpp"
+
+namespace mdp::app {
+namespace {
+
+std::string fmt_ci(const Aggregate& a, double scale = 1.0) {
+  return fmt::format("{:.3g} ± {:.2g}", a.mean * scale, a.ci95 * scale);
+}
+
+/// The oracle's row, and whether the normalised score (R − R_worst)/(R_optimal − R_worst) of the
+/// mean reward is defined (it is not when the oracle does no better than the worst step reward).
+struct Score {
+  const EvalSummary* optimal = nullptr;
+  double worst = 0;
+  bool defined = false;
+  double of(const EvalSummary& r) const {
+    return (r.at("mean_reward").mean - worst) / (optimal->at("mean_reward").mean - worst);
+  }
+};
+
+Score score_of(const Problem& p, const CompareResults& res) {
+  Score s;
+  s.worst = p.reward().worst();
+  for (std::size_t i = 0; i < res.rows.size(); ++i)
+    if (res.info[i].kind == RowKind::oracle) s.optimal = &res.rows[i];
+  if (s.optimal) {
+    const double d = s.optimal->at("mean_reward").mean - s.worst;
+    s.defined = std::isfinite(d) && d != 0;
+  }
+  return s;
+}
+
+/// The relative improvement of RL over each family's best rows: a markdown table and its JSON.
+std::pair<std::string, nlohmann::json> improvement(const ComparePlan& plan, const CompareResults& res) {
+  const auto& by = plan.problem->report().rank_by;
+  const double r_rl = res.rows.front().at(by).mean;
+  std::string md =
+      "| family | best untuned | R_b | (R_rl − R_b)/|R_b| | best tuned | R_b | (R_rl − R_b)/|R_b| "
+      "|\n|---|---|---|---|---|---|---|\n";
+  nlohmann::json j = nlohmann::json::object();
+  for (const auto& b : family_bests(plan, res)) {
+    auto cell = [&](const EvalSummary* e, const char* key) -> std::array<std::string, 3> {
+      if (!e) return {"—", "—", "—"};
+      const double rb = e->at(by).mean;
+      j[b.family][key] = {{"controller", e->controller}, {by, rb}, {"rl_improvement", (r_rl - rb) / std::fabs(rb)}};
+      return {e->controller, fmt::format("{:.4f}", rb), fmt::format("{:+.1f} %", 100.0 * (r_rl - rb) / std::fabs(rb))};
+    };
+    const auto u = cell(b.untuned, "untuned"), t = cell(b.tuned, "tuned");
+    md += fmt::format("| {} | {} | {} | {} | {} | {} | {} |\n", b.family, u[0], u[1], u[2], t[0], t[1], t[2]);
+  }
+  return {md, j};
+}
+
+nlohmann::json results_json(const ComparePlan& plan, const RunOutputs& run, const CompareResults& res,
+                            const Score& score) {
+  auto j = report_json(*plan.problem, res.rows, "test");
+  for (std::size_t i = 0; i < res.rows.size(); ++i) {
+    auto& c = j["controllers"][i];
+    c["kind"] = to_string(res.info[i].kind);
+    if (!res.info[i].source.empty()) c["source"] = res.info[i].source;
+    if (score.defined) c["normalised_score"] = score.of(res.rows[i]);
+  }
+  if (run.oracle) j["optimal_grid_estimate"] = run.oracle->grid_estimate;
+  j["worst_step_reward"] = score.worst;
+  j["rank_by"] = plan.problem->report().rank_by;
+  j["rl_improvement"] = improvement(plan, res).second;
+  nlohmann::json eval = nlohmann::json::object();
+  for (std::size_t i = 0; i < res.rows.size(); ++i)
+    if (res.info[i].kind != RowKind::imported) eval[res.rows[i].controller] = res.info[i].eval_seconds;
+  j["timing_seconds"] = {{"train_and_tune", run.train_seconds},
+                         {"optimal", run.oracle ? run.oracle->wall_seconds : 0.0},
+                         {"evaluation", eval}};
+  return j;
+}
+
+/// The results table: the report spec's KPI columns, rows worst first by rank_by.
+std::string table_md(const ComparePlan& plan, const RunOutputs& run, const CompareResults& res, const Score& score) {
+  const auto& P = *plan.problem;
+  const auto& spec = P.report();
+  std::string md = fmt::format("# {} — results on the {} test scenarios\n\n", P.name(), P.test_scenarios().size());
+  md += "Mean ± 95 % confidence interval over the test scenarios (for `rl`: the per-scenario mean over seeds).\n";
+  if (!spec.note.empty()) md += spec.note + "\n";
+  md += "\n";
+  if (spec.table.empty()) {
+    md += "```\n" + report_table(P, res.rows) + "```\n";
+  } else {
+    std::vector<const EvalSummary*> sorted;
+    for (const auto& r : res.rows) sorted.push_back(&r);
+    std::stable_sort(sorted.begin(), sorted.end(), [&](const EvalSummary* a, const EvalSummary* b) {
+      return a->at(spec.rank_by).mean < b->at(spec.rank_by).mean;  // the paper sorts worst first
+    });
+    std::string head = "| agent |", rule = "|---|";
+    for (const auto& c : spec.table) head += " " + c.label + " |", rule += "---|";
+    if (score.defined) head += " normalised score |", rule += "---|";
+    md += head + "\n" + rule + "\n";
+    for (const auto* r : sorted) {
+      md += fmt::format("| {} |", r->controller);  // (fmt: GCC 12 warns falsely on "| " + string)
+      for (const auto& c : spec.table) md += " " + fmt_ci(r->at(c.figure), c.scale) + " |";
+      if (score.defined) md += fmt::format(" {:.3f} |", score.of(*r));
+      md += "\n";
+    }
+  }
+  md += "\nRelative improvement of RL over the best controller of each family, `(R_rl − R_b)/|R_b|`";
+  if (spec.rank_by != "mean_reward") md += fmt::format(" (R: {})", spec.rank_by);
+  md += ":\n\n" + improvement(plan, res).first;
+  if (run.oracle) {
+    md += fmt::format(
+        "\n`optimal` is the dynamic-programming oracle's rollout (a lower bound on the optimum); its grid "
+        "estimates {:.4f}.",
+        run.oracle->grid_estimate);
+    if (score.defined)
+      md += fmt::format(" Normalised score: (R − R_worst)/(R_optimal − R_worst), R_worst = {:.4f}.", score.worst);
+    md += "\n";
+  }
+  return md;
+}
+
+/// Sums costs, where an unknown (negative) count makes the sum unknown.
+double add_count(double sum, double c) { return c >= 0 && sum >= 0 ? sum + c : -1; }
+
+BenchEntry learning_entry(const LearnerEntry& l, const CompareResults& res) {
+  BenchEntry e;
+  e.row = l.name;
+  e.summary = res.find(l.name);
+  e.cost.wall_seconds = e.cost.cpu_seconds = e.total.wall_seconds = e.total.cpu_seconds = 0;
+  e.cost.env_steps = e.total.env_steps = e.cost.episodes = e.total.episodes = 0;
+  for (std::size_t k = 0; k < l.dirs.size(); ++k) {
+    e.seed_rewards.push_back(res.find(fmt::format("{}-seed{}", l.name, k + 1))->at("mean_reward").mean);
+    e.runs.push_back(read_training(l.dirs[k]));
+    const auto& t = e.runs.back().total;
+    e.total.wall_seconds += t.wall_seconds;  // NaN when a seed's cost is unknown: the sum is unknown
+    e.total.cpu_seconds += t.cpu_seconds;
+    e.total.env_steps = add_count(e.total.env_steps, t.env_steps);
+    e.total.episodes = add_count(e.total.episodes, t.episodes);
+  }
+  const double n = static_cast<double>(l.dirs.size());
+  e.cost.wall_seconds = e.total.wall_seconds / n;
+  e.cost.cpu_seconds = e.total.cpu_seconds / n;
+  e.cost.env_steps = e.total.env_steps >= 0 ? e.total.env_steps / n : -1;
+  e.cost.episodes = e.total.episodes >= 0 ? e.total.episodes / n : -1;
+  e.reward = aggregate(e.seed_rewards);
+  if (!l.trains) e.note = "the problem's own solver: the same trainings (rl/seed<k>) and figures as the `rl` rows.";
+  return e;
+}
+
+BenchEntry tuning_entry(const ComparePlan& plan, const CompareResults& res) {
+  BenchEntry e;
+  e.total.wall_seconds = e.total.cpu_seconds = 0;
+  e.total.env_steps = e.total.evaluations = 0;
+  for (const auto& t : plan.tunings) {
+    const auto* r = res.find(t.controller + "@tuned");
+    const auto c = read_cost(t.cost_file);
+    e.total.wall_seconds += c.wall_seconds;
+    e.total.cpu_seconds += c.cpu_seconds;
+    e.total.env_steps = add_count(e.total.env_steps, c.env_steps);
+    e.total.evaluations = add_count(e.total.evaluations, c.evaluations);
+    if (!e.summary || r->at("mean_reward").mean > e.summary->at("mean_reward").mean) {
+      e.summary = r;
+      e.cost = c;
+    }
+  }
+  if (e.summary) {
+    e.row = e.summary->controller;
+    e.reward = e.summary->at("mean_reward");
+  } else {
+    e.reward.mean = e.reward.ci95 = std::nan("");
+    e.note = "no controller of this problem has parameters to tune.";
+  }
+  return e;
+}
+
+std::vector<BenchEntry> bench_entries(const ComparePlan& plan, const RunOutputs& run, const CompareResults& res,
+                                      const Score& score) {
+  std::vector<BenchEntry> out;
+  for (const auto& b : plan.bench) {
+    BenchEntry e;
+    if (b.kind == BenchItem::Kind::learning) {
+      e = learning_entry(plan.learners[b.learner], res);
+    } else if (b.kind == BenchItem::Kind::tuning) {
+      e = tuning_entry(plan, res);
+    } else {
+      e.row = "optimal";
+      e.summary = score.optimal;
+      e.reward = score.optimal->at("mean_reward");
+      e.cost.wall_seconds = run.oracle->wall_seconds;
+      e.cost.cpu_seconds = run.oracle->cpu_seconds;
+      e.total = e.cost;
+      e.note = "the dynamic-programming oracle: a model-based solve on a grid, no environment episodes.";
+    }
+    e.name = b.name;
+    e.kind = std::string(to_string(b.kind));
+    e.score = score.defined ? (e.reward.mean - score.worst) / (score.optimal->at("mean_reward").mean - score.worst)
+                            : std::nan("");
+    out.push_back(std::move(e));
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<FamilyBest> family_bests(const ComparePlan& plan, const CompareResults& res) {
+  const auto& by = plan.problem->report().rank_by;
+  std::map<std::string, FamilyBest> best;
+  for (std::size_t i = 0; i < res.rows.size(); ++i) {
+    const auto kind = res.info[i].kind;
+    if (kind != RowKind::controller && kind != RowKind::tuned) continue;
+    auto& slot = best[res.info[i].family];
+    slot.family = res.info[i].family;
+    auto*& b = kind == RowKind::tuned ? slot.tuned : slot.untuned;
+    if (!b || res.rows[i].at(by).mean > b->at(by).mean) b = &res.rows[i];
+  }
+  std::vector<FamilyBest> out;
+  for (auto& [f, b] : best) out.push_back(b);
+  return out;
+}
+
+std::string write_tables(const ComparePlan& plan, const RunOutputs& run, const CompareResults& res) {
+  const auto& out = plan.options.out;
+  const auto& P = *plan.problem;
+  const auto score = score_of(P, res);
+  auto j = results_json(plan, run, res, score);
+  const auto entries = bench_entries(plan, run, res, score);
+  if (!entries.empty()) {
+    j["solvers"] = bench_json(entries);
+    write_atomic(out / "solvers.md", bench_markdown(entries, P.name(), P.test_scenarios().size()));
+    std::filesystem::create_directories(out / "plots");
+    bench_plot(out / "plots", entries);  // (its data are these entries)
+  }
+  write_json((out / "results.json").string(), j);
+  write_atomic(out / "scenarios.csv", report_csv(P, res.rows));
+  const auto md = table_md(plan, run, res, score);
+  write_atomic(out / "table.md", md);
+  return md;
+}
+
+}  // namespace mdp::app

@@ -1,0 +1,152 @@
+#pragma once
+// The four stages of `mdp compare`, each taking the previous one's typed output:
+//   plan     every row, training, tuning and input decided and checked before anything runs;
+//   run      the trainings and tunings (one parallel pool, resumable) and the oracle's solve;
+//   evaluate every row on the test scenarios of each plant;
+//   report   table.md, results.json, scenarios.csv, solvers.md, the plots and the studies.
+// The problem's own names (KPIs, plots, start states) come from its report spec, never from here.
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "app.hpp"
+#include "compare.hpp"
+#include "mdp/dp/oracle.hpp"
+#include "mdp/evaluate.hpp"
+#include "mdp/plugin.hpp"
+
+namespace mdp::app {
+
+// --- plan -------------------------------------------------------------------------------------
+
+/// What produced a results row.
+enum class RowKind {
+  learned,       ///< one seed's training of a learning solver (NAME-seed<k>)
+  learned_mean,  ///< the per-scenario mean over a learner's seeds (`rl`, or a --solvers name)
+  controller,    ///< a named controller of the problem, as declared
+  tuned,         ///< a named controller with the parameters `mdp tune` found (NAME@tuned)
+  oracle,        ///< the dynamic-programming oracle's rollout (`optimal`)
+  imported,      ///< read from another run's results.json and scenarios.csv (--include)
+};
+std::string_view to_string(RowKind kind);
+
+/// A learning solver trained for every seed: `rl` (the problem's solver) or a --solvers entry.
+struct LearnerEntry {
+  /// How its policies come about. Only `trained` is built; tuned learners (a tuning of the
+  /// solver's own parameters before training, issue 18) are planned for and refused for now.
+  enum class Source { trained, tuned };
+  std::string name;                         ///< its mean row; seeds are NAME-seed<k>
+  std::shared_ptr<const Problem> problem;   ///< the problem with this solver
+  std::vector<std::filesystem::path> dirs;  ///< one training folder per seed
+  std::vector<ScheduleEvent> schedule;      ///< as the solver reports it (marked on learning curves)
+  Source source = Source::trained;
+  bool trains = true;  ///< false: `rl`'s trainings serve (the problem's own solver, unchanged)
+};
+
+/// A named controller tuned on the training scenarios: its row is NAME@tuned.
+struct TuneEntry {
+  std::string controller;
+  std::filesystem::path file;       ///< the parameter file (NAME@FILE spec)
+  std::filesystem::path cost_file;  ///< what the tuning cost (beside, so the parameters stay timing-free)
+};
+
+/// Rows taken from another run's results (results.json with scenarios.csv beside it).
+struct ImportEntry {
+  std::filesystem::path results;  ///< the results.json
+  std::vector<std::string> rows;  ///< empty: every row
+};
+
+/// The plant the rows are evaluated on: the nominal model, or one perturbed by a relative width
+/// (plant variation, issue 18: not built yet; a non-zero level is refused at evaluation).
+struct PlantEntry {
+  double mismatch = 0.0;
+};
+
+/// One entry of the solver benchmark (--solvers).
+struct BenchItem {
+  enum class Kind { learning, tuning, oracle };
+  std::string name;
+  Kind kind = Kind::learning;
+  std::size_t learner = 0;  ///< learning: index into ComparePlan::learners
+};
+std::string_view to_string(BenchItem::Kind kind);
+
+struct ComparePlan {
+  CompareOptions options;
+  std::vector<std::string> sets;  ///< --set, with --quick's defaults
+  std::shared_ptr<const Problem> problem;
+  int threads = 1;
+  long tune_evals = 0;
+  std::vector<LearnerEntry> learners;    ///< [0] is `rl`
+  std::vector<std::string> controllers;  ///< the problem's named controllers, in file order
+  std::vector<TuneEntry> tunings;        ///< those with parameters, when tuning
+  std::optional<dp::DpOptions> oracle;   ///< the DP oracle's grid, when it runs
+  std::vector<ImportEntry> imports;
+  std::vector<PlantEntry> plants{PlantEntry{}};
+  std::vector<BenchItem> bench;
+};
+
+/// Loads the problem (and one per benchmarked learner), checks every option and override, and
+/// writes OUT/resolved.yaml. Throws mdp::Error before anything runs.
+ComparePlan make_plan(Context& ctx, const CompareOptions& options);
+
+// --- run --------------------------------------------------------------------------------------
+
+struct OracleRun {
+  EvalSummary rollout;                     ///< on the test scenarios, row `optimal`
+  std::unique_ptr<Controller> controller;  ///< for the trajectory plots
+  double wall_seconds = 0, cpu_seconds = 0;
+  double grid_estimate = 0;  ///< the grid's estimate of the mean reward
+};
+
+struct RunOutputs {
+  double train_seconds = 0;  ///< the train+tune pool's wall time
+  std::optional<OracleRun> oracle;
+};
+
+/// Trains every learner's seeds and tunes the controllers (finished ones are skipped, so a rerun
+/// resumes), then solves the oracle. Ctrl-C: an mdp::Error saying how to resume.
+RunOutputs run_plan(Context& ctx, const ComparePlan& plan);
+
+// --- evaluate ---------------------------------------------------------------------------------
+
+struct RowInfo {
+  RowKind kind = RowKind::controller;
+  std::string family;       ///< controllers: the law without its sensor (bang-bang-air -> bang-bang)
+  std::string source;       ///< imported: the results file it came from
+  double eval_seconds = 0;  ///< wall time of its evaluation (controllers with their own costs, e.g. MPC)
+};
+
+struct CompareResults {
+  std::vector<EvalSummary> rows;  ///< report order: learners, oracle, controllers, tuned, imported
+  std::vector<RowInfo> info;      ///< per row
+  const EvalSummary* find(const std::string& name) const;
+  void add(EvalSummary row, RowInfo info);
+};
+
+/// Every row on the test scenarios (one CompareResults per plan plant).
+std::vector<CompareResults> evaluate_plan(const ComparePlan& plan, const RunOutputs& run);
+/// The rows of `entry` (checked: same problem, scenarios and figures as `plan`'s).
+std::vector<EvalSummary> read_included_rows(const ComparePlan& plan, const ImportEntry& entry);
+
+// --- report -----------------------------------------------------------------------------------
+
+/// results.json, scenarios.csv, table.md and (with --solvers) solvers.md; returns table.md's text.
+std::string write_tables(const ComparePlan& plan, const RunOutputs& run, const CompareResults& results);
+/// plots/learning_curve and the problem's trajectory plots.
+void write_plots(const ComparePlan& plan, const RunOutputs& run, const CompareResults& results);
+/// The learning-rate study (alpha.json, plots/alpha) and, with --front, the front (plots/front).
+void run_alpha_study(Context& ctx, const ComparePlan& plan);
+void run_front(Context& ctx, const ComparePlan& plan, const CompareResults& results);
+
+/// The row name of the best (by the report's rank_by) untuned and tuned row of each family.
+struct FamilyBest {
+  std::string family;
+  const EvalSummary* untuned = nullptr;
+  const EvalSummary* tuned = nullptr;
+};
+std::vector<FamilyBest> family_bests(const ComparePlan& plan, const CompareResults& results);
+
+}  // namespace mdp::app
