@@ -2,6 +2,8 @@
 // Shared pieces of the `mdp` subcommands. Each subcommand lives in its own cmd_*.cpp and is
 // added by an add_*_command function listed in main.cpp.
 #include <atomic>
+#include <cstdint>
+#include <limits>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -32,12 +34,22 @@ struct ProblemOptions {
 
 /// Adds PROBLEM.yaml and --set to a subcommand.
 void add_problem_options(CLI::App& cmd, ProblemOptions& o);
-/// Loads the problem, applying --set overrides; `solver_type` (e.g. from --solver) replaces the file's solver section (see Problem::load).
+/// Loads the problem, applying --set overrides; `solver_type` (e.g. from --solver) replaces the file's solver section
+/// (see Problem::load).
 std::shared_ptr<const Problem> load_problem(Context& ctx, const ProblemOptions& o, const std::string& solver_type = {});
 /// Adds (or replaces: the last --set of a key wins) "key=value" in a list of --set assignments.
 void put_set(std::vector<std::string>& sets, const std::string& assignment);
 /// Checks --set overrides were all used (call after building everything that reads config).
 void check_overrides(const Problem& p);
+
+/// Checks for numeric options whose messages say what a person needs, e.g. "--episodes: expected a
+/// positive whole number, got 'abc'" (CLI11 puts the option's name in front). A whole number may
+/// be written 2e7; the check rewrites it as 20000000 for the conversion that follows, so add it
+/// with Option::transform (Option::check hands a validator a copy).
+CLI::Validator whole_number(std::int64_t min, std::int64_t max = std::numeric_limits<std::int64_t>::max());
+CLI::Validator real_number(double min, double max = std::numeric_limits<double>::infinity());
+/// Worker-thread counts: 0 (all cores) or more.
+CLI::Validator thread_count();
 
 using CommandAdder = void (*)(CLI::App& app, Context& ctx);
 void add_validate_command(CLI::App& app, Context& ctx);

@@ -10,8 +10,8 @@
 #include <fmt/format.h>
 
 #include "app.hpp"
-#include "mdp/rl/td_solver.hpp"
 #include "mdp/problem.hpp"
+#include "mdp/rl/td_solver.hpp"
 
 namespace mdp::app {
 namespace {
@@ -136,11 +136,11 @@ void add_bench_command(CLI::App& app, Context& ctx) {
   auto o = std::make_shared<Opts>();
   auto* cmd = app.add_subcommand("bench", "steps per second of the problem's inner loops (one core)");
   add_problem_options(*cmd, o->problem);
-  cmd->add_option("--steps", o->steps, "steps per timed run (default 2e7)")
-      ->check(CLI::Range(1L, std::numeric_limits<long>::max()));
-  cmd->add_option("--action", o->action, "fixed action index (default: the problem's initial_action)");
+  cmd->add_option("--steps", o->steps, "steps per timed run (default 2e7)")->transform(whole_number(1));
+  cmd->add_option("--action", o->action, "fixed action index (default: the problem's initial_action)")
+      ->transform(whole_number(0));
   cmd->add_option("--repeat", o->repeat, "timed runs per section; the fastest is reported (default 3)")
-      ->check(CLI::Range(1, 1000));
+      ->transform(whole_number(1, 1000));
   cmd->add_option("--only", o->only, "run only these sections (repeatable)");
   cmd->callback([&ctx, o] {
     auto p = load_problem(ctx, o->problem);

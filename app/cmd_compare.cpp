@@ -24,9 +24,10 @@ void add_compare_command(CLI::App& app, Context& ctx) {
   cmd->add_option("--out", o->out, "output folder")->required();
   cmd->add_flag("--front", o->front, "also train RL for log10 w = 3 ... 4.5 and plot the energy-comfort front");
   cmd->add_flag("--quick", o->quick, "small budgets, every step and output kept (a first look; tests)");
-  cmd->add_option("--seeds", o->seeds, "RL seeds (default 3)")->check(CLI::Range(1, 100));
-  cmd->add_option("--threads", o->threads, "worker threads (default: all cores)");
-  cmd->add_option("--tune-evals", o->tune_evals, "evaluations per controller when tuning (default 120; quick 12)");
+  cmd->add_option("--seeds", o->seeds, "RL seeds (default 3)")->transform(whole_number(1, 100));
+  cmd->add_option("--threads", o->threads, "worker threads (default: all cores)")->transform(thread_count());
+  cmd->add_option("--tune-evals", o->tune_evals, "evaluations per controller when tuning (default 120; quick 12)")
+      ->transform(whole_number(1));
   cmd->add_flag("!--no-tune", o->tune, "skip tuning the hand-coded controllers");
   cmd->add_flag("!--no-alpha", o->alpha, "skip the learning-rate sensitivity runs");
   cmd->add_flag("!--no-optimal", o->optimal, "skip the dynamic-programming oracle row");

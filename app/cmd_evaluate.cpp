@@ -26,7 +26,8 @@ void add_evaluate_command(CLI::App& app, Context& ctx) {
                   "constant:NAME=VALUE,..., policy:FILE, NAME or NAME@FILE.yaml (repeatable); default: all named");
   cmd->add_option("--json", o->json, "write the summary as JSON");
   cmd->add_option("--csv", o->csv, "write one row per controller and scenario");
-  cmd->add_option("--threads", o->threads, "worker threads (0: all cores); results do not depend on it");
+  cmd->add_option("--threads", o->threads, "worker threads (0: all cores); results do not depend on it")
+      ->transform(thread_count());
   cmd->add_option("--scenarios", o->set, "scenario set: test (default) or train")
       ->check(CLI::IsMember({"test", "train"}));
   cmd->callback([&ctx, o] {

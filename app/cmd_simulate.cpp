@@ -54,11 +54,11 @@ void add_simulate_command(CLI::App& app, Context& ctx) {
   add_problem_options(*cmd, o->problem);
   cmd->add_option("--controller", o->controller, "constant:NAME=VALUE,..., policy:FILE, NAME or NAME@FILE.yaml")
       ->required();
-  auto* sc =
-      cmd->add_option("--scenario", o->scenario, "index into the test scenario set")->check(CLI::NonNegativeNumber);
+  auto* sc = cmd->add_option("--scenario", o->scenario, "index into the test scenario set")->transform(whole_number(0));
   auto* st = cmd->add_option("--start", o->start, "start state NAME=VALUE,...");
   sc->excludes(st);
-  cmd->add_option("--steps", o->steps, "steps to run (default: the horizon)")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--steps", o->steps, "steps to run (default: the horizon)")
+      ->transform(whole_number(0, std::numeric_limits<int>::max()));
   cmd->add_option("--csv", o->csv, "output file (default: standard output)");
   cmd->callback([&ctx, o] {
     auto p = load_problem(ctx, o->problem);

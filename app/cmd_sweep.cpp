@@ -19,12 +19,14 @@ void add_sweep_command(CLI::App& app, Context& ctx) {
   cmd->add_option("problem", o->spec.problem_file, "problem file (YAML)")->required();
   cmd->add_option("--grid", o->grids, "key=v1,v2,... or key=start:stop:step (repeatable: Cartesian product)")
       ->required();
-  cmd->add_option("--seeds", o->spec.seeds, "seeds per point (seeds 1..N)")->check(CLI::Range(1, 1000));
-  cmd->add_option("--seed", o->spec.seed_base, "first seed");
+  cmd->add_option("--seeds", o->spec.seeds, "seeds per point (seeds 1..N)")->transform(whole_number(1, 1000));
+  cmd->add_option("--seed", o->spec.seed_base, "first seed")->transform(whole_number(0));
   cmd->add_option("--solver", o->spec.solver, "solver (default: the problem's)");
-  cmd->add_option("--eval-every", o->spec.eval_every, "learning-curve evaluation interval (episodes)");
-  cmd->add_option("--checkpoint-every", o->spec.checkpoint_every, "checkpoint interval (episodes)");
-  cmd->add_option("--threads", o->spec.threads, "concurrent jobs (default: all cores)");
+  cmd->add_option("--eval-every", o->spec.eval_every, "learning-curve evaluation interval (episodes)")
+      ->transform(whole_number(0));
+  cmd->add_option("--checkpoint-every", o->spec.checkpoint_every, "checkpoint interval (episodes)")
+      ->transform(whole_number(0));
+  cmd->add_option("--threads", o->spec.threads, "concurrent jobs (default: all cores)")->transform(thread_count());
   cmd->add_option("--set", o->spec.sets, "override a configuration value for every job: key.path=value");
   cmd->add_option("--out", o->out, "output folder")->required();
   cmd->callback([&ctx, o] {

@@ -8,8 +8,8 @@
 #include <fmt/format.h>
 
 #include "app.hpp"
-#include "mdp/rl/train.hpp"
 #include "mdp/progress.hpp"
+#include "mdp/rl/train.hpp"
 
 namespace mdp::app {
 namespace {
@@ -42,13 +42,15 @@ void add_train_command(CLI::App& app, Context& ctx) {
   add_problem_options(*cmd, o->problem);
   cmd->add_option("--solver", o->solver, "solver type (default: the problem's solver section)");
   cmd->add_option("--episodes", o->episodes, "training episodes (shortcut for --set solver.episodes=N)")
-      ->check(CLI::PositiveNumber);
-  cmd->add_option("--seed", o->seed, "run seed (start states, exploration and dynamics streams derive from it)");
+      ->transform(whole_number(1));
+  cmd->add_option("--seed", o->seed, "run seed (start states, exploration and dynamics streams derive from it)")
+      ->transform(whole_number(0));
   cmd->add_option("--eval-every", o->eval_every, "evaluate the greedy policy on the test set every N episodes")
-      ->check(CLI::PositiveNumber);
+      ->transform(whole_number(1));
   cmd->add_option("--checkpoint-every", o->checkpoint_every, "write DIR/checkpoint.bin every N episodes")
-      ->check(CLI::PositiveNumber);
-  cmd->add_option("--threads", o->threads, "threads for evaluations (0: all cores; results do not depend on it)");
+      ->transform(whole_number(1));
+  cmd->add_option("--threads", o->threads, "threads for evaluations (0: all cores; results do not depend on it)")
+      ->transform(thread_count());
   cmd->add_option("--out", o->out, "output folder DIR");
   cmd->add_option("--resume", o->resume_dir, "continue DIR from its last checkpoint (a fresh start when it has none)")
       ->expected(0, 1);

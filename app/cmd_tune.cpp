@@ -33,14 +33,19 @@ void add_tune_command(CLI::App& app, Context& ctx) {
                   "NLopt local stage from the best point: LN_SBPLX, LN_BOBYQA, LN_NELDERMEAD, ... or none")
       ->capture_default_str();
   cmd->add_option("--max-evals", o->tune.max_evals, "objective evaluations in all (the defaults' included)")
+      ->transform(whole_number(1))
       ->capture_default_str();
   cmd->add_option("--max-seconds", o->max_seconds, "wall-clock budget, 0: none (results then depend on speed)")
+      ->check(real_number(0))
       ->capture_default_str();
   cmd->add_option("--global-share", o->tune.global_share, "share of the evaluations for the global stage")
+      ->check(real_number(0, 1))
       ->capture_default_str();
-  cmd->add_option("--seed", o->tune.seed, "NLopt seed")->capture_default_str();
-  cmd->add_option("--threads", o->tune.threads, "threads per evaluation (0: all cores); results do not depend on it");
-  cmd->add_option("--train-scenarios", o->tune.train_scenarios, "use the first N training scenarios (0: all)");
+  cmd->add_option("--seed", o->tune.seed, "NLopt seed")->transform(whole_number(0))->capture_default_str();
+  cmd->add_option("--threads", o->tune.threads, "threads per evaluation (0: all cores); results do not depend on it")
+      ->transform(thread_count());
+  cmd->add_option("--train-scenarios", o->tune.train_scenarios, "use the first N training scenarios (0: all)")
+      ->transform(whole_number(0));
   cmd->add_option("--fixed", o->tune.fixed, "parameters held at their defaults (repeatable)");
   cmd->add_flag("!--no-test", o->test, "skip the untuned-vs-tuned evaluation on the test set");
   cmd->add_flag("--quiet", o->quiet, "no progress bar");

@@ -69,6 +69,40 @@ TEST(Validate, UsageErrorsExitNonZero) {
   EXPECT_EQ(run_mdp("list").status, 0);
 }
 
+// CLI11's own checks print "Value abc not in range 0.000000 to 1797693134862315..." (300 digits).
+TEST(Cli, BadNumbersGiveShortMessagesNamingTheOption) {
+  struct Case {
+    std::string args, message;
+  };
+  const std::vector<Case> cases{
+      {"train " + mc() + " --out x --episodes abc", "--episodes: expected a positive whole number, got 'abc'"},
+      {"train " + mc() + " --out x --episodes 0", "--episodes: expected a positive whole number, got '0'"},
+      {"train " + mc() + " --out x --seed 1.5", "--seed: expected a whole number, 0 or more, got '1.5'"},
+      {"evaluate " + mc() + " --threads=-2", "--threads: expected a whole number, 0 or more, got '-2'"},
+      {"simulate " + mc() + " --controller coast --scenario x", "--scenario: expected a whole number, 0 or more"},
+      {"sweep " + mc() + " --grid solver.alpha=0.1 --out x --seeds 0",
+       "--seeds: expected a whole number from 1 to 1000, got '0'"},
+      {"tune " + mc() + " --controller coast --global-share 2",
+       "--global-share: expected a number from 0 to 1, got '2'"},
+      {"tune " + mc() + " --controller coast --max-seconds inf",
+       "--max-seconds: expected a number, 0 or more, got 'inf'"},
+  };
+  for (const auto& c : cases) {
+    const auto r = run_mdp(c.args);
+    EXPECT_NE(r.status, 0) << c.args;
+    EXPECT_NE(r.output.find(c.message), std::string::npos) << c.args << "\n" << r.output;
+    EXPECT_LT(r.output.size(), 200u) << r.output;
+  }
+}
+
+TEST(Cli, WholeNumbersMayBeWrittenWithAnExponent) {
+  TempDir dir;
+  const auto csv = dir / "run.csv";
+  const auto r = run_mdp("simulate " + mc() + " --controller coast --steps 1e1 --csv '" + csv.string() + "'");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(lines(mdp::read_file(csv)).size(), 11u);  // the header and 10 steps
+}
+
 TEST(Simulate, MountainCarCsvColumnsAndRows) {
   TempDir dir;
   const auto csv = dir / "run.csv";
