@@ -17,7 +17,9 @@ void add_sweep_command(CLI::App& app, Context& ctx) {
   auto o = std::make_shared<Opts>();
   auto* cmd = app.add_subcommand("sweep", "train and evaluate at every point of a grid of settings, for several seeds");
   cmd->add_option("problem", o->spec.problem_file, "problem file (YAML)")->required();
-  cmd->add_option("--grid", o->grids, "key=v1,v2,... or key=start:stop:step (repeatable: Cartesian product)")
+  cmd->add_option("--grid", o->grids,
+                  "key=v1,v2,... or key=start:stop:step (repeatable: Cartesian product); a solver parameter "
+                  "(solver.NAME, see mdp validate) is checked against its range")
       ->required();
   cmd->add_option("--seeds", o->spec.seeds, "seeds per point (seeds 1..N)")->transform(whole_number(1, 1000));
   cmd->add_option("--seed", o->spec.seed_base, "first seed")->transform(whole_number(0));
@@ -34,7 +36,12 @@ void add_sweep_command(CLI::App& app, Context& ctx) {
     o->spec.out = o->out;
     for (const auto& g : o->grids) o->spec.grid.push_back(parse_grid(g));
     {
-      // Load every point once up front so that a bad key fails before any training starts.
+      // Every value of a solver parameter against its declared range, then every point loaded once:
+      // a bad value or key fails before any training starts.
+      std::vector<Override> base;
+      for (const auto& s : o->spec.sets) base.push_back(parse_override(s));
+      const auto base_problem = Problem::load(o->spec.problem_file, ctx.registry, std::move(base), o->spec.solver);
+      check_solver_axes(o->spec.grid, *base_problem->make_solver(), base_problem->solver_type());
       for (const auto& job : make_jobs(o->spec)) {
         if (job.seed_index != 0) continue;
         std::vector<Override> ov;

@@ -1,4 +1,6 @@
 // mdp validate / mdp list.
+#include <algorithm>
+
 #include <fmt/format.h>
 
 #include "app.hpp"
@@ -30,7 +32,15 @@ void add_validate_command(CLI::App& app, Context& ctx) {
     fmt::print("metrics   {}\n", fmt::join(m, ", "));
     fmt::print("scenarios test {}, train {}\n", p->test_scenarios().size(), p->train_scenarios().size());
     fmt::print("controllers {}\n", fmt::join(p->controller_names(), ", "));
-    if (!p->solver_type().empty()) fmt::print("solver    {}\n", p->solver_type());
+    if (!p->solver_type().empty()) {
+      fmt::print("solver    {}\n", p->solver_type());
+      // The parameters generic tools see (mdp sweep --grid solver.NAME=... checks against these ranges).
+      const auto params = p->make_solver()->parameters();
+      std::size_t width = 0;
+      for (const auto& q : params) width = std::max(width, q.name.size());
+      for (const auto& q : params)
+        fmt::print("          {:<{}} {:<10g} {:<24} {}\n", q.name, width, q.value, q.describe_range(), q.description);
+    }
     fmt::print("ok\n");
   });
 }

@@ -1,6 +1,7 @@
 #include "sweep.hpp"
 
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <mutex>
 
@@ -73,6 +74,29 @@ GridAxis parse_grid(const std::string& spec) {
     }
   }
   return axis;
+}
+
+void check_solver_axes(const std::vector<GridAxis>& grid, const Solver& solver, const std::string& solver_type) {
+  const auto params = solver.parameters();
+  for (const auto& axis : grid) {
+    if (!axis.key.starts_with("solver.")) continue;
+    const auto i = params.find(std::string_view(axis.key).substr(7));
+    if (!i) continue;
+    const Parameter& p = params[*i];
+    const std::string axis_text = fmt::format("--grid {}={}", axis.key, fmt::join(axis.values, ","));
+    const std::string takes =
+        fmt::format("{}'s parameter '{}'{} takes {}", solver_type, p.name,
+                    p.description.empty() ? "" : fmt::format(" ({})", p.description), p.describe_range());
+    for (const auto& text : axis.values) {
+      char* end = nullptr;
+      const double v = std::strtod(text.c_str(), &end);
+      if (text.empty() || end != text.c_str() + text.size() || !std::isfinite(v))
+        throw Error(fmt::format("{}: '{}' is not a number; {}", axis_text, text, takes));
+      if (p.integer && v != std::floor(v))
+        throw Error(fmt::format("{}: {} is not a whole number; {}", axis_text, text, takes));
+      if (!p.contains(v)) throw Error(fmt::format("{}: {} is out of range; {}", axis_text, text, takes));
+    }
+  }
 }
 
 std::vector<Job> make_jobs(const SweepSpec& spec) {
@@ -172,7 +196,8 @@ JobResult run_job(Context& ctx, const SweepSpec& spec, const Job& job, int solve
     r.figures = nlohmann::json::object();
     return r;
   }
-  if (is_interrupted(res.status)) throw Error(fmt::format("{}: interrupted; rerun the same command to resume", job.dir.string()));
+  if (is_interrupted(res.status))
+    throw Error(fmt::format("{}: interrupted; rerun the same command to resume", job.dir.string()));
   const auto eval = evaluate(*problem, *res.policy, job.point_label, problem->test_scenarios(), solver_threads);
   r.figures = figures_json(eval);
   r.train_seconds = res.seconds;

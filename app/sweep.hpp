@@ -23,6 +23,11 @@ struct GridAxis {
 };
 /// Parses "key=v1,v2,..." or "key=start:stop:step" (stop included when it lands on the grid).
 GridAxis parse_grid(const std::string& spec);
+/// Checks every `solver.NAME` axis whose NAME the solver declares in parameters(): each value a
+/// number inside that parameter's range (a whole number for an integer one), else an Error naming
+/// the axis, the value and the range. Other keys (undeclared settings such as `solver.traces`, and
+/// misspellings) are left to the configuration's checks when each point is loaded.
+void check_solver_axes(const std::vector<GridAxis>& grid, const Solver& solver, const std::string& solver_type);
 
 struct SweepSpec {
   std::string problem_file;

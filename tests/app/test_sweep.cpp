@@ -75,5 +75,31 @@ TEST(Sweep, BadGridFailsBeforeTraining) {
   EXPECT_FALSE(std::filesystem::exists(tmp / "out" / "points"));
 }
 
+// A solver parameter's grid values are checked against the range the solver declares (parameters()).
+TEST(Sweep, SolverParameterOutsideItsDeclaredRangeFailsBeforeTraining) {
+  TempDir tmp("sweep-range");
+  const auto sweep = [&](const std::string& grid) {
+    return run_mdp(fmt::format("sweep {} --grid {} --set solver.episodes=5 --out {}", quote(cabin_file()), grid,
+                               quote(tmp / "out")));
+  };
+  auto r = sweep("solver.lambda=0.9,1.5");
+  EXPECT_NE(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("--grid solver.lambda=0.9,1.5: 1.5 is out of range; sarsa-lambda's parameter 'lambda'"),
+            std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("takes 0 to 1"), std::string::npos) << r.output;
+  r = sweep("solver.episodes=10,12.5");
+  EXPECT_NE(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("12.5 is not a whole number"), std::string::npos) << r.output;
+  r = sweep("solver.alpha=0.01,fast");
+  EXPECT_NE(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("'fast' is not a number"), std::string::npos) << r.output;
+  r = sweep("solver.lamda=0.9");  // not a parameter nor a key: the configuration's did-you-mean
+  EXPECT_NE(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("solver.lamda"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("did you mean 'solver.lambda'"), std::string::npos) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(tmp / "out" / "points"));
+}
+
 }  // namespace
 }  // namespace mdp::apptest

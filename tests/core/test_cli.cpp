@@ -69,6 +69,21 @@ TEST(Validate, UsageErrorsExitNonZero) {
   EXPECT_EQ(run_mdp("list").status, 0);
 }
 
+TEST(Validate, ListsTheSolversParametersWithValueAndRange) {
+  const auto r = run_mdp("validate " + mc());
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("solver    sarsa-lambda\n"), std::string::npos) << r.output;
+  bool lambda = false, episodes = false;
+  for (const auto& l : lines(r.output)) {
+    if (l.starts_with("          lambda "))
+      lambda = l.find(" 0.9 ") != std::string::npos && l.find("0 to 1") != std::string::npos;
+    if (l.starts_with("          episodes "))
+      episodes = l.find(" 500 ") != std::string::npos && l.find("whole numbers 1 to") != std::string::npos;
+  }
+  EXPECT_TRUE(lambda) << r.output;
+  EXPECT_TRUE(episodes) << r.output;
+}
+
 // CLI11's own checks print "Value abc not in range 0.000000 to 1797693134862315..." (300 digits).
 TEST(Cli, BadNumbersGiveShortMessagesNamingTheOption) {
   struct Case {

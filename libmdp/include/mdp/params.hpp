@@ -1,7 +1,9 @@
 #pragma once
 // Named, bounded parameters: the only thing generic tools (the NLopt tuner, sweeps, `mdp validate`)
-// see of a controller or solver (OMPL's ParamSet idea). Controllers keep their live values in one
-// and read them by index on the hot path; mdp/param_config.hpp declares one from a YAML key.
+// see of a controller or solver (OMPL's ParamSet idea). A parameter's name is its key in the
+// plugin's YAML section, so `--set solver.NAME=` and `--grid solver.NAME=` reach it. Controllers
+// keep their live values in one and read them by index on the hot path; mdp/param_config.hpp
+// declares one from a YAML key.
 #include <algorithm>
 #include <cmath>
 #include <optional>
@@ -30,9 +32,13 @@ struct Parameter {
     const double c = std::clamp(v, min, max);
     return integer ? std::round(c) : c;
   }
-  /// "0 to 10" or "whole numbers 1 to 1000000": for messages and listings.
+  /// "0 to 10", "whole numbers 1 to 1000000", "at least 0", "any number": for messages and listings.
   std::string describe_range() const {
-    return fmt::format("{}{:g} to {:g}", integer ? "whole numbers " : "", min, max);
+    const char* kind = integer ? "whole numbers " : "";
+    if (std::isinf(min) && std::isinf(max)) return integer ? "any whole number" : "any number";
+    if (std::isinf(max)) return fmt::format("{}at least {:g}", kind, min);
+    if (std::isinf(min)) return fmt::format("{}at most {:g}", kind, max);
+    return fmt::format("{}{:g} to {:g}", kind, min, max);
   }
 };
 
