@@ -18,3 +18,6 @@ if(MDP_BUILD_BENCH)
   target_link_libraries(mdp-rl-td-bench PRIVATE mdp_plugins_all)
   set_target_properties(mdp-rl-td-bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 endif()
+# The row kernels must compute the scalar code's bits at every vector width: AVX-512F implies FMA,
+# and a contracted multiply-add would round differently (the rows would drift from the weights).
+set_source_files_properties(row_kernels.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)

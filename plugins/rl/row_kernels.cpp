@@ -77,6 +77,28 @@ __attribute__((always_inline)) inline void fold_rows(double* cu, double* cb, std
   }
 }
 
+// q = su + D * sb over S values (a multiple of 8); returns max(q[0..n)) (exact in any order).
+template <int W>
+__attribute__((always_inline)) inline double values_max(const double* su, const double* sb, double D, std::size_t S,
+                                                        std::size_t n, double* q) noexcept {
+  using V = typename Vec<W>::type;
+  const V d = V{} + D;
+  V m = V{} + (su[0] + D * sb[0]);
+  std::size_t a = 0;
+  for (; a + W <= S; a += W) {
+    V x, y;
+    std::memcpy(&x, su + a, sizeof x);
+    std::memcpy(&y, sb + a, sizeof y);
+    x += d * y;
+    std::memcpy(q + a, &x, sizeof x);
+    if (a + W <= n) m = x > m ? x : m;
+  }
+  double best = m[0];
+  for (int k = 1; k < W; ++k) best = m[k] > best ? m[k] : best;
+  for (a = n / W * W; a < n; ++a) best = q[a] > best ? q[a] : best;
+  return best;
+}
+
 inline void regather_scalar(const double* ub, const double* bb, const std::uint64_t* off, std::size_t a, std::size_t n,
                             double* cu, double* cb, double* su, double* sb) noexcept {
   for (; a < n; ++a) {
@@ -93,10 +115,13 @@ using FoldFn = void (*)(double*, double*, std::size_t, double, double) noexcept;
 using RegatherFn = void (*)(const double*, const double*, const std::uint64_t*, std::size_t, double*, double*, double*,
                             double*) noexcept;
 
+using ValuesMaxFn = double (*)(const double*, const double*, double, std::size_t, std::size_t, double*) noexcept;
+
 struct Table {
   SumsFn sums2, sums1;
   FoldFn rebase, cut;
   RegatherFn regather;
+  ValuesMaxFn values_max;
 };
 
 void regather_base(const double* ub, const double* bb, const std::uint64_t* off, std::size_t n, double* cu, double* cb,
@@ -106,20 +131,24 @@ void regather_base(const double* ub, const double* bb, const std::uint64_t* off,
 
 // Every kernel at one vector width W (2: SSE2, 4: AVX2, 8: AVX-512). The target attribute must sit
 // on each function that inlines the templates, hence a macro.
-#define MDP_RL_WIDTH(NAME, ATTR, W)                                                                    \
-  ATTR void NAME##_sums2(const double* cu, const double* cb, std::size_t n, std::size_t S, double* qa, \
-                         double* qb) noexcept {                                                        \
-    sums<W, true>(cu, cb, n, S, qa, qb);                                                               \
-  }                                                                                                    \
-  ATTR void NAME##_sums1(const double* cu, const double*, std::size_t n, std::size_t S, double* qa,    \
-                         double*) noexcept {                                                           \
-    sums<W, false>(cu, nullptr, n, S, qa, nullptr);                                                    \
-  }                                                                                                    \
-  ATTR void NAME##_rebase(double* cu, double* cb, std::size_t n, double D, double p) noexcept {        \
-    fold_rows<W, false>(cu, cb, n, D, p);                                                              \
-  }                                                                                                    \
-  ATTR void NAME##_cut(double* cu, double* cb, std::size_t n, double D, double) noexcept {             \
-    fold_rows<W, true>(cu, cb, n, D, 0.0);                                                             \
+#define MDP_RL_WIDTH(NAME, ATTR, W)                                                                         \
+  ATTR void NAME##_sums2(const double* cu, const double* cb, std::size_t n, std::size_t S, double* qa,      \
+                         double* qb) noexcept {                                                             \
+    sums<W, true>(cu, cb, n, S, qa, qb);                                                                    \
+  }                                                                                                         \
+  ATTR void NAME##_sums1(const double* cu, const double*, std::size_t n, std::size_t S, double* qa,         \
+                         double*) noexcept {                                                                \
+    sums<W, false>(cu, nullptr, n, S, qa, nullptr);                                                         \
+  }                                                                                                         \
+  ATTR void NAME##_rebase(double* cu, double* cb, std::size_t n, double D, double p) noexcept {             \
+    fold_rows<W, false>(cu, cb, n, D, p);                                                                   \
+  }                                                                                                         \
+  ATTR void NAME##_cut(double* cu, double* cb, std::size_t n, double D, double) noexcept {                  \
+    fold_rows<W, true>(cu, cb, n, D, 0.0);                                                                  \
+  }                                                                                                         \
+  ATTR double NAME##_values_max(const double* su, const double* sb, double D, std::size_t S, std::size_t n, \
+                                double* q) noexcept {                                                       \
+    return values_max<W>(su, sb, D, S, n, q);                                                               \
   }
 MDP_RL_WIDTH(base, , 2)
 #ifndef MDP_RL_BASELINE_ONLY
@@ -148,12 +177,14 @@ __attribute__((target("avx2"))) void regather_avx2(const double* ub, const doubl
 #endif
 
 Table pick() noexcept {
-  Table t{base_sums2, base_sums1, base_rebase, base_cut, regather_base};
+  Table t{base_sums2, base_sums1, base_rebase, base_cut, regather_base, base_values_max};
 #ifndef MDP_RL_BASELINE_ONLY
   __builtin_cpu_init();
   // Wider column sums and folds where the CPU has them; the gather wins from AVX2 on.
-  if (__builtin_cpu_supports("avx2")) t = {avx2_sums2, avx2_sums1, avx2_rebase, avx2_cut, regather_avx2};
-  if (__builtin_cpu_supports("avx512f")) t = {avx512_sums2, avx512_sums1, avx512_rebase, avx512_cut, regather_avx2};
+  if (__builtin_cpu_supports("avx2"))
+    t = {avx2_sums2, avx2_sums1, avx2_rebase, avx2_cut, regather_avx2, avx2_values_max};
+  if (__builtin_cpu_supports("avx512f"))
+    t = {avx512_sums2, avx512_sums1, avx512_rebase, avx512_cut, regather_avx2, avx512_values_max};
 #endif
   return t;
 }
@@ -184,5 +215,9 @@ void rebase_rows(double* cu, double* cb, std::size_t n, double D, double p) noex
 }
 
 void cut_rows(double* cu, double* cb, std::size_t n, double D) noexcept { kernels().cut(cu, cb, n, D, 0.0); }
+
+double values_max(const double* su, const double* sb, double D, std::size_t stride, std::size_t n, double* q) noexcept {
+  return kernels().values_max(su, sb, D, stride, n, q);
+}
 
 }  // namespace mdp::rl::detail

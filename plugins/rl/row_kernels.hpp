@@ -27,16 +27,8 @@ void rebase_rows(double* cu, double* cb, std::size_t n, double D, double p) noex
 /// A cut of every trace in n cached cells: cu += cb * D, cb = 0.
 void cut_rows(double* cu, double* cb, std::size_t n, double D) noexcept;
 
-/// max(q[0], ..., q[n - 1]) (n >= 1), in four independent chains (the maximum is exact in any order).
-inline double max_value(const double* q, std::size_t n) noexcept {
-  double m[4] = {q[0], q[0], q[0], q[0]};
-  std::size_t a = 0;
-  for (; a + 4 <= n; a += 4)
-    for (std::size_t k = 0; k < 4; ++k) m[k] = q[a + k] > m[k] ? q[a + k] : m[k];
-  for (; a < n; ++a) m[0] = q[a] > m[0] ? q[a] : m[0];
-  const double x = m[0] > m[1] ? m[0] : m[1], y = m[2] > m[3] ? m[2] : m[3];
-  return x > y ? x : y;
-}
+/// q[a] = su[a] + D * sb[a] for a < stride (a multiple of 8); returns max(q[0], ..., q[n - 1]) (n >= 1).
+double values_max(const double* su, const double* sb, double D, std::size_t stride, std::size_t n, double* q) noexcept;
 
 /// The number of q[a] >= floor (a < n) in `count`; returns the last such a (0 if none). One
 /// branch-free pass: with count == 1 that is the argmax, so no index is tracked while maximising.

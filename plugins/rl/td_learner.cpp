@@ -101,7 +101,7 @@ void TdLearner::greedy_values(bool with_sum, Choice& c, double& floor, std::size
   ++stats_.greedy;
   const std::size_t A = coder().actions();
   double* const qv = qv_.data();
-  store_.values(qv);
+  c.best = store_.values(qv);
   if (with_sum) {
     // Expected Sarsa's sum over all actions in four chains (a 60-add chain would cost more than
     // the rest of the target).
@@ -112,7 +112,6 @@ void TdLearner::greedy_values(bool with_sum, Choice& c, double& floor, std::size
     for (; a < A; ++a) s4[0] += qv[a];
     c.mean_all = ((s4[0] + s4[1]) + (s4[2] + s4[3])) / static_cast<double>(A);
   }
-  c.best = detail::max_value(qv, A);
   floor = c.best - tie_tolerance * (1.0 + std::fabs(c.best));
   c.action = detail::count_at_least(qv, A, floor, ties);  // the argmax when ties == 1
 }

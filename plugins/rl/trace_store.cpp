@@ -73,9 +73,8 @@ void TraceStore::begin_episode() noexcept {
   p_ = 1.0;
 }
 
-void TraceStore::values(double* q) const noexcept {
-  const double D = D_;
-  for (std::size_t a = 0; a < stride_; ++a) q[a] = su_[a] + D * sb_[a];
+double TraceStore::values(double* q) const noexcept {
+  return detail::values_max(su_.data(), sb_.data(), D_, stride_, coder_.actions(), q);
 }
 
 // --- rows ---------------------------------------------------------------------------------------

@@ -5,10 +5,13 @@
 #include <sys/wait.h>
 #include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <sstream>
 #include <stdexcept>
+
+#include <fmt/format.h>
 
 #include "common.hpp"
 #include "mdp/controller_spec.hpp"
@@ -254,6 +257,59 @@ TEST(TdSolvers, CtrlCWritesACheckpoint) {
   EXPECT_GT(ck.episodes, 0);
   EXPECT_GT(ck.wall_seconds, 0.0);
   EXPECT_NE(bytes(d / "err.txt").find("--resume"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace mdp::rl
+
+namespace mdp::rl {
+namespace {
+
+TEST(TdSolvers, ScheduleIsTheEpsilonSwitch) {
+  auto cabin = Problem::load(std::string(MDP_SOURCE_DIR) + "/examples/cabin/paper.yaml", test::registry());
+  const auto events = cabin->make_solver()->schedule();
+  ASSERT_EQ(events.size(), 1u);
+  EXPECT_EQ(events[0].episode, 190000);  // epsilon_until 0.95 of 200,000 episodes
+  EXPECT_EQ(events[0].label, "ε 0.16 → 0");
+  auto fixed = test::mountain_car({"solver.type=q-lambda", "solver.epsilon_until_episode=40", "solver.episodes=100",
+                                   "solver.epsilon=0.2", "solver.epsilon_after=0.05"});
+  const auto e = fixed->make_solver()->schedule();
+  ASSERT_EQ(e.size(), 1u);
+  EXPECT_EQ(e[0].episode, 40);
+  EXPECT_EQ(e[0].label, "ε 0.2 → 0.05");
+  // Mountain Car explores with 0 throughout: no switch to mark.
+  EXPECT_TRUE(test::mountain_car()->make_solver()->schedule().empty());
+}
+
+TEST(TdSolvers, ParametersAreTheKeysWithTheirRanges) {
+  // Every parameter is a solver key that accepts its own value and refuses values just outside its
+  // range, for every solver (the names and ranges tuning and sweeps rely on).
+  for (const char* type : {"sarsa-lambda", "q-lambda", "expected-sarsa", "true-online-sarsa"}) {
+    std::vector<std::string> base = {std::string("solver.type=") + type};
+    if (std::string(type) == "true-online-sarsa") base.push_back("solver.traces=dutch");
+    const auto params = test::mountain_car(base)->make_solver()->parameters();
+    for (const char* name : {"alpha", "lambda", "gamma", "epsilon", "epsilon_until", "epsilon_after", "episodes"})
+      EXPECT_TRUE(params.find(name)) << type << ": " << name;
+    for (const auto& q : params) {
+      auto with = [&](double v) {
+        auto o = base;
+        o.push_back(fmt::format("solver.{}={}", q.name, v));
+        return o;
+      };
+      EXPECT_NO_THROW(test::mountain_car(with(q.value))) << type << ": " << q.name << " = " << q.value;
+      EXPECT_LE(q.min, q.value) << q.name;
+      EXPECT_LE(q.value, q.max) << q.name;
+      if (std::isfinite(q.max)) {
+        EXPECT_THROW(test::mountain_car(with(q.max + 1)), Error) << type << ": " << q.name;
+      }
+      if (std::isfinite(q.min)) {
+        EXPECT_THROW(test::mountain_car(with(q.min - 1)), Error) << type << ": " << q.name;
+      }
+      if (q.min > 0.0 && q.min < 1e-300) {  // "> 0"
+        EXPECT_THROW(test::mountain_car(with(0.0)), Error) << type << ": " << q.name;
+      }
+    }
+  }
 }
 
 }  // namespace

@@ -45,8 +45,8 @@ class TraceStore {
   long refresh(const std::uint64_t* sp) noexcept;
   /// Q(S, a) at the rows' state.
   double value(std::size_t a) const noexcept { return su_[a] + D_ * sb_[a]; }
-  /// Q(S, a) for every a < stride() (padding 0).
-  void values(double* q) const noexcept;
+  /// Q(S, a) for every a < stride() (padding 0); returns the largest over the actions.
+  double values(double* q) const noexcept;
   /// The sum of b over a's cells at the rows' state (z.x = p * b_sum for true online).
   double b_sum(std::size_t a) const noexcept { return sb_[a]; }
   std::size_t stride() const noexcept { return stride_; }
