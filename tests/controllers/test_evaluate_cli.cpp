@@ -6,13 +6,13 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "../common/temp_dir.hpp"
 #include "mdp/io.hpp"
 
 namespace {
 
 TEST(EvaluateCli, JsonTableAndCsv) {
-  const auto dir = std::filesystem::temp_directory_path() / "mdp_test_evaluate_cli";
-  std::filesystem::create_directories(dir);
+  const mdp::test::TempDir dir("evaluate-cli");
   const auto json = dir / "e.json", csv = dir / "e.csv", out = dir / "out.txt";
   const std::string cmd =
       std::string(MDP_BINARY) + " evaluate " + MDP_SOURCE_DIR +

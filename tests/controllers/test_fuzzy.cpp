@@ -6,6 +6,7 @@
 #include <functional>
 #include <thread>
 
+#include "../common/temp_dir.hpp"
 #include "cabin_fixture.hpp"
 #include "mdp/controllers/fuzzy_engine.hpp"
 #include "mdp/io.hpp"
@@ -128,8 +129,7 @@ TEST(FuzzyEngine, SetShapeOrdersBreakpoints) {
 }
 
 TEST(FuzzyEngine, BadFilesAreRefused) {
-  const auto dir = std::filesystem::temp_directory_path() / "mdp_test_fuzzy";
-  std::filesystem::create_directories(dir);
+  const mdp::test::TempDir dir("fuzzy");
   auto text = read_file(fll);
   auto write = [&](const std::string& name, const std::string& t) {
     write_atomic(dir / name, t);

@@ -2,6 +2,7 @@
 // and bad files are refused with FILE:LINE:COL and the key.
 #include <filesystem>
 
+#include "../common/temp_dir.hpp"
 #include "cabin_fixture.hpp"
 #include "mdp/controller_spec.hpp"
 #include "mdp/io.hpp"
@@ -9,9 +10,9 @@
 namespace mdp::test {
 namespace {
 
+/// A file in this test program's own temporary folder (removed when the program exits).
 std::filesystem::path tmp(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / "mdp_test_controllers";
-  std::filesystem::create_directories(dir);
+  static const TempDir dir("controllers");
   return dir / name;
 }
 

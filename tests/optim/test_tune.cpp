@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <thread>
 
+#include "../common/temp_dir.hpp"
 #include "mdp/controller_spec.hpp"
 #include "mdp/evaluate.hpp"
 #include "mdp/io.hpp"
@@ -31,11 +32,8 @@ class TuneTest : public ::testing::Test {
     o.threads = 2;
     return o;
   }
-  std::filesystem::path tmp(const std::string& name) const {
-    const auto dir = std::filesystem::temp_directory_path() / "mdp_test_optim";
-    std::filesystem::create_directories(dir);
-    return dir / name;
-  }
+  std::filesystem::path tmp(const std::string& name) const { return tmp_dir / name; }
+  TempDir tmp_dir{"optim"};  ///< removed after each test
   std::string tuned_bytes(const std::string& name, const optim::TuneOptions& o, const std::string& file) {
     const auto r = optim::tune_controller(*problem, name, o);
     write_tuned_file(tmp(file), r, o);
