@@ -13,11 +13,13 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
-/// The family of a controller name: the law without its sensor ("bang-bang-avg" -> "bang-bang").
-std::string family_of(const std::string& name) {
+/// The family of a controller name: the law without the sensor it names last ("bang-bang-avg" ->
+/// "bang-bang" where `avg` is a sensor of the problem; "full-throttle" stays itself).
+std::string family_of(const Problem& p, const std::string& name) {
   const auto base = name.substr(0, name.find('@'));
   const auto dash = base.rfind('-');
-  return dash == std::string::npos ? base : base.substr(0, dash);
+  if (dash == std::string::npos || !p.find_sensor(base.substr(dash + 1))) return base;
+  return base.substr(0, dash);
 }
 
 /// Per-scenario mean over several evaluations of the same scenarios (a learner's mean row).
@@ -82,11 +84,11 @@ CompareResults evaluate_nominal(const ComparePlan& plan, const RunOutputs& run) 
   if (run.oracle) out.add(run.oracle->rollout, {RowKind::oracle, {}, {}, run.oracle->wall_seconds});
   for (const auto& n : plan.controllers) {
     auto [s, secs] = evaluate_spec(P, n, {}, plan.threads);
-    out.add(std::move(s), {RowKind::controller, family_of(n), {}, secs});
+    out.add(std::move(s), {RowKind::controller, family_of(P, n), {}, secs});
   }
   for (const auto& t : plan.tunings) {
     auto [s, secs] = evaluate_spec(P, t.controller + "@" + t.file.string(), {}, plan.threads);
-    out.add(std::move(s), {RowKind::tuned, family_of(t.controller), {}, secs});
+    out.add(std::move(s), {RowKind::tuned, family_of(P, t.controller), {}, secs});
   }
   for (const auto& e : plan.imports)
     for (auto& s : read_included_rows(plan, e)) {

@@ -117,7 +117,7 @@ Trajectory trace(const Problem& p, Controller& c, const std::string& name, const
     tr.value.push_back(read(ep));
   };
   auto ep = p.make_episode(derive_seed(p.solver_seed(), 1'000'000));
-  run_episode(p, c, ep, x0, &obs);
+  run_episode(p, c, ep, x0, &obs, plot.steps > 0 ? plot.steps : -1);
   return tr;
 }
 

@@ -102,12 +102,13 @@ std::string table_md(const ComparePlan& plan, const RunOutputs& run, const Compa
       return a->at(spec.rank_by).mean < b->at(spec.rank_by).mean;  // the paper sorts worst first
     });
     std::string head = "| agent |", rule = "|---|";
-    for (const auto& c : spec.table) head += " " + c.label + " |", rule += "---|";
+    for (const auto& c : spec.table) head += fmt::format(" {} |", c.label), rule += "---|";
     if (score.defined) head += " normalised score |", rule += "---|";
     md += head + "\n" + rule + "\n";
     for (const auto* r : sorted) {
-      md += fmt::format("| {} |", r->controller);  // (fmt: GCC 12 warns falsely on "| " + string)
-      for (const auto& c : spec.table) md += " " + fmt_ci(r->at(c.figure), c.scale) + " |";
+      // (fmt::format, not "literal" + string: GCC 12 warns falsely (-Wrestrict) on that)
+      md += fmt::format("| {} |", r->controller);
+      for (const auto& c : spec.table) md += fmt::format(" {} |", fmt_ci(r->at(c.figure), c.scale));
       if (score.defined) md += fmt::format(" {:.3f} |", score.of(*r));
       md += "\n";
     }

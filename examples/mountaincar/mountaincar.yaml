@@ -66,3 +66,4 @@ report:
       signal: position
       label: position
       time: steps
+      steps: 400              # the learned and optimal policies reach the goal in about 100

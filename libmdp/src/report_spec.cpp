@@ -126,6 +126,7 @@ TrajectoryPlot read_trajectory(const ConfigNode& n, const Problem& p) {
   t.time = axis == "steps"     ? TrajectoryPlot::TimeAxis::steps
            : axis == "minutes" ? TrajectoryPlot::TimeAxis::minutes
                                : TrajectoryPlot::TimeAxis::seconds;
+  t.steps = static_cast<int>(n.integer("steps", 0, Range{0, static_cast<double>(p.horizon())}));
   if (n.has("band") || n.has("band_from")) t.band = band_of(n, n.document());
   n.finish();
   return t;

@@ -83,6 +83,7 @@ TEST(CompareReport, MountainCarReportsItsOwnFigures) {
   EXPECT_NE(tr.find("From the valley floor: position -0.5, velocity 0"), std::string::npos) << tr;
   EXPECT_NE(tr.find("set xlabel 'step'"), std::string::npos) << tr;
   EXPECT_EQ(tr.find("set object 1 rect"), std::string::npos) << "no band declared";
+  EXPECT_EQ(lines_of(slurp(plots / "from-the-valley.dat")).size(), 1u + 400u) << "steps: 400, a header line";
 
   // --front needs the problem to say what to sweep: an error before anything runs.
   const auto f = run_mdp(mc_args(tmp / "front") + " --front");
