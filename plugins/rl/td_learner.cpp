@@ -97,7 +97,7 @@ double TdLearner::absorbing_tail(const Episode& ep, double& ret) const {
 
 // --- selection ----------------------------------------------------------------------------------
 
-void TdLearner::greedy_values(bool with_sum, Choice& c, double& floor, std::size_t& ties) noexcept {
+void TdLearner::greedy_values(bool with_sum, Choice& c, double& floor) noexcept {
   ++stats_.greedy;
   const std::size_t A = coder().actions();
   double* const qv = qv_.data();
@@ -113,7 +113,6 @@ void TdLearner::greedy_values(bool with_sum, Choice& c, double& floor, std::size
     c.mean_all = ((s4[0] + s4[1]) + (s4[2] + s4[3])) / static_cast<double>(A);
   }
   floor = c.best - tie_tolerance * (1.0 + std::fabs(c.best));
-  c.action = detail::count_at_least(qv, A, floor, ties);  // the argmax when ties == 1
 }
 
 std::size_t TdLearner::pick_tied(double floor, std::size_t ties, std::size_t last, Rng& rng) const noexcept {
@@ -133,14 +132,17 @@ TdLearner::Choice TdLearner::select(double epsilon, Rng& rng) noexcept {
   Choice c;
   double floor = 0.0;
   std::size_t ties = 0;
-  if constexpr (Rule::all_values) greedy_values(Rule::greedy_mean, c, floor, ties);
+  std::size_t last = 0;  // the last member of the greedy set: the argmax when ties == 1
+  if constexpr (Rule::all_values) greedy_values(Rule::greedy_mean, c, floor);
+  if constexpr (Rule::greedy_mean) last = detail::count_at_least(qv_.data(), A, floor, ties);
   if (epsilon > 0.0 && rng.uniform() < epsilon) {
     c.action = static_cast<std::size_t>(rng.below(A));
     c.q = store_.value(c.action);  // the same bits as qv_[c.action]
     c.greedy = Rule::all_values && c.q >= floor;
   } else {
-    if constexpr (!Rule::all_values) greedy_values(false, c, floor, ties);
-    c.action = pick_tied(floor, ties, c.action, rng);
+    if constexpr (!Rule::all_values) greedy_values(false, c, floor);
+    if constexpr (!Rule::greedy_mean) last = detail::count_at_least(qv_.data(), A, floor, ties);
+    c.action = pick_tied(floor, ties, last, rng);
     c.q = qv_[c.action];
     c.greedy = true;
   }

@@ -86,7 +86,7 @@ class TdLearner {
   void apply(Deferred& deferred) noexcept;
   template <class Rule>
   Choice select(double epsilon, Rng& rng) noexcept;
-  void greedy_values(bool with_sum, Choice& c, double& floor, std::size_t& ties) noexcept;
+  void greedy_values(bool with_sum, Choice& c, double& floor) noexcept;  // qv_, c.best, c.mean_all
   std::size_t pick_tied(double floor, std::size_t ties, std::size_t last, Rng& rng) const noexcept;
   double absorbing_tail(const Episode& ep, double& ret) const;
   void check_delta(double delta) const;
