@@ -29,6 +29,16 @@ std::shared_ptr<const Problem> load_checked(Context& ctx, const std::string& fil
   return p;
 }
 
+/// The episodes the problem's solver section asks for (-1 when it does not say), read through a
+/// const view of the resolved configuration (a non-const YAML::Node lookup would write into it).
+long solver_episodes(const Problem& p) {
+  const YAML::Node& resolved = p.config().resolved;
+  const YAML::Node solver = resolved["solver"];
+  if (!solver.IsMap()) return -1;
+  const YAML::Node episodes = solver["episodes"];
+  return episodes.IsScalar() ? episodes.as<long>() : -1;
+}
+
 /// State variables that move under a constant action (the ones a DP grid must cover); the rest
 /// (e.g. ambient temperature) are constant over an episode.
 std::vector<std::string> moving_variables(const Problem& p) {
@@ -181,8 +191,12 @@ ComparePlan make_plan(Context& ctx, const CompareOptions& o) {
   ComparePlan plan;
   plan.options = o;
   plan.sets = o.sets;
-  if (o.quick && !has_set(plan.sets, "solver.episodes")) put_set(plan.sets, "solver.episodes=3000");
   plan.problem = load_checked(ctx, o.problem_file, plan.sets);
+  const long episodes = solver_episodes(*plan.problem);
+  if (o.quick && !has_set(plan.sets, "solver.episodes") && (episodes < 0 || episodes > 3000)) {
+    put_set(plan.sets, "solver.episodes=3000");  // small budgets: at most 3000 episodes (the file's when fewer)
+    plan.problem = load_checked(ctx, o.problem_file, plan.sets);
+  }
   const auto& P = *plan.problem;
   write_atomic(o.out / "resolved.yaml", P.resolved_yaml());
   plan.threads = o.threads > 0 ? o.threads : hardware_threads();
