@@ -28,7 +28,7 @@ bool fan_noise_built() { return std::string(MDP_FAN_NOISE) == (source_dir() / "b
 
 TEST(Examples, EveryProblemFileValidates) {
   const auto files = example_problems();
-  ASSERT_GE(files.size(), 5u);
+  ASSERT_GE(files.size(), 4u);  // paper, two-zone, fan-noise, mountaincar
   for (const auto& f : files) {
     std::string extra;
     // The example plugin sits beside the `mdp` of the README's build (build/); this tree may be another.
