@@ -1,10 +1,10 @@
 #include "mdp/plugins/all.hpp"
 
-#include "mdp/optim/register.hpp"
 #include "mdp/cabin/register.hpp"
 #include "mdp/classic/register.hpp"
 #include "mdp/controllers/register.hpp"
 #include "mdp/dp/oracle.hpp"
+#include "mdp/optim/register.hpp"
 #include "mdp/rl/register.hpp"
 
 namespace mdp {

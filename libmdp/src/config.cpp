@@ -311,9 +311,10 @@ std::string ConfigNode::position_of(const YAML::Node& n, const Override* o) cons
 
 void ConfigDocument::check_writable(std::string_view what) const {
   if (frozen)
-    throw Error(fmt::format("{}: internal error: {} after the configuration was frozen (a loaded problem is "
-                            "read-only; build from ConfigNode::detached())",
-                            file, what));
+    throw Error(
+        fmt::format("{}: internal error: {} after the configuration was frozen (a loaded problem is "
+                    "read-only; build from ConfigNode::detached())",
+                    file, what));
 }
 
 ConfigNode ConfigNode::detached() const {
@@ -662,7 +663,8 @@ std::vector<ConfigNode> ConfigNode::list(std::string_view key, bool allow_empty)
     const std::string element = fmt::format("{}.{}", key, i);
     const YAML::Node item = std::as_const(l.node)[i];  // const access: never writes the shared tree
     if (!item.IsMap())
-      fail_at(Lookup{item, l.override_, true}, element, fmt::format("expected a map of keys, got {}", scalar_text(item)));
+      fail_at(Lookup{item, l.override_, true}, element,
+              fmt::format("expected a map of keys, got {}", scalar_text(item)));
     ConfigNode c(item, key_path(element), doc_);
     c.origin_ = l.override_;
     c.anchor_ = item.Mark();

@@ -188,11 +188,10 @@ std::shared_ptr<const Problem> Problem::build(ConfigNode root, Registry& registr
     };
     std::vector<std::string> terms;
     for (const auto& t : p->term_names_) terms.push_back("r_" + t);
-    if (!(s.signal == "reward"
-              ? (s.source = Src::reward, true)
-              : find_in(p->state_.names(), Src::state) || find_in(p->actions_.names(), Src::action) ||
-                    find_in(p->info_names_, Src::info) || find_in(p->reward_info_names_, Src::reward_info) ||
-                    find_in(terms, Src::term)))
+    if (!(s.signal == "reward" ? (s.source = Src::reward, true)
+                               : find_in(p->state_.names(), Src::state) || find_in(p->actions_.names(), Src::action) ||
+                                     find_in(p->info_names_, Src::info) ||
+                                     find_in(p->reward_info_names_, Src::reward_info) || find_in(terms, Src::term)))
       m.fail("signal",
              fmt::format("unknown signal '{}' (state, action, info, reward info, r_<term> or reward)", s.signal));
     m.finish();
@@ -399,12 +398,18 @@ Observation Problem::observe(Episode& ep) const {
 double Problem::signal(const Episode& ep, const MetricSpec& m) const {
   using Src = MetricSpec::Source;
   switch (m.source) {
-    case Src::state: return ep.x[m.index];
-    case Src::action: return ep.action[m.index];
-    case Src::info: return ep.info[m.index];
-    case Src::reward_info: return ep.reward_info[m.index];
-    case Src::term: return ep.terms[m.index];
-    case Src::reward: return ep.reward;
+    case Src::state:
+      return ep.x[m.index];
+    case Src::action:
+      return ep.action[m.index];
+    case Src::info:
+      return ep.info[m.index];
+    case Src::reward_info:
+      return ep.reward_info[m.index];
+    case Src::term:
+      return ep.terms[m.index];
+    case Src::reward:
+      return ep.reward;
   }
   return ep.reward;
 }

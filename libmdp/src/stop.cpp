@@ -7,12 +7,18 @@ namespace mdp {
 
 std::string_view to_string(SolveStatus status) {
   switch (status) {
-    case SolveStatus::completed: return "completed";
-    case SolveStatus::converged: return "converged";
-    case SolveStatus::evaluation_budget: return "evaluation budget";
-    case SolveStatus::time_budget: return "time budget";
-    case SolveStatus::interrupted: return "interrupted";
-    case SolveStatus::nothing_to_do: return "nothing to do";
+    case SolveStatus::completed:
+      return "completed";
+    case SolveStatus::converged:
+      return "converged";
+    case SolveStatus::evaluation_budget:
+      return "evaluation budget";
+    case SolveStatus::time_budget:
+      return "time budget";
+    case SolveStatus::interrupted:
+      return "interrupted";
+    case SolveStatus::nothing_to_do:
+      return "nothing to do";
   }
   return "unknown";
 }

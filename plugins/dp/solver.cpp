@@ -4,11 +4,11 @@
 
 #include <fmt/format.h>
 
-#include "mdp/error.hpp"
-#include "mdp/io.hpp"
 #include "mdp/dp/oracle.hpp"
 #include "mdp/dp/policy.hpp"
 #include "mdp/dp/policy_file.hpp"
+#include "mdp/error.hpp"
+#include "mdp/io.hpp"
 
 namespace mdp::dp {
 namespace {

@@ -5,9 +5,9 @@
 #include <limits>
 
 #include "mdp/controller_spec.hpp"
+#include "mdp/dp/oracle.hpp"
 #include "mdp/evaluate.hpp"
 #include "mdp/plugins/all.hpp"
-#include "mdp/dp/oracle.hpp"
 
 namespace mdp::dp {
 namespace {

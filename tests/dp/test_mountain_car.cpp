@@ -2,9 +2,9 @@
 // every start and at least as fast as the classic energy-pumping rule (push along the velocity).
 #include <gtest/gtest.h>
 
+#include "mdp/dp/oracle.hpp"
 #include "mdp/evaluate.hpp"
 #include "mdp/plugins/all.hpp"
-#include "mdp/dp/oracle.hpp"
 
 namespace mdp::dp {
 namespace {

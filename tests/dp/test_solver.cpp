@@ -5,9 +5,9 @@
 #include <fstream>
 
 #include "mdp/controller_spec.hpp"
+#include "mdp/dp/oracle.hpp"
 #include "mdp/error.hpp"
 #include "mdp/io.hpp"
-#include "mdp/dp/oracle.hpp"
 #include "tiny_problem.hpp"
 
 namespace mdp::dp {

@@ -72,8 +72,7 @@ class Problem {
   /// Loading records every value used into the configuration document, then freezes it: the
   /// problem is immutable and may be shared by threads.
   static std::shared_ptr<const Problem> load(const std::filesystem::path& file, Registry& registry,
-                                             std::vector<Override> overrides = {},
-                                             const std::string& solver_type = {});
+                                             std::vector<Override> overrides = {}, const std::string& solver_type = {});
   /// Same, from text (tests, fuzzing). `base_dir` resolves relative file names.
   static std::shared_ptr<const Problem> load_string(const std::string& text, const std::string& display_name,
                                                     Registry& registry, std::vector<Override> overrides = {},

@@ -9,12 +9,12 @@ namespace mdp {
 
 /// Why a solve or a tuning returned.
 enum class SolveStatus {
-  completed,           ///< ran its whole budget (episodes, evaluations, sweeps)
-  converged,           ///< stopped early because it met its own tolerance
-  evaluation_budget,   ///< an evaluation budget ended it
-  time_budget,         ///< the wall-clock budget ended it
-  interrupted,         ///< Ctrl-C (or the caller's flag): checkpointed where supported
-  nothing_to_do,       ///< nothing to solve or tune (e.g. a controller with no parameters)
+  completed,          ///< ran its whole budget (episodes, evaluations, sweeps)
+  converged,          ///< stopped early because it met its own tolerance
+  evaluation_budget,  ///< an evaluation budget ended it
+  time_budget,        ///< the wall-clock budget ended it
+  interrupted,        ///< Ctrl-C (or the caller's flag): checkpointed where supported
+  nothing_to_do,      ///< nothing to solve or tune (e.g. a controller with no parameters)
 };
 
 /// Stable lower-case names ("completed", "time budget", ...), for messages, files and JSON.

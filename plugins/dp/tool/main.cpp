@@ -10,9 +10,9 @@
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
 
+#include "mdp/dp/oracle.hpp"
 #include "mdp/parallel.hpp"
 #include "mdp/plugins/all.hpp"
-#include "mdp/dp/oracle.hpp"
 
 namespace {
 // CPU seconds of this process (all threads): on a shared machine wall time says little.

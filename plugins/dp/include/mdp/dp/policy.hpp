@@ -10,8 +10,8 @@
 #include <vector>
 
 #include "mdp/dp/layout.hpp"
-#include "mdp/plugin.hpp"
 #include "mdp/dp/slice_solver.hpp"
+#include "mdp/plugin.hpp"
 
 namespace mdp::dp {
 

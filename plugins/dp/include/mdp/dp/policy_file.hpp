@@ -5,8 +5,8 @@
 #include <filesystem>
 #include <memory>
 
-#include "mdp/plugin.hpp"
 #include "mdp/dp/oracle.hpp"
+#include "mdp/plugin.hpp"
 
 namespace mdp::dp {
 
