@@ -126,7 +126,8 @@ TrajectoryPlot read_trajectory(const ConfigNode& n, const Problem& p) {
   t.time = axis == "steps"     ? TrajectoryPlot::TimeAxis::steps
            : axis == "minutes" ? TrajectoryPlot::TimeAxis::minutes
                                : TrajectoryPlot::TimeAxis::seconds;
-  t.steps = static_cast<int>(n.integer("steps", 0, Range{0, static_cast<double>(p.horizon())}));
+  // At most the horizon: a shorter horizon (--set horizon=...) shows the whole episode, not an error.
+  t.steps = static_cast<int>(std::min<std::int64_t>(n.integer("steps", 0, Range{0, 1e8}), p.horizon()));
   if (n.has("band") || n.has("band_from")) t.band = band_of(n, n.document());
   n.finish();
   return t;

@@ -29,7 +29,7 @@ struct TrajectoryPlot {
   std::string signal;         ///< state variable, action, info, reward info, r_<term> or reward
   std::string label;          ///< y axis
   TimeAxis time = TimeAxis::seconds;
-  int steps = 0;                              ///< steps shown (0: the horizon), e.g. the start of long episodes
+  int steps = 0;  ///< steps shown (0 or more than the horizon: the horizon), e.g. the start of long episodes
   std::optional<std::array<double, 2>> band;  ///< shaded [low, high] (e.g. a comfort band)
 };
 
