@@ -64,7 +64,8 @@ reward:
     air: T_c
     radiant: T_m
     flow: v_i
-    equivalent_temperature: {clothing_clo: 0.7, flow_to_air_speed: 0.1, still_air_threshold: 0.1, skin_temperature: 36.5}
+    equivalent_temperature:
+      {clothing_clo: 0.7, flow_to_air_speed: 0.1, still_air_threshold: 0.1, skin_temperature: 36.5}
 
 sensors:
   air: {type: state, variable: T_c}

@@ -50,7 +50,8 @@ transition:
     - {name: solar_rear, node: rear, power: 50}
     - {name: driver, node: front, power: 120}
   ports:
-    - {name: front, node: front, return: front, fresh: ambient, flow: v_f, vent_temperature: T_f_vent, recirculation: A_r}
+    - {name: front, node: front, return: front, fresh: ambient, flow: v_f, vent_temperature: T_f_vent,
+       recirculation: A_r}
     - {name: rear, node: rear, return: rear, fresh: ambient, flow: v_r, vent_temperature: T_r_vent, recirculation: A_r}
 
 reward:

@@ -25,7 +25,8 @@ for n in 1 2 3; do
   same "$WORK/plain" "$WORK/np$n"
   [ -f "$WORK/np$n/timing.json" ] || fail "np$n: no timing.json"
   # Only rank 0 prints the table.
-  [ "$(grep -c '^| point' "$WORK/np$n.log")" = 1 ] || { cat "$WORK/np$n.log"; fail "np$n: table printed $(grep -c '^| point' "$WORK/np$n.log") times"; }
+  tables=$(grep -c '^| point' "$WORK/np$n.log")
+  [ "$tables" = 1 ] || { cat "$WORK/np$n.log"; fail "np$n: table printed $tables times"; }
   echo "np $n: identical"
 done
 # A lost job (its done.json missing, as when its rank died) is redone; the finished ones are kept.
@@ -44,6 +45,7 @@ echo "resume: identical"
 if $MPI -np 2 $MDP compare "$SRC/examples/mountaincar/mountaincar.yaml" --out "$WORK/cmp" >"$WORK/cmp.log" 2>&1; then
   fail "compare ran under mpirun -np 2"
 fi
-grep -q "only \`mdp sweep\` is distributed" "$WORK/cmp.log" || { cat "$WORK/cmp.log"; fail "compare: no clear message"; }
+grep -q "only \`mdp sweep\` is distributed" "$WORK/cmp.log" ||
+  { cat "$WORK/cmp.log"; fail "compare: no clear message"; }
 echo "compare: refused"
 exit 0

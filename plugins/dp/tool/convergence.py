@@ -22,7 +22,8 @@ def run(tool, problem, grid, hold, replan, args):
             cmd += ["--dp", f"grid.{v}={grid}"]
         for s in args.set:
             cmd += ["--set", s]
-        subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)  # mdp-dp finds libmdp.so via LD_LIBRARY_PATH or its runpath
+        # mdp-dp finds libmdp.so via LD_LIBRARY_PATH or its runpath
+        subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
         with open(out) as f:
             return json.load(f)
 
@@ -42,14 +43,16 @@ def main():
     args = ap.parse_args()
     runs = [(int(g), int(h), False) for g in args.grids.split(",") for h in args.holds.split(",")]
     runs += [(args.replan_grid, int(h), True) for h in args.replan_holds.split(",") if h]
-    print("| grid | hold | replan | rollout mean reward | grid estimate | estimate - rollout | comfort | CPU s / scenario |")
+    print("| grid | hold | replan | rollout mean reward | grid estimate | estimate - rollout | comfort "
+          "| CPU s / scenario |")
     print("|---:|---:|:---:|---:|---:|---:|---:|---:|")
     for g, h, rp in runs:
         r = run(args.tool, args.problem, g, h, rp, args)
         n = r["scenarios"]
         comfort = r.get("comfort_fraction", float("nan"))
         print(f"| {g}x{g} | {h} | {'yes' if rp else 'no'} | {r['mean_reward']:.5f} | {r['grid_estimate']:.5f} | "
-              f"{r['grid_estimate'] - r['mean_reward']:+.5f} | {comfort:.4f} | {r['cpu_seconds'] / n:.3f} |", flush=True)
+              f"{r['grid_estimate'] - r['mean_reward']:+.5f} | {comfort:.4f} | {r['cpu_seconds'] / n:.3f} |",
+              flush=True)
 
 
 if __name__ == "__main__":
