@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -22,6 +23,14 @@ TEST(ParameterSet, DeclareReadsTheKeyOrTheDefault) {
   EXPECT_EQ(s.value(offset), 0.5);
   EXPECT_EQ(s.names(), (std::vector<std::string>{"gain", "steps", "offset"}));
   EXPECT_EQ(s[steps].describe_range(), "whole numbers 1 to 10");
+}
+
+TEST(ParameterSet, RangesReadAsAPersonWouldSayThem) {
+  const double inf = std::numeric_limits<double>::infinity(), tiny = std::numeric_limits<double>::min();
+  EXPECT_EQ((Parameter{"a", 1, tiny, inf, false, ""}.describe_range()), "any positive number");
+  EXPECT_EQ((Parameter{"a", 1, tiny, 1, false, ""}.describe_range()), "above 0 to 1");
+  EXPECT_EQ((Parameter{"a", 1, 0, inf, false, ""}.describe_range()), "at least 0");
+  EXPECT_EQ((Parameter{"a", 1, -inf, inf, true, ""}.describe_range()), "any whole number");
 }
 
 TEST(ParameterSet, DeclareRefusesAValueOutsideTheBoundsAtItsPosition) {

@@ -6,6 +6,7 @@
 // declares one from a YAML key.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <optional>
 #include <span>
 #include <string>
@@ -36,6 +37,10 @@ struct Parameter {
   std::string describe_range() const {
     const char* kind = integer ? "whole numbers " : "";
     if (std::isinf(min) && std::isinf(max)) return integer ? "any whole number" : "any number";
+    // A closed range's "> 0" is written as the smallest positive double: say what it means.
+    const bool positive = min > 0 && min <= std::numeric_limits<double>::min();
+    if (positive && std::isinf(max)) return integer ? "positive whole numbers" : "any positive number";
+    if (positive) return fmt::format("{}above 0 to {:g}", kind, max);
     if (std::isinf(max)) return fmt::format("{}at least {:g}", kind, min);
     if (std::isinf(min)) return fmt::format("{}at most {:g}", kind, max);
     return fmt::format("{}{:g} to {:g}", kind, min, max);
