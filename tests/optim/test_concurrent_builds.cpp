@@ -1,7 +1,7 @@
 // Tunings and trainings started together on one shared, const Problem: what `mdp compare` does
-// with its parallel pool. Each builds its controller or solver from the problem at the same moment;
-// the problem must not be written (ThreadSanitizer, `make tsan`, reports any write) and every
-// result must equal the same run made alone.
+// with its parallel pool (two of them tune the same controller, which reads a --set override). Each builds its
+// controller or solver from the problem at the same moment; the problem must not be written (ThreadSanitizer, `make
+// tsan`, reports any write) and every result must equal the same run made alone.
 #include <gtest/gtest.h>
 
 #include <barrier>
@@ -23,7 +23,9 @@ namespace {
 std::shared_ptr<const Problem> small_paper_problem(Registry& registry) {
   return Problem::load(std::string(MDP_SOURCE_DIR) + "/examples/cabin/paper.yaml", registry,
                        {parse_override("solver.episodes=20"), parse_override("solver.eval_every=10"),
-                        parse_override("scenarios.test.count=4"), parse_override("scenarios.train.count=4")});
+                        parse_override("scenarios.test.count=4"), parse_override("scenarios.train.count=4"),
+                        // read by every build of bang-bang-avg: it marked the shared override "used" each time
+                        parse_override("controllers.bang-bang-avg.sensor=avg")});
 }
 
 optim::TuneOptions small_tuning() {
@@ -54,7 +56,7 @@ std::vector<Job> jobs() {
       return read_file(r.policy_file);
     };
   };
-  return {tune("bang-bang-avg"), tune("commercial-et"), train(1), train(2), tune("fuzzy-et")};
+  return {tune("bang-bang-avg"), tune("bang-bang-avg"), tune("commercial-et"), train(1), train(2), tune("fuzzy-et")};
 }
 
 TEST(ConcurrentBuilds, TuningsAndTrainingsStartedTogetherMatchTheirRunsAlone) {
