@@ -78,18 +78,8 @@ std::unique_ptr<Controller> Registry::make_controller(const Problem& p, const Co
   return build(controllers_, "controller", n, p);
 }
 
-std::unique_ptr<Solver> Registry::make_solver(const Problem& p, const ConfigNode& node,
-                                              const std::string& type_override) const {
-  if (type_override.empty()) return build(solvers_, "solver", node, p);
-  auto it = solvers_.find(type_override);
-  if (it == solvers_.end()) {
-    std::vector<std::string> names;
-    for (const auto& [n, e] : solvers_) names.push_back(n);
-    throw Error(fmt::format("--solver {}: unknown solver (registered: {})", type_override, fmt::join(names, ", ")));
-  }
-  auto obj = it->second.factory(p, node);
-  node.finish();
-  return obj;
+std::unique_ptr<Solver> Registry::make_solver(const Problem& p, const ConfigNode& node) const {
+  return build(solvers_, "solver", node, p);
 }
 
 std::unique_ptr<Controller> Registry::load_policy(const Problem& p, const std::filesystem::path& file) const {

@@ -59,9 +59,8 @@ class Registry {
   std::unique_ptr<Sensor> make_sensor(const BuildContext& ctx, const ConfigNode& node) const;
   std::unique_ptr<StartDistribution> make_start(const BuildContext& ctx, const ConfigNode& node) const;
   std::unique_ptr<Controller> make_controller(const Problem& p, const ConfigNode& node) const;
-  /// `type_override` (from --solver) replaces the node's type.
-  std::unique_ptr<Solver> make_solver(const Problem& p, const ConfigNode& node,
-                                      const std::string& type_override = {}) const;
+  /// (--solver TYPE reaches here as a section {type: TYPE}: see Problem::load.)
+  std::unique_ptr<Solver> make_solver(const Problem& p, const ConfigNode& node) const;
   std::unique_ptr<Controller> load_policy(const Problem& p, const std::filesystem::path& file) const;
   bool has_solver(const std::string& name) const { return solvers_.count(name) > 0; }
 
