@@ -74,6 +74,23 @@ inline int run_and_kill(const std::vector<std::string>& args, const std::filesys
   return wait_for(c);
 }
 
+/// Starts `mdp args` and SIGKILLs it `delay` after `reached()` first holds, polled every 200 us.
+/// Progress, not wall time, picks the moment: a loaded host (ctest -j) cannot make every child
+/// finish before its kill. Returns the status (0 when it ended before).
+template <class Reached>
+int run_and_kill_after(const std::vector<std::string>& args, const std::filesystem::path& log, Reached reached,
+                       std::chrono::microseconds delay) {
+  const Child c = spawn_mdp(args, log);
+  int st = 0;
+  while (!reached()) {
+    if (::waitpid(c.pid, &st, WNOHANG) == c.pid) return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+    std::this_thread::sleep_for(std::chrono::microseconds(200));
+  }
+  std::this_thread::sleep_for(delay);
+  ::kill(c.pid, SIGKILL);
+  return wait_for(c);
+}
+
 inline std::string slurp(const std::filesystem::path& f) {
   std::ifstream in(f, std::ios::binary);
   std::stringstream ss;

@@ -74,10 +74,15 @@ TEST(KillAndResume, RandomKillsEndByteIdenticalWithReadableCheckpoints) {
   const int kills = sanitized() ? 6 : 20;
   const std::uint64_t seed = 20241214;
   Rng rng(seed);
-  std::vector<long> delays_us(static_cast<std::size_t>(kills));
-  for (auto& d : delays_us)  // from the start (no checkpoint yet) to past the end
-    d = static_cast<long>(rng.uniform(0.0, 1.1) *
-                          static_cast<double>(std::chrono::duration_cast<std::chrono::microseconds>(full).count()));
+  // Each kill waits until the curve lists a random episode count (0: right at the start, before any
+  // checkpoint), then a random part of one episode's time, so kills land anywhere in an episode.
+  const double episode_us =
+      static_cast<double>(std::chrono::duration_cast<std::chrono::microseconds>(full).count()) / kEpisodes;
+  std::vector<long> after_episode(static_cast<std::size_t>(kills)), delays_us(static_cast<std::size_t>(kills));
+  for (int k = 0; k < kills; ++k) {
+    after_episode[static_cast<std::size_t>(k)] = static_cast<long>(rng.uniform(0.0, kEpisodes - 1.0));
+    delays_us[static_cast<std::size_t>(k)] = static_cast<long>(rng.uniform(0.0, 1.0) * episode_us);
+  }
 
   struct Outcome {
     int status = 0;
@@ -94,8 +99,10 @@ TEST(KillAndResume, RandomKillsEndByteIdenticalWithReadableCheckpoints) {
       auto& o = out[static_cast<std::size_t>(k)];
       const auto dir = tmp / ("kill" + std::to_string(k));
       const auto log = tmp / ("kill" + std::to_string(k) + ".log");
-      o.status =
-          run_and_kill(train_args(dir, false), log, std::chrono::microseconds(delays_us[static_cast<std::size_t>(k)]));
+      const long target = after_episode[static_cast<std::size_t>(k)];
+      o.status = run_and_kill_after(
+          train_args(dir, false), log, [&] { return curve_episodes(dir / "learning_curve.csv") >= target; },
+          std::chrono::microseconds(delays_us[static_cast<std::size_t>(k)]));
       o.at_kill = curve_episodes(dir / "learning_curve.csv");
       std::error_code ec;
       if (std::filesystem::exists(dir / "checkpoint.bin", ec)) {
@@ -119,9 +126,9 @@ TEST(KillAndResume, RandomKillsEndByteIdenticalWithReadableCheckpoints) {
   long max_redone = 0;
   for (int k = 0; k < kills; ++k) {
     const auto& o = out[static_cast<std::size_t>(k)];
-    SCOPED_TRACE(::testing::Message() << "kill " << k << " after " << delays_us[static_cast<std::size_t>(k)]
-                                      << " us (seed " << seed << "); log "
-                                      << (tmp / ("kill" + std::to_string(k) + ".log")));
+    SCOPED_TRACE(::testing::Message() << "kill " << k << " at episode " << after_episode[static_cast<std::size_t>(k)]
+                                      << " + " << delays_us[static_cast<std::size_t>(k)] << " us (seed " << seed
+                                      << "); log " << (tmp / ("kill" + std::to_string(k) + ".log")));
     if (o.status == 128 + SIGKILL)
       ++killed;
     else
