@@ -65,15 +65,6 @@ inline int run_mdp(const std::vector<std::string>& args, const std::filesystem::
   return wait_for(spawn_mdp(args, log));
 }
 
-/// Starts `mdp args`, SIGKILLs it after `delay` (unless it ended before); returns the status.
-inline int run_and_kill(const std::vector<std::string>& args, const std::filesystem::path& log,
-                        std::chrono::microseconds delay) {
-  const Child c = spawn_mdp(args, log);
-  std::this_thread::sleep_for(delay);
-  ::kill(c.pid, SIGKILL);
-  return wait_for(c);
-}
-
 /// Starts `mdp args` and SIGKILLs it `delay` after `reached()` first holds, polled every 200 us.
 /// Progress, not wall time, picks the moment: a loaded host (ctest -j) cannot make every child
 /// finish before its kill. Returns the status (0 when it ended before).
