@@ -25,6 +25,10 @@ void add_compare_command(CLI::App& app, Context& ctx) {
   cmd->add_flag("--front", o->front, "also train RL for log10 w = 3 ... 4.5 and plot the energy-comfort front");
   cmd->add_flag("--quick", o->quick, "small budgets, every step and output kept (a first look; tests)");
   cmd->add_option("--seeds", o->seeds, "RL seeds (default 3)")->transform(whole_number(1, 100));
+  cmd->add_option("--bootstrap", o->bootstrap_resamples,
+                  "bootstrap resamples of every statistic's 95 % interval (default 2000)")
+      ->transform(whole_number(100, 1000000));
+  cmd->add_option("--bootstrap-seed", o->bootstrap_seed, "seed of the bootstrap (default 1)");
   cmd->add_option("--threads", o->threads, "worker threads (default: all cores)")->transform(thread_count());
   cmd->add_option("--tune-evals", o->tune_evals, "evaluations per controller when tuning (default 120; quick 12)")
       ->transform(whole_number(1));

@@ -18,8 +18,9 @@ void run_compare(Context& ctx, const CompareOptions& options) {
   const auto run = run_plan(ctx, plan);
   const auto results = evaluate_plan(plan, run);
   const auto& nominal = results.front();  // (one plant until perturbed plants are built)
-  const auto md = write_tables(plan, run, nominal);
-  write_plots(plan, run, nominal);
+  const auto st = compute_statistics(plan, nominal);
+  const auto md = write_tables(plan, run, nominal, st);
+  write_plots(plan, run, nominal, st);
   if (options.alpha) run_alpha_study(ctx, plan);
   if (options.front) run_front(ctx, plan, nominal);
 

@@ -1,5 +1,6 @@
 #pragma once
 // The experiment behind `mdp compare` (and `make demo`).
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -18,6 +19,8 @@ struct CompareOptions {
   bool alpha = true;
   bool optimal = true;
   int seeds = 3;
+  int bootstrap_resamples = 2000;  ///< --bootstrap: resamples of every interval in the statistics
+  std::uint64_t bootstrap_seed = 1;
   int threads = 0;
   long tune_evals = 0;
   /// --solvers: the solver benchmark. Learning solver types (trained like `rl`, same seeds, rows

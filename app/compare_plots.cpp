@@ -198,12 +198,62 @@ void trajectory_plot(const ComparePlan& plan, const RunOutputs& run, const Compa
   render_plot(plots, plot.name, body);
 }
 
+/// The rows a profile plot shows: learners, the oracle, imported rows and each family's best.
+std::vector<std::size_t> profiled_rows(const ComparePlan& plan, const CompareResults& res) {
+  std::vector<std::size_t> rows;
+  for (std::size_t i = 0; i < res.rows.size(); ++i) {
+    const auto k = res.info[i].kind;
+    if (k == RowKind::learned_mean || k == RowKind::oracle || k == RowKind::imported) rows.push_back(i);
+  }
+  const auto& by = plan.problem->report().rank_by;
+  for (const auto& b : family_bests(plan, res)) {
+    const EvalSummary* e =
+        b.tuned && (!b.untuned || b.tuned->at(by).mean >= b.untuned->at(by).mean) ? b.tuned : b.untuned;
+    if (e) rows.push_back(static_cast<std::size_t>(e - res.rows.data()));
+  }
+  return rows;
+}
+
+/// plots/profiles: per row, the fraction of (seed, scenario) runs scoring above tau, with its band.
+void profiles_plot(const ComparePlan& plan, const CompareResults& res, const CompareStatistics& st,
+                   const std::filesystem::path& plots) {
+  if (!st.normalised) return;  // (a profile needs the normalised score, so the oracle)
+  const auto rows = profiled_rows(plan, res);
+  std::string dat = "# tau";
+  for (auto i : rows) dat += fmt::format(" {0}:fraction {0}:lo {0}:hi", res.rows[i].controller);
+  dat += "\n";
+  for (std::size_t t = 0; t < st.taus.size(); ++t) {
+    dat += fmt::format("{}", st.taus[t]);
+    for (auto i : rows) {
+      const auto& f = st.rows[i].profile.fraction[t];
+      dat += fmt::format(" {} {} {}", f.estimate, f.lo, f.hi);
+    }
+    dat += "\n";
+  }
+  write_atomic(plots / "profiles.dat", dat);
+  std::string body = fmt::format(
+      "set title {}\nset xlabel 'normalised score τ'\nset ylabel 'fraction of runs with score > τ'\n"
+      "set yrange [0:1.02]\nset key outside right\nset style fill transparent solid 0.18 noborder\nplot ",
+      gp_quote(fmt::format("Performance profiles over seeds × {} test scenarios (bands: 95 % stratified bootstrap)",
+                           res.rows.front().scenarios.size())));
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    const std::size_t c = 2 + 3 * k;
+    body += fmt::format(
+        "{0}'profiles.dat' using 1:{1}:{2} with filledcurves lc {3} notitle, "
+        "'' using 1:{4} with lines lw {5} lc {3} title {6} noenhanced",
+        k ? ", " : "", c + 1, c + 2, k + 1, c, k == 0 ? 2.5 : 1.5, gp_quote(res.rows[rows[k]].controller));
+  }
+  render_plot(plots, "profiles", body + "\n", 1100, 640);
+}
+
 }  // namespace
 
-void write_plots(const ComparePlan& plan, const RunOutputs& run, const CompareResults& results) {
+void write_plots(const ComparePlan& plan, const RunOutputs& run, const CompareResults& results,
+                 const CompareStatistics& st) {
   const auto plots = plan.options.out / "plots";
   std::filesystem::create_directories(plots);
   learning_curve(plan, plots);
+  profiles_plot(plan, results, st, plots);
   for (const auto& t : plan.problem->report().trajectories) trajectory_plot(plan, run, results, t, plots);
 }
 

@@ -19,6 +19,13 @@ std::string fmt_ci(const Aggregate& a, double scale = 1.0) {
   return fmt::format("{:.3g} ± {:.2g}", a.mean * scale, a.ci95 * scale);
 }
 
+/// A KPI cell: mean ± CI, or for a `total` column the sum over the scenarios.
+std::string table_cell(const EvalSummary& row, const ReportFigure& column) {
+  const auto& a = row.at(column.figure);
+  if (!column.total) return fmt_ci(a, column.scale);
+  return fmt::format("{:.4g}", a.mean * column.scale * static_cast<double>(row.scenarios.size()));
+}
+
 /// The oracle's row, and whether the normalised score (R − R_worst)/(R_optimal − R_worst) of the
 /// mean reward is defined (it is not when the oracle does no better than the worst step reward).
 struct Score {
@@ -108,7 +115,7 @@ std::string table_md(const ComparePlan& plan, const RunOutputs& run, const Compa
     for (const auto* r : sorted) {
       // (fmt::format, not "literal" + string: GCC 12 warns falsely (-Wrestrict) on that)
       md += fmt::format("| {} |", r->controller);
-      for (const auto& c : spec.table) md += fmt::format(" {} |", fmt_ci(r->at(c.figure), c.scale));
+      for (const auto& c : spec.table) md += fmt::format(" {} |", table_cell(*r, c));
       if (score.defined) md += fmt::format(" {:.3f} |", score.of(*r));
       md += "\n";
     }
@@ -123,6 +130,82 @@ std::string table_md(const ComparePlan& plan, const RunOutputs& run, const Compa
         run.oracle->grid_estimate);
     if (score.defined)
       md += fmt::format(" Normalised score: (R − R_worst)/(R_optimal − R_worst), R_worst = {:.4f}.", score.worst);
+    md += "\n";
+  }
+  return md;
+}
+
+bool is_time_key(const std::string& k) { return k.size() > 8 && k.compare(k.size() - 8, 8, "_seconds") == 0; }
+
+void hoist_times(nlohmann::json& node, const nlohmann::json::json_pointer& at, nlohmann::json& timing) {
+  if (node.is_object()) {
+    for (auto it = node.begin(); it != node.end();) {
+      if (is_time_key(it.key())) {
+        timing[at / it.key()] = *it;
+        it = node.erase(it);
+      } else {
+        hoist_times(*it, at / it.key(), timing);
+        ++it;
+      }
+    }
+  } else if (node.is_array()) {
+    for (std::size_t i = 0; i < node.size(); ++i) hoist_times(node[i], at / i, timing);
+  }
+}
+
+/// Moves every `*_seconds` entry outside `timing_seconds` to the same path under it, so two runs with
+/// the same seeds write equal JSON apart from that one key.
+nlohmann::json timings_under_one_key(nlohmann::json j) {
+  auto timing = j["timing_seconds"];
+  j.erase("timing_seconds");
+  hoist_times(j, nlohmann::json::json_pointer(), timing);
+  j["timing_seconds"] = timing;
+  return j;
+}
+
+std::string interval_md(const stats::Interval& i) {
+  return fmt::format("{:.3f} [{:.3f}, {:.3f}]", i.estimate, i.lo, i.hi);
+}
+
+/// Each family's best tuned row (by rank_by), for the probability-of-improvement table.
+std::vector<std::size_t> best_tuned_rows(const CompareResults& res) {
+  std::map<std::string, std::size_t> best;
+  for (std::size_t i = 0; i < res.rows.size(); ++i) {
+    if (res.info[i].kind != RowKind::tuned) continue;
+    auto [it, fresh] = best.emplace(res.info[i].family, i);
+    if (!fresh && res.rows[i].at("mean_reward").mean > res.rows[it->second].at("mean_reward").mean) it->second = i;
+  }
+  std::vector<std::size_t> out;
+  for (const auto& [f, i] : best) out.push_back(i);
+  return out;
+}
+
+/// table.md's statistics: every row's mean, IQM, median and optimality gap with intervals, and
+/// P(learner > each family's best tuned row).
+std::string statistics_md(const CompareResults& res, const CompareStatistics& st) {
+  std::string md = fmt::format(
+      "\nStatistics of the {} over seeds × test scenarios: estimate [95 % stratified bootstrap interval, {} "
+      "resamples, seed {}] (docs/statistics.md).\n\n| row | seeds | mean | IQM | median |{}\n|---|---|---|---|---|{}\n",
+      st.figure, st.bootstrap.resamples, st.bootstrap.seed, st.normalised ? " optimality gap |" : "",
+      st.normalised ? "---|" : "");
+  for (std::size_t i = 0; i < res.rows.size(); ++i) {
+    const auto& r = st.rows[i];
+    md += fmt::format("| {} | {} | {} | {} | {} |", res.rows[i].controller, r.runs.size(), interval_md(r.mean),
+                      interval_md(r.iqm), interval_md(r.median));
+    md += st.normalised ? fmt::format(" {} |\n", interval_md(r.optimality_gap)) : std::string("\n");
+  }
+  const auto tuned = best_tuned_rows(res);
+  if (tuned.empty()) return md;
+  md +=
+      "\nProbability of improvement P(learner > row), paired per scenario (ties count ½), against each family's "
+      "best tuned row:\n\n| learner |";
+  std::string rule = "|---|";
+  for (auto b : tuned) md += fmt::format(" {} |", res.rows[b].controller), rule += "---|";
+  md += "\n" + rule + "\n";
+  for (std::size_t a = 0; a < res.rows.size(); ++a) {
+    if (res.info[a].kind != RowKind::learned_mean) continue;
+    md += fmt::format("| {} |", res.rows[a].controller);
+    for (auto b : tuned) md += fmt::format(" {} |", interval_md(st.improvement[a][b]));
     md += "\n";
   }
   return md;
@@ -227,11 +310,13 @@ std::vector<FamilyBest> family_bests(const ComparePlan& plan, const CompareResul
   return out;
 }
 
-std::string write_tables(const ComparePlan& plan, const RunOutputs& run, const CompareResults& res) {
+std::string write_tables(const ComparePlan& plan, const RunOutputs& run, const CompareResults& res,
+                         const CompareStatistics& st) {
   const auto& out = plan.options.out;
   const auto& P = *plan.problem;
   const auto score = score_of(P, res);
   auto j = results_json(plan, run, res, score);
+  add_statistics_json(j, res, st);
   const auto entries = bench_entries(plan, run, res, score);
   if (!entries.empty()) {
     j["solvers"] = bench_json(entries);
@@ -239,9 +324,9 @@ std::string write_tables(const ComparePlan& plan, const RunOutputs& run, const C
     std::filesystem::create_directories(out / "plots");
     bench_plot(out / "plots", entries);  // (its data are these entries)
   }
-  write_json((out / "results.json").string(), j);
+  write_json((out / "results.json").string(), timings_under_one_key(j));
   write_atomic(out / "scenarios.csv", report_csv(P, res.rows));
-  const auto md = table_md(plan, run, res, score);
+  const auto md = table_md(plan, run, res, score) + statistics_md(res, st);
   write_atomic(out / "table.md", md);
   return md;
 }

@@ -11,11 +11,14 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "app.hpp"
 #include "compare.hpp"
 #include "mdp/dp/oracle.hpp"
 #include "mdp/evaluate.hpp"
 #include "mdp/plugin.hpp"
+#include "mdp/stats.hpp"
 
 namespace mdp::app {
 
@@ -133,10 +136,33 @@ std::vector<EvalSummary> read_included_rows(const ComparePlan& plan, const Impor
 
 // --- report -----------------------------------------------------------------------------------
 
+/// One row's statistics over its seeds and the test scenarios (docs/statistics.md).
+struct RowStatistics {
+  stats::Runs runs;  ///< [seed][scenario]: the learner's seed rows, or the row itself as one seed
+  stats::Interval mean, median, iqm, optimality_gap;
+  stats::Profile profile;  ///< normalised only
+};
+
+/// The statistics of every row of a results table, in row order.
+struct CompareStatistics {
+  std::string figure;       ///< `normalised_score`, or the report's rank_by figure without an oracle
+  bool normalised = false;  ///< the oracle defines the normalised score (optimality gap, profiles)
+  stats::BootstrapOptions bootstrap;
+  std::vector<double> taus;  ///< the performance profiles' thresholds
+  std::vector<RowStatistics> rows;
+  std::vector<std::vector<stats::Interval>> improvement;  ///< [a][b]: P(row a > row b), paired per scenario
+};
+CompareStatistics compute_statistics(const ComparePlan& plan, const CompareResults& results);
+/// Adds each row's statistics and the top-level `bootstrap` record to results.json.
+void add_statistics_json(nlohmann::json& j, const CompareResults& results, const CompareStatistics& st);
+nlohmann::json interval_json(const stats::Interval& i);
+
 /// results.json, scenarios.csv, table.md and (with --solvers) solvers.md; returns table.md's text.
-std::string write_tables(const ComparePlan& plan, const RunOutputs& run, const CompareResults& results);
-/// plots/learning_curve and the problem's trajectory plots.
-void write_plots(const ComparePlan& plan, const RunOutputs& run, const CompareResults& results);
+std::string write_tables(const ComparePlan& plan, const RunOutputs& run, const CompareResults& results,
+                         const CompareStatistics& st);
+/// plots/learning_curve, plots/profiles and the problem's trajectory plots.
+void write_plots(const ComparePlan& plan, const RunOutputs& run, const CompareResults& results,
+                 const CompareStatistics& st);
 /// The learning-rate study (alpha.json, plots/alpha) and, with --front, the front (plots/front).
 void run_alpha_study(Context& ctx, const ComparePlan& plan);
 void run_front(Context& ctx, const ComparePlan& plan, const CompareResults& results);

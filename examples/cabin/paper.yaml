@@ -65,6 +65,9 @@ metrics:
   comfort_fraction: {type: mean, signal: comfort}
   mean_hvac_power_kw: {type: mean, signal: hvac_power, scale: 0.001, unit: kW}
   time_to_comfort_s: {type: first_time, signal: comfort, unit: s}
+  never_comfortable: {type: never, signal: comfort}
+  peak_hvac_power_kw: {type: max, signal: hvac_power, scale: 0.001, unit: kW}
+  hvac_energy_kwh: {type: integral, signal: hvac_power, scale: 2.777777777777778e-07, unit: kWh}
   discomfort_Kh: {type: integral, signal: discomfort_K, scale: 0.000277777777777777777, unit: K h}
   mean_energy_w: {type: mean, signal: energy, unit: W}
 
@@ -136,6 +139,10 @@ report:
     - {figure: mean_reward, label: average reward}
     - {figure: comfort_fraction, label: "% time in comfort", scale: 100}
     - {figure: mean_hvac_power_kw, label: average HVAC power (kW)}
+    - {figure: peak_hvac_power_kw, label: peak HVAC power (kW)}
+    - {figure: hvac_energy_kwh, label: HVAC energy per episode (kWh)}
+    - {figure: time_to_comfort_s, label: time to comfort (s)}
+    - {figure: never_comfortable, label: scenarios never in comfort, total: true}
   learning_curve:
     - {figure: mean_reward, label: mean reward per step}
     - {figure: comfort_fraction, label: time in comfort (fraction)}

@@ -61,6 +61,9 @@ EpisodeFigures run_episode(const Problem& p, Controller& c, Episode& ep, std::sp
             acc[k] = steps * p.dt();
           }
           break;
+        case K::never:
+          seen[k] = seen[k] || v > 0.5;
+          break;
         case K::final:
           acc[k] = v;
           break;
@@ -92,6 +95,9 @@ EpisodeFigures run_episode(const Problem& p, Controller& c, Episode& ep, std::sp
         break;
       case K::first_time:
         if (!seen[k]) v = limit * p.dt();  // never reached: counts as the whole episode
+        break;
+      case K::never:
+        v = seen[k] ? 0.0 : 1.0;
         break;
       default:
         break;

@@ -72,6 +72,7 @@ MetricSpec::Kind metric_kind(const std::string& s) {
   if (s == "sum") return K::sum;
   if (s == "integral") return K::integral;
   if (s == "first_time") return K::first_time;
+  if (s == "never") return K::never;
   if (s == "final") return K::final;
   if (s == "max") return K::max;
   return K::min;
@@ -172,7 +173,7 @@ std::shared_ptr<const Problem> Problem::build(ConfigNode root, Registry& registr
     auto m = metrics.child(k);
     MetricSpec s;
     s.name = k;
-    s.kind = metric_kind(m.choice("type", {"mean", "sum", "integral", "first_time", "final", "max", "min"}));
+    s.kind = metric_kind(m.choice("type", {"mean", "sum", "integral", "first_time", "never", "final", "max", "min"}));
     s.signal = m.string("signal");
     s.scale = m.number("scale", 1.0);
     s.unit = m.string("unit", "");

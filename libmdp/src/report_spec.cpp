@@ -39,6 +39,7 @@ ReportFigure read_figure(const ConfigNode& n, const Problem& p) {
   const auto unit = unit_of(p, f.figure);
   f.label = n.string("label", unit.empty() ? f.figure : fmt::format("{} ({})", f.figure, unit));
   f.scale = n.number("scale", 1.0);
+  f.total = n.boolean("total", false);
   n.finish();
   return f;
 }

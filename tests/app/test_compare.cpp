@@ -202,6 +202,62 @@ TEST(Compare, QuickRunWritesEveryOutputWellFormed) {
     EXPECT_NE(slurp(out / "table.md").find("Relative improvement of RL"), std::string::npos);
   }
 
+  // --- KPIs: per scenario, energy = mean power × episode length, peak >= mean, and a scenario
+  // never in comfort has comfort 0 and a time to comfort of the whole episode -------------------
+  {
+    const auto lines = lines_of(slurp(out / "scenarios.csv"));
+    const auto header = split(lines.front(), ',');
+    auto col = [&](const char* f) {
+      const auto it = std::find(header.begin(), header.end(), f);
+      EXPECT_NE(it, header.end()) << f;
+      return static_cast<std::size_t>(it - header.begin());
+    };
+    const auto steps = col("steps"), power = col("mean_hvac_power_kw"), peak = col("peak_hvac_power_kw"),
+               energy = col("hvac_energy_kwh"), never = col("never_comfortable"), comfort = col("comfort_fraction"),
+               ttc = col("time_to_comfort_s");
+    for (std::size_t i = 1; i < lines.size(); ++i) {
+      const auto c = split(lines[i], ',');
+      auto v = [&](std::size_t k) { return std::stod(c.at(k)); };
+      const double hours = v(steps) * 2.0 / 3600.0;  // dt = 2 s
+      EXPECT_NEAR(v(energy), v(power) * hours, 1e-9 * std::max(1.0, v(energy))) << lines[i];
+      EXPECT_GE(v(peak), v(power) - 1e-12) << lines[i];
+      const bool seeds_mean = c[0] == "rl" || by_name[c[0]]["kind"] == "learned_mean";
+      if (!seeds_mean) {
+        EXPECT_TRUE(v(never) == 0.0 || v(never) == 1.0) << lines[i];
+        if (v(never) == 1.0) {
+          EXPECT_EQ(v(comfort), 0.0) << lines[i];
+          EXPECT_EQ(v(ttc), v(steps) * 2.0) << lines[i];
+        }
+      }
+    }
+  }
+
+  // --- statistics: the mean's estimate is the normalised score; every row has an IQM, a median
+  // and an optimality gap with intervals; P(a > b) + P(b > a) = 1; profiles plotted -----------------
+  if (B.optimal) {
+    EXPECT_EQ(j["bootstrap"]["of"], "normalised_score");
+    for (const auto& [name, c] : by_name) {
+      SCOPED_TRACE(name);
+      EXPECT_NEAR(c["mean_interval"]["estimate"].get<double>(), c["normalised_score"].get<double>(), 1e-9);
+      for (const char* key : {"iqm", "median", "optimality_gap", "mean_interval"}) {
+        ASSERT_TRUE(c.contains(key)) << key;
+        EXPECT_LE(c[key]["ci95"][0].get<double>(), c[key]["estimate"].get<double>() + 1e-12) << key;
+        EXPECT_LE(c[key]["estimate"].get<double>(), c[key]["ci95"][1].get<double>() + 1e-12) << key;
+      }
+      EXPECT_GE(c["optimality_gap"]["estimate"].get<double>(), 0.0);
+      for (const auto& [other, p] : c["probability_of_improvement"].items())
+        EXPECT_NEAR(
+            p["estimate"].get<double>() + by_name[other]["probability_of_improvement"][name]["estimate"].get<double>(),
+            1.0, 1e-12)
+            << other;
+    }
+    EXPECT_EQ(by_name["rl"]["statistics_seeds"], B.seeds);
+    expect_plot(out / "plots", "profiles");
+    const auto md = slurp(out / "table.md");
+    EXPECT_NE(md.find("Probability of improvement P(learner > row)"), std::string::npos) << md;
+    EXPECT_NE(md.find("| optimality gap |"), std::string::npos) << md;
+  }
+
   // --- resolved.yaml parses and holds what was set ----------------------------------------------
   {
     const auto y = YAML::LoadFile((out / "resolved.yaml").string());
@@ -242,8 +298,11 @@ TEST(Compare, QuickRunWritesEveryOutputWellFormed) {
       EXPECT_TRUE(by_name.count(e["row"].get<std::string>())) << e["row"];
       EXPECT_DOUBLE_EQ(e["mean_reward"].get<double>(),
                        by_name[e["row"].get<std::string>()]["mean_reward"].get<double>());
-      EXPECT_GT(e["cost"]["wall_seconds"].get<double>(), 0.0);
-      EXPECT_GT(e["cost"]["cpu_seconds"].get<double>(), 0.0);
+      // (times live under timing_seconds, at the path they would have had)
+      EXPECT_FALSE(e["cost"].contains("wall_seconds"));
+      const auto& t = j["timing_seconds"]["solvers"][name]["cost"];
+      EXPECT_GT(t["wall_seconds"].get<double>(), 0.0);
+      EXPECT_GT(t["cpu_seconds"].get<double>(), 0.0);
       if (e["kind"] == "learning") {
         EXPECT_EQ(e["seeds"], B.seeds);
         EXPECT_EQ(e["cost"]["episodes"], B.episodes);
@@ -308,7 +367,9 @@ TEST(Compare, QuickRunWritesEveryOutputWellFormed) {
       ++marked;
       EXPECT_NE(gp.find(fmt::format("set arrow {} from {}, graph 0", marked, e.episode)), std::string::npos) << gp;
     }
-    if (marked == 0) EXPECT_EQ(gp.find("set arrow 1 from"), std::string::npos) << gp;  // ("unset arrow" is there)
+    if (marked == 0) {
+      EXPECT_EQ(gp.find("set arrow 1 from"), std::string::npos) << gp;  // ("unset arrow" is there)
+    }
     if (!sanitized()) {
       EXPECT_GT(marked, 0);  // the Release budget's curve spans the ε switch
     }

@@ -286,7 +286,7 @@ CASES_TABLE = [
      "controllers.coast.type: unknown controller 'magic'"),
     ("unknown-metric-kind", "mc", "a metric reduction that does not exist",
      [("final_position: {type: final, signal: position}", "final_position: {type: @@average, signal: position}")],
-     "metrics.final_position.type: 'average' is not one of: mean, sum, integral, first_time, final, max, min"),
+     "metrics.final_position.type: 'average' is not one of: mean, sum, integral, first_time, never, final, max, min"),
     ("unknown-out-of-bounds-variable", "mc", "an out-of-bounds rule over an unknown variable",
      [("dt: 1\n", "dt: 1\nout_of_bounds: {variables: @@[speed]}\n")],
      "out_of_bounds.variables: 'speed' is not a state variable"),

@@ -45,9 +45,10 @@ struct Episode {
   Rng rng;
 };
 
-/// How a per-step signal is reduced to an episode metric.
+/// How a per-step signal is reduced to an episode metric. first_time: the time the signal first
+/// exceeds 0.5 (never: the whole episode); never: 1 when it never exceeds 0.5, else 0.
 struct MetricSpec {
-  enum class Kind { mean, sum, integral, first_time, final, max, min };
+  enum class Kind { mean, sum, integral, first_time, never, final, max, min };
   std::string name;
   Kind kind = Kind::mean;
   std::string signal;

@@ -18,6 +18,7 @@ struct ReportFigure {
   std::string figure;
   std::string label;
   double scale = 1.0;  ///< shown value = scale × figure (e.g. 100 for a percentage)
+  bool total = false;  ///< tables show the sum over the test scenarios (a count, for a 0/1 figure)
 };
 
 /// One trajectory plot: a signal against time from one start state, for each reported controller.

@@ -1,6 +1,6 @@
 # Malformed on purpose: a metric reduction that does not exist.
 # Derived from examples/mountaincar/mountaincar.yaml by tests/config/make_cases.py; `mdp validate` must reject it with:
-# expect: 28:26: metrics.final_position.type: 'average' is not one of: mean, sum, integral, first_time, final, max, min
+# expect: 28:26: metrics.final_position.type: 'average' is not one of: mean, sum, integral, first_time, never, final, max, min
 # Mountain Car (Sutton & Barto, 2nd ed., Example 10.1): drive an underpowered car up a hill.
 name: mountain-car
 description: Sutton & Barto Example 10.1, for validating solvers.
