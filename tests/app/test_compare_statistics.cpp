@@ -1,7 +1,8 @@
 // `mdp compare`'s statistics (issue 17) on a small Mountain Car run: every row's IQM, median and
 // mean with bootstrap intervals and its probability of improvement over every other row, checked
 // against values this test computes from scenarios.csv on its own; two runs with the same seeds
-// write the same results.json apart from `timing_seconds`, where every time figure lives.
+// (on 2 threads and on 1) write the same results.json apart from `timing_seconds`, where every time
+// figure lives.
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -18,11 +19,11 @@ namespace {
 
 using nlohmann::json;
 
-std::string mc_args(const std::filesystem::path& out) {
+std::string mc_args(const std::filesystem::path& out, int threads = 2) {
   return fmt::format(
-      "compare {} --out {} --quick --seeds 2 --threads 2 --no-alpha --set solver.episodes={} "
+      "compare {} --out {} --quick --seeds 2 --threads {} --no-alpha --set solver.episodes={} "
       "--set scenarios.test.count=8 --bootstrap 500",
-      quote(source_dir() / "examples/mountaincar/mountaincar.yaml"), quote(out), sanitized() ? 20 : 100);
+      quote(source_dir() / "examples/mountaincar/mountaincar.yaml"), quote(out), threads, sanitized() ? 20 : 100);
 }
 
 /// scenarios.csv's `figure` column per row, in scenario order.
@@ -69,7 +70,7 @@ TEST(CompareStatistics, IntervalsImprovementAndSameBytesForTheSameSeeds) {
   const auto one = tmp / "one", two = tmp / "two";
   const auto r1 = run_mdp(mc_args(one));
   ASSERT_EQ(r1.status, 0) << r1.output;
-  const auto r2 = run_mdp(mc_args(two));
+  const auto r2 = run_mdp(mc_args(two, 1));  // (and another thread count)
   ASSERT_EQ(r2.status, 0) << r2.output;
   auto j1 = json::parse(slurp(one / "results.json")), j2 = json::parse(slurp(two / "results.json"));
 
@@ -77,7 +78,7 @@ TEST(CompareStatistics, IntervalsImprovementAndSameBytesForTheSameSeeds) {
   ASSERT_TRUE(j1.contains("timing_seconds"));
   j1.erase("timing_seconds");
   j2.erase("timing_seconds");
-  EXPECT_EQ(j1, j2) << "same seeds, different results.json beyond timing_seconds";
+  EXPECT_EQ(j1, j2) << "same seeds, 2 and 1 threads: different results.json beyond timing_seconds";
 
   // Mountain Car's step reward is always -1: no normalised score, so the statistics are of the
   // report's rank_by figure (the return), with no optimality gap.
