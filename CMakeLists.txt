@@ -19,6 +19,7 @@ option(MDP_BUILD_TESTS "Build the test suite" ON)
 option(MDP_BUILD_BENCH "Build benchmark programs" ON)
 option(MDP_FUZZ "Build libFuzzer targets (clang only)" OFF)
 option(MDP_TSAN "Build with ThreadSanitizer (make tsan)" OFF)
+option(MDP_PYTHON "Build the Python package libmdp (pybind11; off in sanitizer, TSan and fuzz trees)" ON)
 option(MDP_BUILD_EXAMPLES "Build the example plugin libraries the example problems load" ON)
 # The project's warnings, a private usage requirement of each of its own targets (never of users').
 add_library(mdp_warnings INTERFACE)
@@ -83,6 +84,7 @@ endif()
 if(MDP_FUZZ)
   add_subdirectory(tests/fuzz)
 endif()
+add_subdirectory(python)  # the Python package (docs/python.md); after enable_testing for its tests
 
 include(CMakePackageConfigHelpers)
 install(EXPORT libmdpTargets NAMESPACE libmdp:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/libmdp)

@@ -15,7 +15,9 @@ DEMO_SEEDS ?= 8
 
 DEB_PACKAGES := cmake make g++ pkg-config libeigen3-dev libnlopt-cxx-dev libboost-dev libboost-graph-dev \
   libyaml-cpp-dev libgtest-dev libgmock-dev libbenchmark-dev libfuzzylite-dev libcli11-dev libfmt-dev \
-  nlohmann-json3-dev gnuplot-nox libopenmpi-dev openmpi-bin clang libclang-rt-14-dev clang-format
+  nlohmann-json3-dev gnuplot-nox libopenmpi-dev openmpi-bin clang libclang-rt-14-dev clang-format libmuparser-dev \
+  pybind11-dev python3-pybind11 python3-dev python3-numpy python3-pytest python3-torch python3-pandas \
+  python3-matplotlib python3-cloudpickle
 
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 

@@ -1,0 +1,187 @@
+"""num_envs episodes of one problem, stepped together in C++: a gymnasium.vector.VectorEnv."""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Mapping, Sequence
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+from gymnasium.utils import seeding
+from gymnasium.vector.utils import batch_space
+
+from . import libmdp_ext as _ext
+from ._env import info_keys
+from ._problem import ActionCodec, load_problem, observation_space
+
+
+def _seeds(seed: int | Sequence[int | None] | None, n: int) -> list[int | None]:
+    if seed is None:
+        return [None] * n
+    if isinstance(seed, (int, np.integer)) and not isinstance(seed, (bool, np.bool_)):
+        return [int(seed) + i for i in range(n)]  # SyncVectorEnv's convention: env i gets seed + i
+    if isinstance(seed, Sequence) and not isinstance(seed, str):
+        if len(seed) != n:
+            raise ValueError(f"seed: {len(seed)} seeds for {n} environments")
+        return list(seed)
+    raise TypeError(f"seed: an int, a list of {n} ints or None, not {type(seed).__name__}")
+
+
+class MdpVectorEnv(gym.vector.VectorEnv):
+    """num_envs copies of a problem stepped in C++ threads, with Gymnasium 1.0's next-step autoreset.
+
+    Env i is the single environment MdpEnv seeded with seed + i: the same scenarios, the same
+    trajectories, bit for bit. Each env keeps its own np.random.Generator, used only when it resets.
+    Observations, rewards and flags are written into buffers allocated once; `copy=True` (the default)
+    returns copies of them, `copy=False` the buffers themselves (overwritten by the next step).
+    """
+
+    metadata = {"autoreset_mode": "next_step"}
+
+    def __init__(
+        self,
+        problem: str | os.PathLike,
+        num_envs: int,
+        threads: int = 0,
+        overrides: Mapping[str, Any] | None = None,
+        scenarios: str = "train",
+        absorbing: str = "terminate",
+        action_space: str = "discrete",
+        copy: bool = True,
+        infos: bool = True,
+    ):
+        if isinstance(num_envs, (bool, np.bool_)) or not isinstance(num_envs, (int, np.integer)):
+            raise TypeError(f"num_envs: an integer, not {type(num_envs).__name__}")
+        if num_envs < 1:
+            raise ValueError(f"num_envs must be at least 1, not {num_envs}")
+        if isinstance(threads, (bool, np.bool_)) or not isinstance(threads, (int, np.integer)):
+            raise TypeError(f"threads: an integer, not {type(threads).__name__}")
+        self._args = dict(problem=os.path.abspath(os.fspath(problem)), num_envs=int(num_envs), threads=int(threads),
+                          overrides=dict(overrides or {}), scenarios=scenarios, absorbing=absorbing,
+                          action_space=action_space, copy=copy, infos=infos)
+        self.problem = load_problem(problem, overrides)
+        self.num_envs = int(num_envs)
+        self._batch = _ext.Batch(self.problem, self.num_envs, int(threads), scenarios, absorbing)
+        self._buf = self._batch.buffers()
+        self.codec = ActionCodec(self.problem)
+        self.single_observation_space = observation_space(self.problem)
+        self.single_action_space = self.codec.space(action_space)
+        self.observation_space = batch_space(self.single_observation_space, self.num_envs)
+        self.action_space = batch_space(self.single_action_space, self.num_envs)
+        self._multi = action_space == "multidiscrete"
+        self._copy = bool(copy)
+        self._infos = bool(infos)
+        self._count = len(self.problem.scenarios(scenarios))
+        self._rngs: list[np.random.Generator | None] = [None] * self.num_envs
+        self._all = np.ones(self.num_envs, dtype=bool)
+        self._term_keys, self._metric_keys = info_keys(self.problem)
+
+    @property
+    def threads(self) -> int:
+        """The worker threads stepping the batch."""
+        return self._batch.threads
+
+    def _draw(self, i: int) -> int:
+        if self._rngs[i] is None:
+            self._rngs[i], _ = seeding.np_random()
+        return int(self._rngs[i].integers(self._count))
+
+    def reset(self, *, seed=None, options: dict[str, Any] | None = None):
+        seeds = _seeds(seed, self.num_envs)
+        for i, s in enumerate(seeds):
+            if s is not None or self._rngs[i] is None:
+                self._rngs[i], _ = seeding.np_random(s)
+        if seed is not None:
+            self._np_random, self._np_random_seed = seeding.np_random(seeds[0])
+        fixed = self._scenario_option(options)
+        nxt = self._buf["next_scenario"]
+        for i in range(self.num_envs):
+            nxt[i] = self._draw(i) if fixed is None else fixed[i]
+        self._batch.reset(self._all)
+        obs = self._buf["obs"]
+        info = {"scenario": self._buf["scenario"].copy(), "_scenario": self._all.copy()}
+        return (obs.copy() if self._copy else obs), info
+
+    def _scenario_option(self, options) -> np.ndarray | None:
+        if options is None:
+            return None
+        if not isinstance(options, Mapping):
+            raise TypeError(f"options: a dict, not {type(options).__name__}")
+        unknown = set(options) - {"scenario"}
+        if unknown:
+            raise ValueError(f"unknown reset options {sorted(unknown)}; the one option is 'scenario'")
+        if "scenario" not in options:
+            return None
+        k = np.broadcast_to(np.asarray(options["scenario"]), (self.num_envs,))
+        if k.dtype.kind not in "iu":
+            raise TypeError(f"options['scenario']: integers, not dtype {k.dtype}")
+        if (k < 0).any() or (k >= self._count).any():
+            raise ValueError(f"options['scenario'] is outside the scenario set (0..{self._count - 1})")
+        return k.astype(np.int64)
+
+    def step(self, actions):
+        b = self._buf
+        if self._multi:
+            actions = self.codec.flatten(actions, self.num_envs)
+        elif not isinstance(actions, np.ndarray):
+            actions = np.asarray(actions)
+        resetting = b["pending_reset"].copy()
+        if resetting.any():
+            nxt = b["next_scenario"]
+            for i in np.flatnonzero(resetting):  # per episode, not per step
+                nxt[i] = self._draw(int(i))
+        self._batch.step(actions)
+        if self._copy:
+            out = (b["obs"].copy(), b["reward"].copy(), b["terminated"].copy(), b["truncated"].copy())
+        else:
+            out = (b["obs"], b["reward"], b["terminated"], b["truncated"])
+        return (*out, self._info(resetting))
+
+    def _info(self, resetting: np.ndarray) -> dict[str, Any]:
+        if not self._infos:
+            return {}
+        b = self._buf
+        stepped = ~resetting
+        info: dict[str, Any] = {}
+        for j, k in enumerate(self._term_keys):
+            info[k], info["_" + k] = b["terms"][:, j].copy(), stepped
+        for j, k in enumerate(self._metric_keys):
+            info[k], info["_" + k] = b["signals"][:, j].copy(), stepped
+        info["absorbed"], info["_absorbed"] = b["absorbed"].copy(), stepped
+        info["scenario"], info["_scenario"] = b["scenario"].copy(), self._all
+        return info
+
+    def decode(self, action) -> dict[str, float]:
+        """The named values of a flat action index."""
+        return self.codec.decode(action)
+
+    def __getstate__(self):
+        rngs = [g.bit_generator.state if g is not None else None for g in self._rngs]
+        eps = [self._batch.get_state(i) for i in range(self.num_envs)]
+        return {"args": self._args, "rngs": rngs, "episodes": eps}
+
+    def __setstate__(self, state):
+        self.__init__(**state["args"])
+        for i, st in enumerate(state["rngs"]):
+            if st is not None:
+                g = np.random.Generator(np.random.PCG64())
+                g.bit_generator.state = st
+                self._rngs[i] = g
+        for i, ep in enumerate(state["episodes"]):
+            self._batch.set_state(i, ep)
+
+
+def make_vec(
+    problem: str | os.PathLike,
+    num_envs: int,
+    threads: int = 0,
+    overrides: Mapping[str, Any] | None = None,
+    scenarios: str = "train",
+    absorbing: str = "terminate",
+    action_space: str = "discrete",
+    copy: bool = True,
+    infos: bool = True,
+) -> MdpVectorEnv:
+    """A gymnasium.vector.VectorEnv of num_envs copies of a problem, stepped in C++ (threads=0: all cores)."""
+    return MdpVectorEnv(problem, num_envs, threads, overrides, scenarios, absorbing, action_space, copy, infos)

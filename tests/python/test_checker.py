@@ -1,0 +1,35 @@
+"""Gymnasium's env_checker (and SB3's) over every example problem, globbed at test time."""
+
+import glob
+import os
+import warnings
+
+import pytest
+from conftest import CABIN, SOURCE_DIR, example_overrides
+from gymnasium.utils.env_checker import check_env
+
+import libmdp
+
+EXAMPLES = sorted(glob.glob(os.path.join(SOURCE_DIR, "examples", "**", "*.yaml"), recursive=True))
+
+
+def test_the_examples_are_found():
+    names = {os.path.relpath(p, SOURCE_DIR) for p in EXAMPLES}
+    assert {"examples/cabin/paper.yaml", "examples/mountaincar/mountaincar.yaml"} <= names
+
+
+@pytest.mark.parametrize("path", EXAMPLES, ids=lambda p: os.path.relpath(p, SOURCE_DIR))
+@pytest.mark.parametrize("action_space", ["discrete", "multidiscrete"])
+def test_check_env(path, action_space):
+    env = libmdp.make(path, example_overrides(path), action_space=action_space)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # any checker warning fails
+        check_env(env, skip_render_check=True)
+
+
+def test_sb3_check_env():
+    from stable_baselines3.common.env_checker import check_env as sb3_check
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        sb3_check(libmdp.make(CABIN), warn=True)
