@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "app.hpp"
+#include "mdp/optim/learner_tune.hpp"
 #include "mdp/progress.hpp"
 #include "mdp/rl/train.hpp"
 
@@ -29,7 +30,7 @@ extern "C" void on_interrupt(int) {
 void add_train_command(CLI::App& app, Context& ctx) {
   struct Opts {
     ProblemOptions problem;
-    std::string solver, out, resume_dir;
+    std::string solver, out, resume_dir, tuned;
     long episodes = 0, eval_every = 0, checkpoint_every = 0;
     std::uint64_t seed = 1;
     int threads = 0;
@@ -41,6 +42,8 @@ void add_train_command(CLI::App& app, Context& ctx) {
                                  "DIR/learning_curve.csv, DIR/resolved.yaml and checkpoints");
   add_problem_options(*cmd, o->problem);
   cmd->add_option("--solver", o->solver, "solver type (default: the problem's solver section)");
+  cmd->add_option("--tuned", o->tuned, "solver settings found by `mdp tune --solver` (FILE.yaml; --set still wins)")
+      ->check(CLI::ExistingFile);
   cmd->add_option("--episodes", o->episodes, "training episodes (shortcut for --set solver.episodes=N)")
       ->transform(whole_number(1));
   cmd->add_option("--seed", o->seed, "run seed (start states, exploration and dynamics streams derive from it)")
@@ -65,6 +68,11 @@ void add_train_command(CLI::App& app, Context& ctx) {
     }
     if (out.empty()) throw Error("mdp train: give the output folder with --out DIR (or --resume DIR)");
     auto popts = o->problem;
+    if (!o->tuned.empty()) {
+      popts.sets.clear();
+      for (const auto& ov : optim::read_tuned_solver(o->tuned)) popts.sets.push_back(ov.path + "=" + ov.text);
+      for (const auto& s : o->problem.sets) put_set(popts.sets, s);
+    }
     if (o->episodes > 0) popts.sets.push_back(fmt::format("solver.episodes={}", o->episodes));
     auto p = load_problem(ctx, popts, o->solver);  // builds the solver once: bad solver keys fail here
 

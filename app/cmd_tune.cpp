@@ -1,15 +1,54 @@
-// mdp tune: NLopt tuning of one named controller on the training scenarios; writes NAME@FILE.yaml
-// parameters and shows untuned vs tuned on the test set.
+// mdp tune: NLopt tuning of one named controller on the training scenarios (writes NAME@FILE.yaml
+// parameters and shows untuned vs tuned on the test set), or with --solver TYPE successive halving
+// over a learning solver's `solver.tune` space (writes FILE.yaml and FILE.cost.json).
+#include <mutex>
+
 #include <fmt/format.h>
 
 #include "app.hpp"
 #include "mdp/controller_spec.hpp"
 #include "mdp/evaluate.hpp"
+#include "mdp/optim/learner_tune.hpp"
 #include "mdp/optim/tune.hpp"
 #include "mdp/progress.hpp"
 #include "report.hpp"
 
 namespace mdp::app {
+namespace {
+
+struct SolverTuneOpts {
+  std::string type;
+  optim::LearnerTuneOptions tune;
+};
+
+void tune_solver(Context& ctx, const ProblemOptions& po, const SolverTuneOpts& so, const std::string& out, bool quiet) {
+  auto p = load_problem(ctx, po, so.type);
+  check_overrides(*p);
+  if (out.empty()) throw Error("mdp tune --solver: --out FILE.yaml is required");
+  auto opts = so.tune;
+  Progress bar("tune " + p->solver_type(), optim::planned_trainings(opts), !quiet);
+  opts.stop = StopCondition(&ctx.stop);
+  opts.progress = [&](long done, long, double best) { bar.update(done, fmt::format("best {:.6g}", best)); };
+  std::mutex load_mutex;  // (loading may load plugin libraries into the shared registry)
+  const optim::ProblemLoader load = [&](const std::vector<Override>& extra) {
+    std::vector<Override> ov = extra;  // (the first override of a key wins: the trial's)
+    for (const auto& s : po.sets) ov.push_back(parse_override(s));
+    std::lock_guard lock(load_mutex);
+    return Problem::load(po.file, ctx.registry, std::move(ov), so.type);
+  };
+  const auto r = optim::tune_learner(*p, load, opts);
+  bar.finish(std::string(to_string(r.status)));
+  optim::write_tuned_solver(out, r, opts);
+  const auto cost = std::filesystem::path(out).replace_extension(".cost.json");
+  optim::write_learner_tune_cost(cost, r);
+  fmt::print("{}: {} trainings, {} environment steps, {:.1f} s CPU, {:.1f} s wall ({})\n", r.solver, r.trainings,
+             r.env_steps, r.cpu_seconds, r.wall_seconds, to_string(r.status));
+  fmt::print("best: setting {} (training-scenario {} {:.6g}):", r.best, r.score_figure, r.best_score);
+  for (const auto& [k, v] : r.settings[r.best]) fmt::print(" {}={}", k, v);
+  fmt::print("\nwrote {} and {}\n", out, cost.string());
+}
+
+}  // namespace
 
 void add_tune_command(CLI::App& app, Context& ctx) {
   struct Opts {
@@ -18,11 +57,28 @@ void add_tune_command(CLI::App& app, Context& ctx) {
     optim::TuneOptions tune;
     double max_seconds = 0.0;  // wall-clock budget (0: none)
     bool test = true, quiet = false, list = false;
+    SolverTuneOpts solver;
   };
   auto o = std::make_shared<Opts>();
   auto* cmd = app.add_subcommand("tune", "tune a named controller's parameters with NLopt on the training scenarios");
   add_problem_options(*cmd, o->problem);
-  cmd->add_option("--controller", o->controller, "a controller declared under controllers: in the problem")->required();
+  auto* controller =
+      cmd->add_option("--controller", o->controller, "a controller declared under controllers: in the problem");
+  auto* solver = cmd->add_option("--solver", o->solver.type,
+                                 "a learning solver type: successive halving over its solver.tune settings instead");
+  controller->excludes(solver);
+  cmd->add_option("--first-rung", o->solver.tune.first_rung, "--solver: settings trained at the first rung")
+      ->transform(whole_number(1, 10000))
+      ->capture_default_str();
+  cmd->add_option("--eta", o->solver.tune.eta, "--solver: keep the best 1/eta per rung, eta times the episodes")
+      ->transform(whole_number(2, 100))
+      ->capture_default_str();
+  cmd->add_option("--rungs", o->solver.tune.rungs, "--solver: rungs, the last at the full episodes")
+      ->transform(whole_number(1, 20))
+      ->capture_default_str();
+  cmd->add_option("--episodes", o->solver.tune.max_episodes,
+                  "--solver: the last rung's episodes (default: the solver's)")
+      ->transform(whole_number(1));
   cmd->add_option("--out", o->out,
                   "parameter file to write (use as --controller NAME@FILE.yaml); required unless --parameters");
   cmd->add_flag("--parameters", o->list, "print the controller's parameters (default, bounds) and exit");
@@ -50,6 +106,13 @@ void add_tune_command(CLI::App& app, Context& ctx) {
   cmd->add_flag("!--no-test", o->test, "skip the untuned-vs-tuned evaluation on the test set");
   cmd->add_flag("--quiet", o->quiet, "no progress bar");
   cmd->callback([&ctx, o] {
+    if (!o->solver.type.empty()) {
+      o->solver.tune.seed = o->tune.seed;
+      o->solver.tune.threads = o->tune.threads;
+      if (o->tune.train_scenarios > 0) o->solver.tune.train_scenarios = o->tune.train_scenarios;
+      return tune_solver(ctx, o->problem, o->solver, o->out, o->quiet);
+    }
+    if (o->controller.empty()) throw Error("mdp tune: --controller NAME or --solver TYPE is required");
     auto p = load_problem(ctx, o->problem);
     check_overrides(*p);
     auto c = p->make_named_controller(o->controller);

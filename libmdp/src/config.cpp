@@ -627,6 +627,11 @@ std::filesystem::path ConfigNode::file(std::string_view key) const {
   return p;
 }
 
+bool ConfigNode::is_map_at(std::string_view key) const {
+  const auto l = lookup(key);
+  return l.found && l.node.IsMap();
+}
+
 ConfigNode ConfigNode::child(std::string_view key) const {
   auto l = lookup(key);
   if (!l.found) missing(key, "section");

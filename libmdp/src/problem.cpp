@@ -242,8 +242,20 @@ void Problem::read_solver(const ConfigNode& root, const std::string& type_overri
   } else {
     return;
   }
+  if (solver_node_->has("tune")) solver_search_ = read_search_space(solver_node_->child("tune"));
   registry_->make_solver(*this, *solver_node_);
   solver_type_ = solver_node_->string("type");
+  check_search_keys();
+}
+
+void Problem::check_search_keys() const {
+  std::vector<std::string> read;  // the solver's settings, as read when it was built
+  for (const auto& k : doc_->consumed)
+    if (k.rfind("solver.", 0) == 0 && k.rfind("solver.tune", 0) != 0) read.push_back(k.substr(7));
+  for (const auto& d : solver_search_)
+    if (std::find(read.begin(), read.end(), d.key) == read.end())
+      throw ConfigError(fmt::format("{}: solver.tune.{}: the {} solver has no setting '{}'{}", d.where, d.key,
+                                    solver_node_->string("type"), d.key, did_you_mean(d.key, read)));
 }
 
 void Problem::draw_scenarios(std::vector<std::vector<double>>& out, const ScenarioSetSpec& spec) const {

@@ -79,6 +79,7 @@ std::unique_ptr<Controller> Registry::make_controller(const Problem& p, const Co
 }
 
 std::unique_ptr<Solver> Registry::make_solver(const Problem& p, const ConfigNode& node) const {
+  if (node.has("tune")) (void)node.child("tune");  // the search space: the problem's (Problem::solver_search_space)
   return build(solvers_, "solver", node, p);
 }
 

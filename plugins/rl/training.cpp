@@ -193,7 +193,7 @@ SolveResult train_learner(const Problem& p, const SolveOptions& o, const SolveHo
     ++done;
     if (done % eval_every == 0 || done == total) {
       GreedyPolicy pol(snapshot());
-      const auto s = evaluate(p, pol, spec.name, p.test_scenarios(), o.threads);
+      const auto s = evaluate(p, pol, spec.name, o.eval_scenarios ? *o.eval_scenarios : p.test_scenarios(), o.threads);
       std::string row = fmt::format("{},{},{}", done, eps, ret_sum / static_cast<double>(ret_count));
       for (const auto& a : s.aggregates) row += fmt::format(",{},{}", a.mean, a.ci95);
       curve += row + "\n";

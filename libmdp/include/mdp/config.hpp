@@ -92,6 +92,8 @@ class ConfigNode {
   bool is_defined() const;
 
   bool has(std::string_view key) const;
+  /// Whether a present key's value (overrides applied) is a map: for keys that take several forms.
+  bool is_map_at(std::string_view key) const;
   /// The scalar text of a present key (overrides applied) without recording it: for choosing
   /// between sections before one is read. Empty when absent or not a scalar.
   std::optional<std::string> peek(std::string_view key) const;

@@ -95,6 +95,9 @@ struct SolveOptions {
   long checkpoint_every = 0;      ///< 0: no checkpoints
   bool resume = false;
   int threads = 1;  ///< threads a solver may use internally
+  /// Where a solver measures itself while it runs (learning curves, its final rollout); nullptr:
+  /// the problem's test set. A tuner points it at training scenarios so no choice sees the test set.
+  const std::vector<std::vector<double>>* eval_scenarios = nullptr;
 };
 
 /// A change in a solver's own schedule worth marking on its learning curve (an exploration switch,

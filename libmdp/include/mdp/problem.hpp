@@ -16,6 +16,7 @@
 #include "mdp/registry.hpp"
 #include "mdp/report_spec.hpp"
 #include "mdp/rng.hpp"
+#include "mdp/search_space.hpp"
 #include "mdp/space.hpp"
 
 namespace mdp {
@@ -122,6 +123,8 @@ class Problem {
   /// to record it, pass the type to load()).
   std::unique_ptr<Solver> make_solver(const std::string& type) const;
   const std::string& solver_type() const { return solver_type_; }
+  /// `solver.tune`: the solver's search space (`mdp tune --solver`); every key one the solver reads.
+  const std::vector<SearchDim>& solver_search_space() const { return solver_search_; }
   /// Resolved configuration: every value the problem and its plugins used, defaults included.
   std::string resolved_yaml() const;
   const ConfigDocument& config() const { return *doc_; }
@@ -172,6 +175,8 @@ class Problem {
   std::optional<ConfigNode> solver_node_;
   ReportSpec report_;
   std::string solver_type_;  ///< empty: no solver section
+  std::vector<SearchDim> solver_search_;
+  void check_search_keys() const;
   std::shared_ptr<ConfigDocument> doc_;
   Registry* registry_ = nullptr;
 };
