@@ -1,7 +1,10 @@
+# Derived features' expressions (features.cpp): Debian's libmuparser-dev (the Makefile's DEB_PACKAGES).
+find_package(muparser REQUIRED)
 mdp_add_module(NAME mdp_rl EXPORT_NAME rl
   SOURCES register.cpp tile_coder.cpp q_function.cpp learning_config.cpp row_kernels.cpp trace_store.cpp td_learner.cpp
-          td_solver.cpp training.cpp train.cpp
+          td_solver.cpp training.cpp train.cpp schedule.cpp features.cpp
   PUBLIC_DEPS mdp_core)
+target_link_libraries(mdp_rl PRIVATE muparser::muparser)
 
 if(MDP_BUILD_BENCH)
   add_executable(mdp-rl-bench bench/bench_learn.cpp)

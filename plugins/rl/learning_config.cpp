@@ -15,13 +15,85 @@ std::size_t tilings_of(const std::vector<TilingGroup>& tiles) {
   return n;
 }
 
+const ScheduleLimits epsilon_limits{Range::unit(), "an exploration rate"};
+const ScheduleLimits alpha_limits{Range::positive(), "a step size"};
+
+// The old keys beside a plain epsilon, as today: the step schedule [epsilon, epsilon_after].
+void read_old_epsilon(LearningConfig& c, const ConfigNode& n) {
+  c.epsilon = n.number("epsilon", 0.1, Range::unit());
+  if (n.has("epsilon_until_episode")) {
+    if (n.has("epsilon_until"))
+      n.fail("epsilon_until_episode", "give either epsilon_until (a fraction) or epsilon_until_episode, not both");
+    c.epsilon_until_episode = static_cast<long>(n.integer("epsilon_until_episode", Range{0, 1e12}));
+  } else {
+    c.epsilon_until = n.number("epsilon_until", 0.95, Range::unit());
+  }
+  c.epsilon_after = n.number("epsilon_after", 0.0, Range::unit());
+  Schedule& s = c.epsilon_schedule;
+  s.kind = Schedule::Kind::step;
+  s.values = {c.epsilon, c.epsilon_after};
+  s.start = c.epsilon;
+  s.end = c.epsilon_after;
+  if (c.epsilon_until_episode >= 0)
+    s.at_episode = {c.epsilon_until_episode};
+  else
+    s.at = {c.epsilon_until};
+}
+
+void read_epsilon(LearningConfig& c, const ConfigNode& n) {
+  if (!is_schedule_map(n, "epsilon")) return read_old_epsilon(c, n);
+  for (const char* old : {"epsilon_until", "epsilon_until_episode", "epsilon_after"})
+    if (n.has(old))
+      n.fail(old, fmt::format("'{}' belongs to a plain epsilon; with an epsilon schedule map, give the schedule "
+                              "alone (e.g. {{schedule: step, values: [0.16, 0], at: [0.95]}})",
+                              old));
+  c.epsilon_old_keys = false;
+  c.epsilon_schedule = read_schedule_map(n, "epsilon", epsilon_limits);
+  c.epsilon = c.epsilon_schedule.first();
+}
+
+void read_alpha(LearningConfig& c, const ConfigNode& n) {
+  if (is_schedule_map(n, "alpha")) {
+    c.alpha = read_schedule_map(n, "alpha", alpha_limits);
+    c.alpha_raw = c.alpha.first();
+  } else {
+    c.alpha_raw = n.number("alpha", 0.1, Range::positive());
+    c.alpha = Schedule::constant(c.alpha_raw);
+  }
+}
+
+// A schedule in words; a step schedule as the old keys were described ("0.16 for episodes < 190000
+// then 0"), so the same schedule written either way describes (and writes its policy) identically.
+std::string describe_schedule(const Schedule& s, long episodes) {
+  if (s.kind != Schedule::Kind::step) return s.describe();
+  const auto sw = s.switches(episodes);
+  if (sw.empty()) return fmt::format("{:g}", s.values.front());
+  std::string out;
+  for (std::size_t k = 0; k < sw.size(); ++k)
+    out += fmt::format("{}{:g} for episodes < {}", k ? ", " : "", s.values[k], sw[k]);
+  return fmt::format("{} then {:g}", out, s.values.back());
+}
+
+std::string describe_extras(const LearningConfig& c) {
+  std::string s;
+  std::vector<std::string> scales;
+  for (const auto& g : c.tiles)
+    if (g.alpha_scale != 1.0) scales.push_back(fmt::format("{} x{:g}", g.name, g.alpha_scale));
+  if (!scales.empty()) s += fmt::format(", alpha_scale {}", fmt::join(scales, ", "));
+  std::vector<std::string> f;
+  for (const auto& x : c.features) f.push_back(fmt::format("{} = {}{}", x.name, x.sensor ? "sensor " : "", x.text));
+  if (!f.empty()) s += fmt::format(", features {}", fmt::join(f, "; "));
+  return s;
+}
+
 }  // namespace
 
 LearningConfig LearningConfig::read(const Problem& p, const ConfigNode& n, const LearningKeys& keys) {
   LearningConfig c;
-  c.tiles = read_tiling_groups(n, "tiles", p.state_space(), p.actions());
+  if (n.has("features")) c.features = read_features(n, p);
+  c.tiles = read_tiling_groups(n, "tiles", p.state_space(), p.actions(), feature_names(c.features));
   c.episodes = static_cast<long>(n.integer("episodes", 1000, Range{1, 1e12}));
-  c.alpha_raw = n.number("alpha", 0.1, Range::positive());
+  read_alpha(c, n);
   c.alpha_per_tiling = n.boolean("alpha_per_tiling", false);
   c.settings.lambda = n.number("lambda", keys.lambda_default, Range::unit());
   c.settings.gamma = n.number("gamma", p.discount(), Range::unit());
@@ -34,32 +106,37 @@ LearningConfig LearningConfig::read(const Problem& p, const ConfigNode& n, const
     c.traces = n.choice("traces", {"dutch"}, "dutch");
     c.settings.accumulating = false;
   }
-  c.epsilon = n.number("epsilon", 0.1, Range::unit());
-  if (n.has("epsilon_until_episode")) {
-    if (n.has("epsilon_until"))
-      n.fail("epsilon_until_episode", "give either epsilon_until (a fraction) or epsilon_until_episode, not both");
-    c.epsilon_until_episode = static_cast<long>(n.integer("epsilon_until_episode", Range{0, 1e12}));
-  } else {
-    c.epsilon_until = n.number("epsilon_until", 0.95, Range::unit());
-  }
-  c.epsilon_after = n.number("epsilon_after", 0.0, Range::unit());
+  read_epsilon(c, n);
   c.eval_every = static_cast<long>(n.integer("eval_every", 0, Range{0, 1e12}));
   c.settings.max_abs = n.number("divergence_bound", 1e9, Range::positive());
   c.settings.init = n.number("initial_weight", 0.0);
-  const auto tilings = static_cast<double>(tilings_of(c.tiles));
-  c.settings.alpha = c.alpha_per_tiling ? c.alpha_raw / tilings : c.alpha_raw;
+  c.settings.alpha = c.alpha_at(0);
   return c;
+}
+
+double LearningConfig::alpha_at(long episode) const {
+  const double a = alpha.at_episode_value(episode, episodes);
+  return alpha_per_tiling ? a / static_cast<double>(tilings_of(tiles)) : a;
 }
 
 long LearningConfig::epsilon_switch() const {
   if (epsilon_until_episode >= 0) return epsilon_until_episode;
-  return std::lround(epsilon_until * static_cast<double>(episodes));
+  if (epsilon_old_keys) return std::lround(epsilon_until * static_cast<double>(episodes));
+  if (epsilon_schedule.kind == Schedule::Kind::step) {
+    const auto s = epsilon_schedule.switches(episodes);
+    return s.empty() ? episodes : s.front();
+  }
+  return epsilon_schedule.kind == Schedule::Kind::constant ? episodes : epsilon_schedule.decay_end(episodes);
 }
 
 std::vector<ScheduleEvent> LearningConfig::schedule() const {
-  const long at = epsilon_switch();
-  if (at <= 0 || at >= episodes || epsilon == epsilon_after) return {};  // one rate throughout
-  return {ScheduleEvent{at, fmt::format("ε {:g} → {:g}", epsilon, epsilon_after)}};
+  auto events = epsilon_schedule.events("ε", episodes);
+  for (auto& e : alpha.events("α", episodes)) events.push_back(std::move(e));
+  return events;
+}
+
+TileCoder LearningConfig::coder(const Problem& p) const {
+  return TileCoder(tiles, p.state_space(), p.actions(), feature_names(features));
 }
 
 ParameterSet LearningConfig::parameters() const {
@@ -68,17 +145,21 @@ ParameterSet LearningConfig::parameters() const {
   constexpr double inf = std::numeric_limits<double>::infinity();
   constexpr double above_zero = std::numeric_limits<double>::min();
   ParameterSet s;
-  s.add({"alpha", alpha_raw, above_zero, inf, false,
-         alpha_per_tiling ? "step size, divided by the number of tilings" : "step size per weight"});
+  add_schedule_parameters(s, "alpha", alpha, alpha_limits,
+                          alpha_per_tiling ? "step size, divided by the number of tilings" : "step size per weight");
   s.add({"lambda", settings.lambda, 0.0, 1.0, false, "trace decay"});
   s.add({"gamma", settings.gamma, 0.0, 1.0, false, "discount"});
-  s.add({"epsilon", epsilon, 0.0, 1.0, false, "exploration rate until the switch"});
-  if (epsilon_until_episode >= 0)
-    s.add({"epsilon_until_episode", static_cast<double>(epsilon_until_episode), 0.0, 1e12, true,
-           "episode at which the exploration rate switches"});
-  else
-    s.add({"epsilon_until", epsilon_until, 0.0, 1.0, false, "fraction of the episodes run with epsilon"});
-  s.add({"epsilon_after", epsilon_after, 0.0, 1.0, false, "exploration rate after the switch"});
+  if (epsilon_old_keys) {
+    s.add({"epsilon", epsilon, 0.0, 1.0, false, "exploration rate until the switch"});
+    if (epsilon_until_episode >= 0)
+      s.add({"epsilon_until_episode", static_cast<double>(epsilon_until_episode), 0.0, 1e12, true,
+             "episode at which the exploration rate switches"});
+    else
+      s.add({"epsilon_until", epsilon_until, 0.0, 1.0, false, "fraction of the episodes run with epsilon"});
+    s.add({"epsilon_after", epsilon_after, 0.0, 1.0, false, "exploration rate after the switch"});
+  } else {
+    add_schedule_parameters(s, "epsilon", epsilon_schedule, epsilon_limits, "exploration rate");
+  }
   s.add({"episodes", static_cast<double>(episodes), 1.0, 1e12, true, "training episodes"});
   s.add({"initial_weight", settings.init, -inf, inf, false, "initial value of every weight"});
   s.add({"divergence_bound", settings.max_abs, above_zero, inf, false, "|TD error| or |w| that counts as divergence"});
@@ -86,11 +167,15 @@ ParameterSet LearningConfig::parameters() const {
 }
 
 std::string LearningConfig::describe(std::string_view name) const {
-  return fmt::format(
-      "{}: {} tilings in {} groups, alpha {:g}{} (per weight {:g}), gamma {:g}, lambda {:g}, "
-      "{} traces, epsilon {:g} for episodes < {} then {:g}, {} episodes",
-      name, tilings_of(tiles), tiles.size(), alpha_raw, alpha_per_tiling ? "/tilings" : "", settings.alpha,
-      settings.gamma, settings.lambda, traces, epsilon, epsilon_switch(), epsilon_after, episodes);
+  const std::string a =
+      alpha.kind == Schedule::Kind::constant
+          ? fmt::format("alpha {:g}{} (per weight {:g})", alpha_raw, alpha_per_tiling ? "/tilings" : "", settings.alpha)
+          : fmt::format("alpha {}{}", describe_schedule(alpha, episodes),
+                        alpha_per_tiling ? " (/tilings per weight)" : "");
+  const std::string e = fmt::format("epsilon {}", describe_schedule(epsilon_schedule, episodes));
+  return fmt::format("{}: {} tilings in {} groups, {}, gamma {:g}, lambda {:g}, {} traces, {}, {} episodes{}", name,
+                     tilings_of(tiles), tiles.size(), a, settings.gamma, settings.lambda, traces, e, episodes,
+                     describe_extras(*this));
 }
 
 }  // namespace mdp::rl

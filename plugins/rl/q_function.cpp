@@ -35,6 +35,8 @@ std::size_t argmax_first(const double* q, std::size_t n) noexcept {
 
 GreedyPolicy::GreedyPolicy(std::shared_ptr<const QFunction> q)
     : q_(std::move(q)),
+      features_(q_->features, q_->scope),
+      xa_(q_->features.empty() ? 0 : q_->coder.inputs(), 0.0),
       sp_(q_->coder.tilings()),
       cached_sp_(q_->coder.tilings(), ~std::uint64_t{0}),
       stride_((q_->coder.actions() + 7) / 8 * 8),
@@ -42,6 +44,11 @@ GreedyPolicy::GreedyPolicy(std::shared_ptr<const QFunction> q)
       values_(stride_, 0.0) {}
 
 std::size_t GreedyPolicy::act_state(std::span<const double> x) {
+  if (!features_.empty()) throw Error("act_state: this policy tiles derived features; call act() with an observation");
+  return act_inputs(x);
+}
+
+std::size_t GreedyPolicy::act_inputs(std::span<const double> x) {
   const TileCoder& c = q_->coder;
   const double* w = q_->weights.data();
   const std::size_t A = c.actions();
@@ -61,7 +68,11 @@ std::size_t GreedyPolicy::act_state(std::span<const double> x) {
   return argmax_first(values_.data(), A);
 }
 
-std::size_t GreedyPolicy::act(const Observation& obs) { return act_state(obs.state); }
+std::size_t GreedyPolicy::act(const Observation& obs) {
+  if (features_.empty()) return act_inputs(obs.state);
+  features_.compute(obs.state, obs.sensors, obs.last_action, xa_);
+  return act_inputs(xa_);
+}
 
 void append_crc(std::string& bytes) {
   const std::uint32_t c = crc32(bytes);
@@ -81,16 +92,44 @@ bool check_crc(std::string_view bytes, std::string_view& body) {
 std::string policy_bytes(const Problem& problem, const QFunction& q, const std::string& solver_description) {
   BinaryWriter w;
   w.bytes().append(policy_magic, 8);
-  w.put<std::uint32_t>(1);
+  w.put<std::uint32_t>(q.features.empty() ? 1 : 2);  // files without features are version 1, as before
   w.put<std::uint64_t>(problem.space_hash());
   w.put_string(problem.name());
   w.put_string(solver_description);
   q.coder.write(w);
+  if (!q.features.empty()) {
+    w.put<std::uint32_t>(static_cast<std::uint32_t>(q.features.size()));
+    for (const auto& f : q.features) {
+      w.put_string(f.name);
+      w.put<std::uint8_t>(f.sensor ? 1 : 0);
+      w.put_string(f.text);
+    }
+  }
   w.put_array<double>(q.weights);
   std::string bytes = std::move(w.bytes());
   append_crc(bytes);
   return bytes;
 }
+
+namespace {
+
+std::vector<FeatureSpec> read_policy_features(BinaryReader& r) {
+  std::vector<FeatureSpec> out;
+  const auto n = r.get<std::uint32_t>("feature count");
+  if (n < 1 || n > 256) r.fail("feature count", "out of range");
+  for (std::uint32_t i = 0; i < n; ++i) {
+    FeatureSpec f;
+    f.name = r.get_string("feature name", 256);
+    const auto kind = r.get<std::uint8_t>("feature kind");
+    if (kind > 1) r.fail("feature kind", "unknown");
+    f.sensor = kind == 1;
+    f.text = r.get_string("feature text", 1 << 16);
+    out.push_back(std::move(f));
+  }
+  return out;
+}
+
+}  // namespace
 
 QFunction parse_policy(const Problem& problem, std::string_view bytes, const std::string& file) {
   if (bytes.size() < 8 || bytes.compare(0, 8, std::string_view(policy_magic, 8)) != 0)
@@ -100,8 +139,8 @@ QFunction parse_policy(const Problem& problem, std::string_view bytes, const std
     throw Error(fmt::format("{}: corrupt policy file (checksum mismatch: truncated or modified)", file));
   BinaryReader r(body.substr(8), file);
   const auto version = r.get<std::uint32_t>("header version");
-  if (version != 1)
-    r.fail("header version", fmt::format("version {} is not supported (this program reads 1)", version));
+  if (version != 1 && version != 2)
+    r.fail("header version", fmt::format("version {} is not supported (this program reads 1 and 2)", version));
   const auto hash = r.get<std::uint64_t>("space hash");
   const auto name = r.get_string("problem name", 4096);
   r.get_string("solver description", 1 << 16);
@@ -112,8 +151,11 @@ QFunction parse_policy(const Problem& problem, std::string_view bytes, const std
                     file, name, problem.name(), hash, problem.space_hash()));
   auto groups = TileCoder::read(r);
   QFunction q;
+  if (version >= 2) q.features = read_policy_features(r);
+  q.scope = FeatureScope::of(problem);
   try {
-    q.coder = TileCoder(std::move(groups), problem.state_space(), problem.actions());
+    q.coder = TileCoder(std::move(groups), problem.state_space(), problem.actions(), feature_names(q.features));
+    FeatureEvaluator check(q.features, q.scope);  // the expressions and sensors fit this problem
   } catch (const Error& e) {
     throw Error(
         fmt::format("{}: the policy's tile coder does not fit problem '{}': {}", file, problem.name(), e.what()));

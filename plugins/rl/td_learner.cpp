@@ -39,7 +39,8 @@ TdSettings checked(TdSettings s, TdAlgorithm a) {
 
 }  // namespace
 
-TdLearner::TdLearner(const Problem& problem, TileCoder coder, const TdSettings& settings, TdAlgorithm algorithm)
+TdLearner::TdLearner(const Problem& problem, TileCoder coder, const TdSettings& settings, TdAlgorithm algorithm,
+                     std::vector<FeatureSpec> features)
     : p_(problem),
       s_(checked(settings, algorithm)),
       algo_(algorithm),
@@ -50,9 +51,25 @@ TdLearner::TdLearner(const Problem& problem, TileCoder coder, const TdSettings& 
       sp_prev_(store_.coder().tilings()),
       f_(store_.coder().tilings()),
       f_next_(store_.coder().tilings()),
-      qv_(store_.stride(), 0.0) {
+      qv_(store_.stride(), 0.0),
+      features_(std::move(features), FeatureScope::of(problem)),
+      xa_(features_.empty() ? 0 : store_.coder().inputs(), 0.0) {
   if (store_.coder().actions() != problem.actions().size())
     throw Error("tile coder and problem disagree on the action count");
+  if (feature_names(features_.specs()) != store_.coder().feature_names())
+    throw Error("tile coder and learner disagree on the derived features");
+}
+
+void TdLearner::set_alpha(double alpha) {
+  if (!(alpha > 0) || !std::isfinite(alpha))
+    throw Error(fmt::format("{}: alpha must be positive (got {})", algorithm_name(algo_), alpha));
+  s_.alpha = alpha;
+}
+
+void TdLearner::encode_features(Episode& ep) {
+  if (features_.needs_sensors()) p_.observe(ep);
+  features_.compute(ep.x, ep.sensors, ep.action, xa_);
+  coder().state_part(xa_, sp_.data());
 }
 
 void TdLearner::values(std::span<const double> x, std::span<double> q) const {
@@ -210,7 +227,7 @@ double TdLearner::episode(Episode& ep, std::span<const double> x0, double epsilo
   Deferred deferred;
   double ret = 0.0, q_old = 0.0;
   store_.begin_episode();
-  coder().state_part(ep.x, sp_.data());
+  encode(ep);
   Choice c = select<Rule>(epsilon, explore);
   std::swap(f_, f_next_);
   for (;;) {
@@ -226,7 +243,7 @@ double TdLearner::episode(Episode& ep, std::span<const double> x0, double epsilo
       delta += absorbing_tail(ep, ret);
     } else if (!out.terminated) {
       std::swap(sp_, sp_prev_);  // sp_prev_: S (for the dutch correction), sp_: S'
-      coder().state_part(ep.x, sp_.data());
+      encode(ep);
       c = select<Rule>(epsilon, explore);
       delta += gamma * Rule::target(c, epsilon);  // also at the horizon
       end = out.truncated;

@@ -18,7 +18,7 @@ LearningKeys learning_keys(TdAlgorithm a) {
 
 TdSolver::TdSolver(const Problem& p, const ConfigNode& n, TdAlgorithm algorithm)
     : algo_(algorithm), cfg_(LearningConfig::read(p, n, learning_keys(algorithm))) {
-  TileCoder check(cfg_.tiles, p.state_space(), p.actions());  // fail at load time, not at train time
+  const TileCoder check = cfg_.coder(p);  // fail at load time, not at train time
   // sarsa-lambda's fingerprint is unchanged from before the other solvers existed, so its older
   // checkpoints resume; the others hash their name in, so a checkpoint never resumes another solver.
   const std::uint64_t config = fnv1a(resolved_yaml(p.config()));
@@ -26,7 +26,7 @@ TdSolver::TdSolver(const Problem& p, const ConfigNode& n, TdAlgorithm algorithm)
 }
 
 SolveResult TdSolver::solve(const Problem& p, const SolveOptions& o, const SolveHooks& hooks) {
-  TdLearner learner(p, TileCoder(cfg_.tiles, p.state_space(), p.actions()), cfg_.settings, algo_);
+  TdLearner learner(p, cfg_.coder(p), cfg_.settings, algo_, cfg_.features);
   const TrainingSpec spec{std::string(algorithm_name(algo_)), &cfg_, fingerprint_, describe()};
   return train_learner(p, o, hooks, spec, learner);
 }

@@ -14,27 +14,46 @@ namespace {
 
 constexpr std::size_t max_group_variables = 16;
 
-// Finds a tile variable's dimension; returns false when the name is in neither space.
-bool resolve(const std::string& name, const StateSpace& state, const ActionSet& actions, bool& is_action,
-             std::size_t& index) {
+// Finds a tile variable's input: a state variable, an action dimension or a derived feature (index
+// past the state variables); returns false when the name is none of them.
+bool resolve(const std::string& name, const StateSpace& state, const ActionSet& actions,
+             const std::vector<std::string>& features, TileVariable& v, std::size_t& index) {
   const auto s = state.find(name);
   const auto a = actions.find_dim(name);
+  const auto f = std::find(features.begin(), features.end(), name);
   if (s && a) throw Error(fmt::format("tile variable '{}' names both a state variable and an action dimension", name));
-  if (s) {
-    is_action = false;
-    index = *s;
-    return true;
-  }
-  if (a) {
-    is_action = true;
-    index = *a;
-    return true;
-  }
-  return false;
+  if ((s || a) && f != features.end())
+    throw Error(fmt::format("tile variable '{}' names both a derived feature and a state or action name", name));
+  v.action = a.has_value();
+  v.feature = f != features.end();
+  if (s) index = *s;
+  if (a) index = *a;
+  if (v.feature) index = state.size() + static_cast<std::size_t>(f - features.begin());
+  return s || a || v.feature;
 }
 
-std::string known_names(const StateSpace& state, const ActionSet& actions) {
-  return fmt::format("state: {}; actions: {}", fmt::join(state.names(), ", "), fmt::join(actions.names(), ", "));
+std::string known_names(const StateSpace& state, const ActionSet& actions, const std::vector<std::string>& features) {
+  return fmt::format("state: {}; actions: {}{}", fmt::join(state.names(), ", "), fmt::join(actions.names(), ", "),
+                     features.empty() ? "" : fmt::format("; features: {}", fmt::join(features, ", ")));
+}
+
+// A tile variable's default range: the state variable's bounds or the action dimension's values;
+// a derived feature has none (min and max are required).
+void default_range(const TileVariable& v, std::size_t index, const StateSpace& state, const ActionSet& actions,
+                   const ConfigNode& spec, double& lo, double& hi) {
+  if (v.feature) {
+    if (!spec.has("min") || !spec.has("max"))
+      spec.fail(fmt::format("the derived feature '{}' has no bounds of its own: give min and max", v.name));
+    return;
+  }
+  if (v.action) {
+    const auto& vals = actions.dim(index).values;
+    lo = *std::min_element(vals.begin(), vals.end());
+    hi = *std::max_element(vals.begin(), vals.end());
+  } else {
+    lo = state[index].min;
+    hi = state[index].max;
+  }
 }
 
 }  // namespace
@@ -51,7 +70,7 @@ double tiling_offset(Offsets o, std::uint32_t k, std::uint32_t n, std::size_t i)
 }
 
 std::vector<TilingGroup> read_tiling_groups(const ConfigNode& node, std::string_view key, const StateSpace& state,
-                                            const ActionSet& actions) {
+                                            const ActionSet& actions, const std::vector<std::string>& features) {
   std::vector<TilingGroup> out;
   std::uint64_t total = 0;
   const auto list = node.list(key);
@@ -63,6 +82,8 @@ std::vector<TilingGroup> read_tiling_groups(const ConfigNode& node, std::string_
     t.offsets = g.choice("offsets", {"uniform", "asymmetric"}, "asymmetric") == "uniform" ? Offsets::uniform
                                                                                           : Offsets::asymmetric;
     t.hash = static_cast<std::uint64_t>(g.integer("hash", 0, Range{0, static_cast<double>(TileCoder::max_features)}));
+    // Read only when present, so files without it resolve (and fingerprint their checkpoints) as before.
+    if (g.has("alpha_scale")) t.alpha_scale = g.number("alpha_scale", Range::positive());
     const auto vars = g.child("variables");
     const auto names = vars.keys();
     if (names.empty()) g.fail("variables", "a tiling group needs at least one variable");
@@ -74,9 +95,9 @@ std::vector<TilingGroup> read_tiling_groups(const ConfigNode& node, std::string_
       v.name = name;
       std::size_t index = 0;
       try {
-        if (!resolve(name, state, actions, v.action, index))
-          vars.fail(name, fmt::format("'{}' is neither a state variable nor an action dimension ({})", name,
-                                      known_names(state, actions)));
+        if (!resolve(name, state, actions, features, v, index))
+          vars.fail(name, fmt::format("'{}' is neither a state variable, an action dimension nor a feature ({})", name,
+                                      known_names(state, actions, features)));
       } catch (const ConfigError&) {
         throw;
       } catch (const Error& e) {
@@ -84,14 +105,7 @@ std::vector<TilingGroup> read_tiling_groups(const ConfigNode& node, std::string_
       }
       const auto spec = vars.child(name);
       double lo = 0, hi = 1;
-      if (v.action) {
-        const auto& vals = actions.dim(index).values;
-        lo = *std::min_element(vals.begin(), vals.end());
-        hi = *std::max_element(vals.begin(), vals.end());
-      } else {
-        lo = state[index].min;
-        hi = state[index].max;
-      }
+      default_range(v, index, state, actions, spec, lo, hi);
       v.min = spec.number("min", lo);
       v.max = spec.number("max", hi);
       if (!(v.min < v.max)) spec.fail("max", fmt::format("max {} must be greater than min {}", v.max, v.min));
@@ -120,8 +134,12 @@ std::vector<TilingGroup> read_tiling_groups(const ConfigNode& node, std::string_
   return out;
 }
 
-TileCoder::TileCoder(std::vector<TilingGroup> groups, const StateSpace& state, const ActionSet& actions)
-    : groups_(std::move(groups)), n_actions_(actions.size()) {
+TileCoder::TileCoder(std::vector<TilingGroup> groups, const StateSpace& state, const ActionSet& actions,
+                     std::vector<std::string> features)
+    : groups_(std::move(groups)),
+      features_(std::move(features)),
+      inputs_(state.size() + features_.size()),
+      n_actions_(actions.size()) {
   if (groups_.empty()) throw Error("a tile coder needs at least one tiling group");
   std::uint64_t base = 0;
   for (std::size_t gi = 0; gi < groups_.size(); ++gi) {
@@ -129,6 +147,8 @@ TileCoder::TileCoder(std::vector<TilingGroup> groups, const StateSpace& state, c
     if (g.tilings < 1 || g.tilings > 4096) throw Error(fmt::format("tiling group '{}': bad tiling count", g.name));
     if (g.variables.empty() || g.variables.size() > max_group_variables)
       throw Error(fmt::format("tiling group '{}': bad variable count", g.name));
+    if (!(g.alpha_scale > 0) || !std::isfinite(g.alpha_scale))
+      throw Error(fmt::format("tiling group '{}': alpha_scale must be positive", g.name));
     // Strides: action dimensions innermost, each block in group order with the last fastest.
     std::vector<std::uint64_t> stride(g.variables.size());
     std::vector<std::size_t> index(g.variables.size());
@@ -137,10 +157,13 @@ TileCoder::TileCoder(std::vector<TilingGroup> groups, const StateSpace& state, c
       for (std::size_t i = g.variables.size(); i-- > 0;) {
         const auto& v = g.variables[i];
         if (v.action != (pass == 0)) continue;
-        bool is_action = false;
-        if (!resolve(v.name, state, actions, is_action, index[i]) || is_action != v.action)
+        TileVariable r;
+        if (!resolve(v.name, state, actions, features_, r, index[i]) || r.action != v.action || r.feature != v.feature)
           throw Error(fmt::format("tiling group '{}': variable '{}' is not a{} of this problem ({})", g.name, v.name,
-                                  v.action ? "n action dimension" : " state variable", known_names(state, actions)));
+                                  v.action    ? "n action dimension"
+                                  : v.feature ? " derived feature"
+                                              : " state variable",
+                                  known_names(state, actions, features_)));
         if (!(v.min < v.max) || !std::isfinite(v.min) || !std::isfinite(v.max) || v.intervals < 1 ||
             v.intervals > 1'000'000)
           throw Error(
@@ -221,7 +244,7 @@ void TileCoder::write(BinaryWriter& w) const {
     w.put<std::uint32_t>(static_cast<std::uint32_t>(g.variables.size()));
     for (const auto& v : g.variables) {
       w.put_string(v.name);
-      w.put<std::uint8_t>(v.action ? 1 : 0);
+      w.put<std::uint8_t>(v.action ? 1 : v.feature ? 2 : 0);
       w.put<double>(v.min);
       w.put<double>(v.max);
       w.put<std::uint32_t>(v.intervals);
@@ -247,8 +270,9 @@ std::vector<TilingGroup> TileCoder::read(BinaryReader& r) {
       TileVariable v;
       v.name = r.get_string("variable name", 256);
       const auto a = r.get<std::uint8_t>("variable kind");
-      if (a > 1) r.fail("variable kind", "unknown");
+      if (a > 2) r.fail("variable kind", "unknown");
       v.action = a == 1;
+      v.feature = a == 2;
       v.min = r.get<double>("variable min");
       v.max = r.get<double>("variable max");
       v.intervals = r.get<std::uint32_t>("intervals");

@@ -36,6 +36,10 @@ TraceStore::TraceStore(TileCoder coder, double init, std::uint64_t max_visits, b
       cb_(coder_.tilings() * stride_, 0.0),
       su_(stride_, 0.0),
       sb_(stride_, 0.0) {
+  for (const auto& g : coder_.groups()) {
+    scale_.insert(scale_.end(), g.tilings, g.alpha_scale);
+    scaled_ = scaled_ || g.alpha_scale != 1.0;
+  }
   if (coder_.actions() > 65535) throw Error("tile-coded learners: at most 65535 actions");
   const std::size_t A = coder_.actions();
   // Grouped by the other action, so its running sums take one add per group.
@@ -147,7 +151,7 @@ long TraceStore::refresh(const std::uint64_t* sp) noexcept {
 
 // --- visits -------------------------------------------------------------------------------------
 
-template <bool Read, bool Hashed, bool Dutch>
+template <bool Read, bool Hashed, bool Dutch, bool Scaled>
 double TraceStore::visit_impl(const Index* f, std::size_t a, double db, bool add) noexcept {
   // Locals, so the compiler need not reload members after each store.
   const double D = D_;
@@ -158,6 +162,7 @@ double TraceStore::visit_impl(const Index* f, std::size_t a, double db, bool add
   double* const cb = cb_.data();
   std::uint64_t* const live = live_.data();
   Index* const touched = touched_.data();
+  const double* const sc = scale_.data();
   std::size_t nt = n_touched_;
   double su = 0.0, sb = 0.0;
   double dsu = 0.0, dsb = 0.0;  // changes of a's own running sums, added once at the end
@@ -174,7 +179,8 @@ double TraceStore::visit_impl(const Index* f, std::size_t a, double db, bool add
       sb += bi;
     }
     const double w = ui + bi * D;
-    const double nb = add ? bi + db : db;
+    const double dbt = Scaled ? db * sc[t] : db;
+    const double nb = add ? bi + dbt : dbt;
     const double nu = w - nb * D;
     // A new trace joins the list, branch-free (whether it is new is unpredictable); dutch traces
     // consult the flags, since their b can return to exactly 0 while live.
@@ -237,9 +243,11 @@ double TraceStore::read(const Index* f, std::size_t a, double& b_sum) const noex
 
 void TraceStore::visit(const Index* f, std::size_t a, double db, bool add) noexcept {
   if (coder_.hashed())
-    dutch_ ? (void)visit_impl<false, true, true>(f, a, db, add) : (void)visit_impl<false, true, false>(f, a, db, add);
+    dutch_ ? (void)visit_scaled<false, true, true>(f, a, db, add)
+           : (void)visit_scaled<false, true, false>(f, a, db, add);
   else
-    dutch_ ? (void)visit_impl<false, false, true>(f, a, db, add) : (void)visit_impl<false, false, false>(f, a, db, add);
+    dutch_ ? (void)visit_scaled<false, false, true>(f, a, db, add)
+           : (void)visit_scaled<false, false, false>(f, a, db, add);
 }
 
 double TraceStore::read_visit(const Index* f, std::size_t a, double db, bool add) noexcept {
@@ -250,19 +258,19 @@ double TraceStore::read_visit(const Index* f, std::size_t a, double db, bool add
     visit(f, a, db, add);
     return q;
   }
-  return dutch_ ? visit_impl<true, false, true>(f, a, db, add) : visit_impl<true, false, false>(f, a, db, add);
+  return dutch_ ? visit_scaled<true, false, true>(f, a, db, add) : visit_scaled<true, false, false>(f, a, db, add);
 }
 
 // --- true-online corrections --------------------------------------------------------------------
 
 void TraceStore::shift(const Shift& s) noexcept {
   if (coder_.hashed())
-    shift_impl<true>(s.f, s.sp, s.action, s.du);
+    scaled_ ? shift_impl<true, true>(s.f, s.sp, s.action, s.du) : shift_impl<true, false>(s.f, s.sp, s.action, s.du);
   else
-    shift_impl<false>(s.f, s.sp, s.action, s.du);
+    scaled_ ? shift_impl<false, true>(s.f, s.sp, s.action, s.du) : shift_impl<false, false>(s.f, s.sp, s.action, s.du);
 }
 
-template <bool Hashed>
+template <bool Hashed, bool Scaled>
 void TraceStore::shift_impl(const Index* f, const std::uint64_t* sp, std::size_t a, double du) noexcept {
   // The rows may already be those of the next state: only cells in a current row have copies.
   const std::size_t S = stride_, n = coder_.tilings();
@@ -272,7 +280,7 @@ void TraceStore::shift_impl(const Index* f, const std::uint64_t* sp, std::size_t
   double dsu = 0.0;
   for (std::size_t t = 0; t < n; ++t) {
     const auto i = f[t];
-    const double nu = u[i] - du;
+    const double nu = u[i] - (Scaled ? du * scale_[t] : du);
     u[i] = nu;
     if ((!Hashed || !coder_.tiling_hashed(t)) && csp[t] == sp[t]) {
       const std::size_t k = t * S + a;
@@ -296,6 +304,11 @@ void TraceStore::shift_impl(const Index* f, const std::uint64_t* sp, std::size_t
 }
 
 double TraceStore::shift_visit(const Shift& s, const Index* f, std::size_t a, double db) noexcept {
+  return scaled_ ? shift_visit_impl<true>(s, f, a, db) : shift_visit_impl<false>(s, f, a, db);
+}
+
+template <bool Scaled>
+double TraceStore::shift_visit_impl(const Shift& s, const Index* f, std::size_t a, double db) noexcept {
   // The rows are S's; the correction's features are those of the previous step (S_prev, A_prev). In
   // a tiling where both hit the same cell (the common case: same row, same action or one sharing its
   // cell) the correction and the visit read and write the cell once; elsewhere it is shift()'s.
@@ -316,11 +329,12 @@ double TraceStore::shift_visit(const Shift& s, const Index* f, std::size_t a, do
     const auto i = fp[t], j = f[t];
     const std::size_t k = t * S + a;
     const double old_u = cu[k], bi = cb[k];
+    const double dut = Scaled ? du * scale_[t] : du, dbt = Scaled ? db * scale_[t] : db;
     double ui = old_u;
     if (i == j) {
-      ui -= du;  // u_j - du (the copy equals u_j); A_prev's copy, if another action, is a's sharer
+      ui -= dut;  // u_j - du (the copy equals u_j); A_prev's copy, if another action, is a's sharer
     } else {
-      const double nu = u[i] - du;
+      const double nu = u[i] - dut;
       u[i] = nu;
       if (csp[t] == spp[t]) {  // the previous cell is in the current row (as A_prev's copy)
         const std::size_t kp = t * S + ap;
@@ -331,7 +345,7 @@ double TraceStore::shift_visit(const Shift& s, const Index* f, std::size_t a, do
     su += ui;
     sb += bi;
     const double w = ui + bi * D;
-    const double nb = bi + db;
+    const double nb = bi + dbt;
     const double nu = w - nb * D;
     const bool fresh = (bi == 0.0) & (nb != 0.0) & !test_live(live, j);  // as visit_impl
     live[j >> 6] |= std::uint64_t{fresh} << (j & 63);

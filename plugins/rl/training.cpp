@@ -175,7 +175,10 @@ SolveResult train_learner(const Problem& p, const SolveOptions& o, const SolveHo
     c.weights = learner.weights();
     write_atomic(ckpt_file, checkpoint_bytes(c));
   };
-  auto snapshot = [&] { return std::make_shared<const QFunction>(QFunction{learner.coder(), learner.weights()}); };
+  auto snapshot = [&] {
+    return std::make_shared<const QFunction>(
+        QFunction{learner.coder(), learner.weights(), learner.features(), FeatureScope::of(p)});
+  };
 
   std::string status;
   std::vector<double> x0(p.state_space().size());
@@ -187,6 +190,7 @@ SolveResult train_learner(const Problem& p, const SolveOptions& o, const SolveHo
       break;
     }
     const double eps = cfg.epsilon_at(done);
+    learner.set_alpha(cfg.alpha_at(done));  // both per episode, at its start
     p.sample_start(starts, x0);
     ret_sum += learner.run_episode(ep, x0, eps, explore);
     ++ret_count;

@@ -6,6 +6,7 @@
 #include <new>
 
 #include "common.hpp"
+#include "mdp/io.hpp"
 #include "mdp/rl/td_learner.hpp"
 
 namespace {
@@ -70,6 +71,33 @@ TEST(NoAllocation, OtherLearnersMountainCarAndCabin) {
   for (auto a : {TdAlgorithm::q_lambda, TdAlgorithm::expected_sarsa, TdAlgorithm::true_online_sarsa}) {
     EXPECT_EQ(allocations_in_episodes(*mc, a, 0.2), 0) << algorithm_name(a);
     EXPECT_EQ(allocations_in_episodes(*cabin, a, 0.16), 0) << algorithm_name(a);
+  }
+}
+
+TEST(NoAllocation, DerivedFeaturesAndGroupScales) {
+  // The cabin with a derived feature, a sensor feature (the et sensor, read every step) and a group
+  // with alpha_scale: features are computed into the learner's buffer, nothing is allocated.
+  auto p = Problem::load_string(
+      [] {
+        std::string t = read_file(std::string(MDP_SOURCE_DIR) + "/examples/cabin/paper.yaml");
+        // Without the solver's search space (`tune:`, over the file's own tiles): the group added below comes first.
+        if (const auto a = t.find("\n  tune:\n"); a != std::string::npos) {
+          auto e = a + 9;
+          while (t.compare(e, 4, "    ") == 0) e = t.find('\n', e) + 1;
+          t.erase(a + 1, e - a - 1);
+        }
+        t.replace(t.find("  tiles:\n"), 9,
+                  "  features:\n    dT: {expr: \"T_c - T_m\"}\n    et: {sensor: et}\n  tiles:\n"
+                  "    - {tilings: 4, alpha_scale: 0.5, variables: {dT: {min: -20, max: 20, intervals: 8}, "
+                  "et: {min: 0, max: 50, intervals: 10}, T_i: {intervals: 3}}}\n");
+        return t;
+      }(),
+      "paper.yaml", test::registry(), {}, std::string(MDP_SOURCE_DIR) + "/examples/cabin");
+  const auto solver = p->make_solver();
+  const auto& cfg = dynamic_cast<const TdSolver&>(*solver).config();
+  for (auto a : {TdAlgorithm::sarsa, TdAlgorithm::true_online_sarsa}) {
+    TdLearner l(*p, cfg.coder(*p), cfg.settings, a, cfg.features);
+    EXPECT_EQ(allocations_in_episodes(*p, l, 0.16), 0) << algorithm_name(a);
   }
 }
 

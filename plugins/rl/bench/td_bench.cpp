@@ -61,7 +61,7 @@ int main(int argc, char** argv) {
     auto p = Problem::load(argv[1], reg);
     const auto cfg = rl::LearningConfig::read(*p, ConfigNode::load_file(p->source_file()).child("solver"));
     const double eps = epsilon >= 0 ? epsilon : cfg.epsilon;
-    const rl::TileCoder coder(cfg.tiles, p->state_space(), p->actions());
+    const rl::TileCoder coder = cfg.coder(*p);
     fmt::print(
         "{}: {} tilings, {} weights, {} actions, epsilon {}, {} episodes x {} repetitions (CPU ns per step, min / "
         "max)\n",
@@ -71,7 +71,7 @@ int main(int argc, char** argv) {
     std::vector<double> lo(4, std::numeric_limits<double>::infinity()), hi(4, 0.0), ret(4, 0.0);
     for (int r = 0; r < repeat; ++r)
       for (int k = 0; k < 4; ++k) {
-        rl::TdLearner l(*p, coder, cfg.settings, algos[k]);
+        rl::TdLearner l(*p, coder, cfg.settings, algos[k], cfg.features);
         const double ns = ns_per_step(l, *p, episodes, eps, ret[k]);
         lo[k] = std::min(lo[k], ns), hi[k] = std::max(hi[k], ns);
       }

@@ -4,10 +4,12 @@
 //
 // Policy file (little-endian, as written by this program):
 //   "MDPTQ001"                       8 magic bytes (format and version)
-//   u32 header version (1)
+//   u32 header version (1; 2 when the coder tiles derived features)
 //   u64 space hash of the problem (mdp::space_hash of its state and action spaces)
 //   string problem name, string solver description (informational)
 //   tile coder configuration (TileCoder::write)
+//   version 2 only: u32 feature count, then per feature: string name, u8 kind (0 expression, 1 sensor),
+//                   string text (the expression or the sensor's name)
 //   u64 weight count, then that many float64 weights
 //   u32 CRC-32 (IEEE) of every byte before it
 #include <cstddef>
@@ -19,6 +21,7 @@
 
 #include "mdp/plugin.hpp"
 #include "mdp/problem.hpp"
+#include "mdp/rl/features.hpp"
 #include "mdp/rl/tile_coder.hpp"
 
 namespace mdp::rl {
@@ -33,11 +36,14 @@ std::size_t argmax_first(const double* q, std::size_t n) noexcept;
 
 struct QFunction {
   TileCoder coder;
-  std::vector<double> weights;  ///< coder.size() values
+  std::vector<double> weights;        ///< coder.size() values
+  std::vector<FeatureSpec> features;  ///< the derived features the coder tiles (coder.feature_names())
+  FeatureScope scope;                 ///< the names their expressions use (the problem's)
 };
 
 /// The greedy policy of a Q-function: argmax_a Q(x, a), ties to the lowest action index. Reads the
-/// true state (obs.state). Clones share the (immutable) Q-function. Each instance caches, per
+/// true state (obs.state; with derived features also obs.sensors and obs.last_action, computed by
+/// the instance's own evaluator). Clones share the (immutable) Q-function. Each instance caches, per
 /// tiling, the weights of all actions around the last state and regathers a tiling's block only
 /// when its state part changes; values are identical to action_values().
 class GreedyPolicy final : public Controller {
@@ -45,11 +51,15 @@ class GreedyPolicy final : public Controller {
   explicit GreedyPolicy(std::shared_ptr<const QFunction> q);
   std::size_t act(const Observation& obs) override;
   std::unique_ptr<Controller> clone() const override { return std::make_unique<GreedyPolicy>(q_); }
+  /// The greedy action at state x (a Q-function without derived features only: throws Error otherwise).
   std::size_t act_state(std::span<const double> x);
   const QFunction& q() const { return *q_; }
 
  private:
+  std::size_t act_inputs(std::span<const double> x);  // x: coder.inputs() values
   std::shared_ptr<const QFunction> q_;
+  FeatureEvaluator features_;
+  std::vector<double> xa_;
   std::vector<std::uint64_t> sp_, cached_sp_;
   std::size_t stride_;
   std::vector<double> block_, values_;

@@ -20,12 +20,17 @@
 // state); entering an absorbing state ends the episode with the rest of the horizon's penalties as
 // the final reward (discounted in the update, undiscounted in the return), exactly what the
 // evaluator charges. Deterministic; no allocation per step.
+//
+// Derived features (features.hpp): when the coder tiles some, each state is coded from the augmented
+// vector (state, features) computed once per step into a preallocated buffer (the sensors read by
+// Problem::observe first when a feature needs them). Per-group step sizes: trace_store.hpp.
 #include <cstdint>
 #include <span>
 #include <string_view>
 #include <vector>
 
 #include "mdp/problem.hpp"
+#include "mdp/rl/features.hpp"
 #include "mdp/rl/learning_config.hpp"
 #include "mdp/rl/tile_coder.hpp"
 #include "mdp/rl/trace_store.hpp"
@@ -47,8 +52,10 @@ struct LearnerStats {
 
 class TdLearner {
  public:
-  /// settings.accumulating is ignored by true-online-sarsa (dutch traces).
-  TdLearner(const Problem& problem, TileCoder coder, const TdSettings& settings, TdAlgorithm algorithm);
+  /// settings.accumulating is ignored by true-online-sarsa (dutch traces). `features`: the derived
+  /// features the coder tiles (their names must be coder.feature_names()).
+  TdLearner(const Problem& problem, TileCoder coder, const TdSettings& settings, TdAlgorithm algorithm,
+            std::vector<FeatureSpec> features = {});
 
   /// One training episode from x0 with exploration rate epsilon; returns the undiscounted return.
   double run_episode(Episode& ep, std::span<const double> x0, double epsilon, Rng& explore);
@@ -57,11 +64,14 @@ class TdLearner {
   const std::vector<double>& weights() const { return store_.weights(); }  ///< between episodes
   void set_weights(std::span<const double> w) { store_.set_weights(w); }
   const TdSettings& settings() const { return s_; }
+  /// The step size per weight from the next episode on (schedules set it before each episode).
+  void set_alpha(double alpha);
+  const std::vector<FeatureSpec>& features() const { return features_.specs(); }
   TdAlgorithm algorithm() const { return algo_; }
   const LearnerStats& stats() const { return stats_; }
   void set_stats(const LearnerStats& s) { stats_ = s; }
   /// Q(x, a) for all a with the current weights (between episodes), for tests.
-  void values(std::span<const double> x, std::span<double> q) const;
+  void values(std::span<const double> x, std::span<double> q) const;  ///< x: coder().inputs() values
 
   /// What selection saw of S' and chose there (td_rules.hpp turns it into the target).
   struct Choice {
@@ -93,6 +103,11 @@ class TdLearner {
   void fold();
   void cut();
   [[noreturn]] void diverged(const char* what, double v) const;
+  void encode(Episode& ep) {  // sp_ = the state parts of ep's state (and features)
+    if (features_.empty()) return coder().state_part(ep.x, sp_.data());
+    encode_features(ep);
+  }
+  void encode_features(Episode& ep);
 
   const Problem& p_;
   TdSettings s_;
@@ -102,6 +117,8 @@ class TdLearner {
   std::vector<std::uint64_t> sp_, sp_prev_;  // state parts of S' and S
   std::vector<TileCoder::Index> f_, f_next_;
   std::vector<double> qv_;  // Q(S', a) for every action, when computed
+  FeatureEvaluator features_;
+  std::vector<double> xa_;  // the augmented state (state, features), when there are features
   LearnerStats stats_;
 };
 

@@ -34,7 +34,8 @@ enum class Offsets : std::uint8_t { uniform = 0, asymmetric = 1 };
 
 struct TileVariable {
   std::string name;
-  bool action = false;  ///< an action dimension (else a state variable)
+  bool action = false;   ///< an action dimension (else a state variable or a derived feature)
+  bool feature = false;  ///< a derived feature (features.hpp): index past the state variables
   double min = 0.0, max = 1.0;
   std::uint32_t intervals = 1;
   friend bool operator==(const TileVariable&, const TileVariable&) = default;
@@ -46,12 +47,14 @@ struct TilingGroup {
   Offsets offsets = Offsets::asymmetric;
   std::uint64_t hash = 0;  ///< 0: dense; else the number of cells the group is hashed into
   std::vector<TileVariable> variables;
+  double alpha_scale = 1.0;  ///< the learners' step for this group's weights is alpha * alpha_scale (not in policies)
   friend bool operator==(const TilingGroup&, const TilingGroup&) = default;
 };
 
-/// Reads `node`'s list `key` of tiling groups (strict: positions and key names in errors).
+/// Reads `node`'s list `key` of tiling groups (strict: positions and key names in errors). Variables
+/// may name state variables, action dimensions and the derived `features` (which need min and max).
 std::vector<TilingGroup> read_tiling_groups(const ConfigNode& node, std::string_view key, const StateSpace& state,
-                                            const ActionSet& actions);
+                                            const ActionSet& actions, const std::vector<std::string>& features = {});
 
 class TileCoder {
  public:
@@ -61,14 +64,20 @@ class TileCoder {
   static constexpr std::uint64_t max_features = std::uint64_t{1} << 30;
 
   TileCoder() = default;
-  /// Resolves variable names against the spaces; throws Error on anything inconsistent.
-  TileCoder(std::vector<TilingGroup> groups, const StateSpace& state, const ActionSet& actions);
+  /// Resolves variable names against the spaces and the derived features' names; throws Error on
+  /// anything inconsistent. With features, state_part() reads the state followed by the features.
+  TileCoder(std::vector<TilingGroup> groups, const StateSpace& state, const ActionSet& actions,
+            std::vector<std::string> features = {});
 
   const std::vector<TilingGroup>& groups() const { return groups_; }
   std::size_t tilings() const { return n_; }  ///< active features per (state, action)
   std::size_t size() const { return size_; }  ///< number of weights
   std::size_t actions() const { return n_actions_; }
   bool hashed() const { return any_hashed_; }
+  /// The derived features' names (state_part() reads the state variables, then these).
+  const std::vector<std::string>& feature_names() const { return features_; }
+  /// The length of the vector state_part() reads: state variables plus features.
+  std::size_t inputs() const { return inputs_; }
 
   /// State part of every tiling's index (n = tilings() values).
   void state_part(std::span<const double> x, std::uint64_t* sp) const noexcept;
@@ -117,6 +126,8 @@ class TileCoder {
     std::vector<double> offsets;  // [var * count + k]
   };
   std::vector<TilingGroup> groups_;
+  std::vector<std::string> features_;
+  std::size_t inputs_ = 0;
   std::size_t n_ = 0, n_actions_ = 0, size_ = 0;
   bool any_hashed_ = false;
   std::vector<Group> g_;

@@ -19,6 +19,11 @@
 // tiling order) at episode start, at every rebase and at least every 256 refreshes, which bounds
 // their rounding drift. Hashed tilings are regathered at every refresh and visited in the weight
 // arrays. Nothing here allocates after construction.
+//
+// Per-group step sizes (TilingGroup::alpha_scale s_g): the trace of a feature of group g is kept as
+// b_i = s_g * alpha * z_i / p, so every visit's db and every true-online correction du is multiplied by
+// its tiling's scale, and "w += alpha c z" becomes w_i += s_g alpha c z_i with no other change (D and p
+// are shared). Coders whose scales are all 1 run the unscaled instantiations (no multiply at all).
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -88,10 +93,17 @@ class TraceStore {
 
  private:
   static constexpr double rebase_below = 1.0 / 1024.0;
-  template <bool Read, bool Hashed, bool Dutch>
+  template <bool Read, bool Hashed, bool Dutch, bool Scaled>
   double visit_impl(const Index* f, std::size_t a, double db, bool add) noexcept;
-  template <bool Hashed>
+  template <bool Read, bool Hashed, bool Dutch>
+  double visit_scaled(const Index* f, std::size_t a, double db, bool add) noexcept {
+    return scaled_ ? visit_impl<Read, Hashed, Dutch, true>(f, a, db, add)
+                   : visit_impl<Read, Hashed, Dutch, false>(f, a, db, add);
+  }
+  template <bool Hashed, bool Scaled>
   void shift_impl(const Index* f, const std::uint64_t* sp, std::size_t a, double du) noexcept;
+  template <bool Scaled>
+  double shift_visit_impl(const Shift& s, const Index* f, std::size_t a, double db) noexcept;
   void copy_to_sharers(std::size_t a) noexcept;
   void gather_all(const std::uint64_t* sp) noexcept;
   bool fold_traces(double bound, double& bad) noexcept;  // u += b D, b = 0 over the live traces
@@ -100,6 +112,8 @@ class TraceStore {
   TileCoder coder_;
   std::size_t stride_;  // row length: actions rounded up to 8 (padding stays 0)
   bool dutch_;
+  std::vector<double> scale_;  // per tiling: its group's alpha_scale
+  bool scaled_ = false;        // some scale is not 1
   std::vector<double> u_, b_;
   // Dutch traces only: one bit per feature, set while it is in touched_ (its b may return to exactly
   // 0 while live; otherwise b != 0 exactly when the feature is in touched_).
