@@ -57,6 +57,7 @@ class MdpEnv(gym.Env):
         absorbing: str = "terminate",
         action_space: str = "discrete",
     ):
+        self.problem = load_problem(problem, overrides)
         self._args = dict(
             problem=os.path.abspath(os.fspath(problem)) if not isinstance(problem, _ext.Problem) else problem,
             overrides=dict(overrides or {}),
@@ -64,7 +65,6 @@ class MdpEnv(gym.Env):
             absorbing=absorbing,
             action_space=action_space,
         )
-        self.problem = load_problem(problem, overrides)
         self._batch = _ext.Batch(self.problem, 1, 1, scenarios, absorbing)
         self._buf = self._batch.buffers()
         self.codec = ActionCodec(self.problem)

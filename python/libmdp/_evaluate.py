@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import csv
-import io
 import json
 import os
 from collections.abc import Callable, Mapping, Sequence
@@ -109,11 +107,13 @@ def evaluate(
     json_text, csv_text = _ext.evaluate(p, [(n, as_policy(pol)) for n, pol, _ in rows], scenarios, threads)
     doc = json.loads(json_text)
     per: dict[str, dict[str, list[float]]] = {}
-    reader = csv.reader(io.StringIO(csv_text))
-    header = next(reader)
-    for cells in reader:
-        d = per.setdefault(cells[0], {f: [] for f in header[2:]})
-        for f, v in zip(header[2:], cells[2:]):
+    lines = csv_text.splitlines()
+    header = lines[0].split(",")
+    for line in lines[1:]:
+        cells = line.split(",")
+        cut = len(cells) - len(header) + 1  # a row name may hold commas (constant:a=1,b=2): not quoted
+        d = per.setdefault(",".join(cells[:cut]), {f: [] for f in header[2:]})
+        for f, v in zip(header[2:], cells[cut + 1:]):
             d[f].append(float(v))
     groups: dict[str, list[str]] = {}
     for n, _, g in rows:

@@ -57,10 +57,10 @@ class MdpVectorEnv(gym.vector.VectorEnv):
             raise ValueError(f"num_envs must be at least 1, not {num_envs}")
         if isinstance(threads, (bool, np.bool_)) or not isinstance(threads, (int, np.integer)):
             raise TypeError(f"threads: an integer, not {type(threads).__name__}")
+        self.problem = load_problem(problem, overrides)
         self._args = dict(problem=os.path.abspath(os.fspath(problem)), num_envs=int(num_envs), threads=int(threads),
                           overrides=dict(overrides or {}), scenarios=scenarios, absorbing=absorbing,
                           action_space=action_space, copy=copy, infos=infos)
-        self.problem = load_problem(problem, overrides)
         self.num_envs = int(num_envs)
         self._batch = _ext.Batch(self.problem, self.num_envs, int(threads), scenarios, absorbing)
         self._buf = self._batch.buffers()
@@ -76,6 +76,10 @@ class MdpVectorEnv(gym.vector.VectorEnv):
         self._rngs: list[np.random.Generator | None] = [None] * self.num_envs
         self._all = np.ones(self.num_envs, dtype=bool)
         self._term_keys, self._metric_keys = info_keys(self.problem)
+        self._batch.set_infos(self._infos)
+        b = self._buf
+        self._obs, self._rew, self._term, self._trunc = b["obs"], b["reward"], b["terminated"], b["truncated"]
+        self._pending, self._next = b["pending_reset"], b["next_scenario"]
 
     @property
     def threads(self) -> int:
@@ -121,33 +125,30 @@ class MdpVectorEnv(gym.vector.VectorEnv):
         return k.astype(np.int64)
 
     def step(self, actions):
-        b = self._buf
         if self._multi:
             actions = self.codec.flatten(actions, self.num_envs)
         elif not isinstance(actions, np.ndarray):
             actions = np.asarray(actions)
-        resetting = b["pending_reset"].copy()
+        resetting = self._pending.copy()
         if resetting.any():
-            nxt = b["next_scenario"]
             for i in np.flatnonzero(resetting):  # per episode, not per step
-                nxt[i] = self._draw(int(i))
+                self._next[i] = self._draw(int(i))
         self._batch.step(actions)
         if self._copy:
-            out = (b["obs"].copy(), b["reward"].copy(), b["terminated"].copy(), b["truncated"].copy())
+            out = (self._obs.copy(), self._rew.copy(), self._term.copy(), self._trunc.copy())
         else:
-            out = (b["obs"], b["reward"], b["terminated"], b["truncated"])
-        return (*out, self._info(resetting))
+            out = (self._obs, self._rew, self._term, self._trunc)
+        return (*out, self._info(resetting) if self._infos else {})
 
     def _info(self, resetting: np.ndarray) -> dict[str, Any]:
-        if not self._infos:
-            return {}
         b = self._buf
         stepped = ~resetting
+        terms, signals = b["terms"].T.copy(), b["signals"].T.copy()  # two copies; the columns are rows of them
         info: dict[str, Any] = {}
         for j, k in enumerate(self._term_keys):
-            info[k], info["_" + k] = b["terms"][:, j].copy(), stepped
+            info[k], info["_" + k] = terms[j], stepped
         for j, k in enumerate(self._metric_keys):
-            info[k], info["_" + k] = b["signals"][:, j].copy(), stepped
+            info[k], info["_" + k] = signals[j], stepped
         info["absorbed"], info["_absorbed"] = b["absorbed"].copy(), stepped
         info["scenario"], info["_scenario"] = b["scenario"].copy(), self._all
         return info

@@ -39,6 +39,7 @@ class MdpSb3VecEnv(VecEnv):
         self._batch = _ext.Batch(self.problem, int(num_envs), int(threads), scenarios, absorbing)
         self._buf = self._batch.buffers()
         self.codec = ActionCodec(self.problem)
+        self.render_mode = None
         super().__init__(int(num_envs), observation_space(self.problem), self.codec.space("discrete"))
         self._count = len(self.problem.scenarios(scenarios))
         self._rngs: list[np.random.Generator | None] = [None] * self.num_envs

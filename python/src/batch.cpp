@@ -95,6 +95,7 @@ void Batch::step_env(std::size_t i) {
   pending_reset[i] = (term || trunc) ? 1 : 0;
   steps[i] = ep.t;
   write_obs(i);
+  if (!infos_) return;
   std::copy(ep.terms.begin(), ep.terms.end(), terms.begin() + static_cast<std::ptrdiff_t>(i * nterms_));
   const auto& ms = p_->metrics();
   for (std::size_t m = 0; m < nmetrics_; ++m) signals[i * nmetrics_ + m] = p_->signal(ep, ms[m]) * signal_scale_[m];

@@ -39,6 +39,8 @@ class Batch {
 
   /// The episode of env i (read-only, for tests and pickling).
   Episode& episode(std::size_t i) { return eps_[i]; }
+  /// false: steps leave terms and signals unwritten (a vector env without info arrays).
+  void set_infos(bool on) { infos_ = on; }
   /// Restores obs/flags of env i from its episode (after its state was set from a pickle).
   void refresh(std::size_t i);
 
@@ -56,6 +58,7 @@ class Batch {
   std::size_t n_, sdim_, nterms_, nmetrics_;
   const std::vector<std::vector<double>>* scen_;
   Absorbing absorbing_;
+  bool infos_ = true;
   std::vector<double> signal_scale_;  ///< per metric: its scale (times dt for integrals)
   std::vector<Episode> eps_;
   Pool pool_;

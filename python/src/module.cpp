@@ -218,6 +218,7 @@ void bind_batch(py::module_& m) {
              b.step();
            })
       .def("step_one", &Batch::step_one)
+      .def("set_infos", &Batch::set_infos)
       .def("get_state", &get_state)
       .def("set_state", &set_state);
 }

@@ -33,26 +33,38 @@ void Pool::work() {
   }
 }
 
+namespace {
+inline void relax() {
+#if defined(__x86_64__) || defined(__i386__)
+  __builtin_ia32_pause();
+#endif
+}
+// A step of a 1024-env batch takes ~100 us: a worker that has just finished spins this long for
+// the next one before it sleeps (tens of microseconds), so back-to-back steps never pay a wake-up.
+constexpr int kSpin = 4000;
+}  // namespace
+
 void Pool::worker_loop() {
   std::size_t seen = 0;
   for (;;) {
-    {
+    for (int k = 0; k < kSpin && generation_.load(std::memory_order_acquire) == seen && !stop_.load(); ++k) relax();
+    if (generation_.load(std::memory_order_acquire) == seen) {
       std::unique_lock lock(mu_);
-      wake_.wait(lock, [&] { return stop_ || generation_ != seen; });
-      if (stop_) return;
-      seen = generation_;
+      wake_.wait(lock, [&] { return stop_.load() || generation_.load() != seen; });
     }
+    if (stop_.load()) return;
+    seen = generation_.load(std::memory_order_acquire);
     work();
-    {
+    if (busy_.fetch_sub(1, std::memory_order_acq_rel) == 1) {
       std::lock_guard lock(mu_);
-      if (--busy_ == 0) done_.notify_one();
+      done_.notify_one();
     }
   }
 }
 
 void Pool::run(std::size_t n, const std::function<void(std::size_t, std::size_t)>& fn) {
   if (n == 0) return;
-  if (workers_.empty() || n < 2) {
+  if (workers_.empty() || n < 2 * min_chunk) {
     fn(0, n);
     return;
   }
@@ -61,17 +73,18 @@ void Pool::run(std::size_t n, const std::function<void(std::size_t, std::size_t)
     std::lock_guard lock(mu_);
     fn_ = &fn;
     n_ = n;
-    chunk_ = std::max<std::size_t>(1, (n + parts - 1) / parts);
+    chunk_ = std::max(min_chunk, (n + parts - 1) / parts);
     next_ = 0;
     failed_ = false;
     error_ = nullptr;
     busy_ = static_cast<int>(workers_.size());
-    ++generation_;
+    generation_.fetch_add(1, std::memory_order_release);
   }
   wake_.notify_all();
   work();
+  for (int k = 0; k < kSpin && busy_.load(std::memory_order_acquire) != 0; ++k) relax();
   std::unique_lock lock(mu_);
-  done_.wait(lock, [&] { return busy_ == 0; });
+  done_.wait(lock, [&] { return busy_.load() == 0; });
   fn_ = nullptr;
   if (error_) std::rethrow_exception(error_);
 }

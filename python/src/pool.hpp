@@ -23,6 +23,9 @@ class Pool {
   Pool(const Pool&) = delete;
   Pool& operator=(const Pool&) = delete;
   int threads() const { return static_cast<int>(workers_.size()) + 1; }
+  /// Fewest indices a chunk has: smaller batches run on the calling thread alone (waking a worker
+  /// costs more than stepping a few dozen cabins).
+  static constexpr std::size_t min_chunk = 64;
   /// Calls fn(begin, end) over [0, n) in chunks on every worker; rethrows the first exception.
   void run(std::size_t n, const std::function<void(std::size_t, std::size_t)>& fn);
 
@@ -33,9 +36,9 @@ class Pool {
   std::vector<std::thread> workers_;
   std::mutex mu_;
   std::condition_variable wake_, done_;
-  std::size_t generation_ = 0;
-  int busy_ = 0;
-  bool stop_ = false;
+  std::atomic<std::size_t> generation_{0};  ///< written under mu_; read by spinning workers too
+  std::atomic<int> busy_{0};
+  std::atomic<bool> stop_{false};
   // The current job.
   const std::function<void(std::size_t, std::size_t)>* fn_ = nullptr;
   std::size_t n_ = 0, chunk_ = 1;

@@ -63,7 +63,9 @@ def test_vector_equals_gymnasium_sync_vector_env():
         b = vec.step(acts[t])
         for x, y in zip(a[:4], b[:4]):
             assert np.array_equal(x, y), t
-        assert np.array_equal(a[4]["r_comfort"], b[4]["r_comfort"])
+        mask = a[4].get("_r_comfort", np.zeros(n, bool))  # absent when every env reset in this step
+        assert np.array_equal(mask, b[4]["_r_comfort"])
+        assert np.array_equal(a[4]["r_comfort"][mask], b[4]["r_comfort"][mask]) if mask.any() else True
 
 
 def test_results_do_not_depend_on_the_thread_count():
