@@ -29,15 +29,6 @@ void read_old_epsilon(LearningConfig& c, const ConfigNode& n) {
     c.epsilon_until = n.number("epsilon_until", 0.95, Range::unit());
   }
   c.epsilon_after = n.number("epsilon_after", 0.0, Range::unit());
-  Schedule& s = c.epsilon_schedule;
-  s.kind = Schedule::Kind::step;
-  s.values = {c.epsilon, c.epsilon_after};
-  s.start = c.epsilon;
-  s.end = c.epsilon_after;
-  if (c.epsilon_until_episode >= 0)
-    s.at_episode = {c.epsilon_until_episode};
-  else
-    s.at = {c.epsilon_until};
 }
 
 void read_epsilon(LearningConfig& c, const ConfigNode& n) {
@@ -119,6 +110,17 @@ double LearningConfig::alpha_at(long episode) const {
   return alpha_per_tiling ? a / static_cast<double>(tilings_of(tiles)) : a;
 }
 
+Schedule LearningConfig::epsilon_steps() const {
+  if (!epsilon_old_keys) return epsilon_schedule;
+  Schedule s;
+  s.kind = Schedule::Kind::step;
+  s.values = {epsilon, epsilon_after};
+  s.start = epsilon;
+  s.end = epsilon_after;
+  s.at_episode = {epsilon_switch()};
+  return s;
+}
+
 long LearningConfig::epsilon_switch() const {
   if (epsilon_until_episode >= 0) return epsilon_until_episode;
   if (epsilon_old_keys) return std::lround(epsilon_until * static_cast<double>(episodes));
@@ -130,7 +132,7 @@ long LearningConfig::epsilon_switch() const {
 }
 
 std::vector<ScheduleEvent> LearningConfig::schedule() const {
-  auto events = epsilon_schedule.events("ε", episodes);
+  auto events = epsilon_steps().events("ε", episodes);
   for (auto& e : alpha.events("α", episodes)) events.push_back(std::move(e));
   return events;
 }
@@ -172,7 +174,7 @@ std::string LearningConfig::describe(std::string_view name) const {
           ? fmt::format("alpha {:g}{} (per weight {:g})", alpha_raw, alpha_per_tiling ? "/tilings" : "", settings.alpha)
           : fmt::format("alpha {}{}", describe_schedule(alpha, episodes),
                         alpha_per_tiling ? " (/tilings per weight)" : "");
-  const std::string e = fmt::format("epsilon {}", describe_schedule(epsilon_schedule, episodes));
+  const std::string e = fmt::format("epsilon {}", describe_schedule(epsilon_steps(), episodes));
   return fmt::format("{}: {} tilings in {} groups, {}, gamma {:g}, lambda {:g}, {} traces, {}, {} episodes{}", name,
                      tilings_of(tiles), tiles.size(), a, settings.gamma, settings.lambda, traces, e, episodes,
                      describe_extras(*this));

@@ -190,7 +190,8 @@ SolveResult train_learner(const Problem& p, const SolveOptions& o, const SolveHo
       break;
     }
     const double eps = cfg.epsilon_at(done);
-    learner.set_alpha(cfg.alpha_at(done));  // both per episode, at its start
+    // Both per episode, at its start; a constant alpha stays the learner's own settings.alpha.
+    if (cfg.alpha.kind != Schedule::Kind::constant) learner.set_alpha(cfg.alpha_at(done));
     p.sample_start(starts, x0);
     ret_sum += learner.run_episode(ep, x0, eps, explore);
     ++ret_count;

@@ -304,7 +304,7 @@ TEST(DerivedFeatures, TilingADifferenceEqualsTilingAPrecomputedColumn) {
   const std::vector<FeatureSpec> specs = {{"dT", false, "T_c - T_m"}};
   FeatureEvaluator fe(specs, FeatureScope::of(*p));
   TilingGroup g{"g", 4, Offsets::asymmetric, 0, {}, 1.0};
-  g.variables = {{"dT", false, true, -20, 20, 8}, {"T_amb", false, false, 0, 40, 7}, {"v_i", true, false, 1, 100, 3}};
+  g.variables = {{"dT", false, -20, 20, 8, true}, {"T_amb", false, 0, 40, 7}, {"v_i", true, 1, 100, 3}};
   const TileCoder with_feature({g}, p->state_space(), p->actions(), {"dT"});
   // The same group over a state space that has the difference as a fourth column.
   auto dims = p->state_space().dims();

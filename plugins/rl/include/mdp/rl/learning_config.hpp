@@ -55,7 +55,7 @@ struct LearningConfig {
   long epsilon_until_episode = -1;  ///< absolute alternative (>= 0 when given)
   double epsilon_after = 0.0;
   bool epsilon_old_keys = true;  ///< epsilon was a number (with the old switch keys or their defaults)
-  Schedule epsilon_schedule;     ///< what epsilon_at() evaluates (the old keys as a step schedule)
+  Schedule epsilon_schedule;     ///< an epsilon map (epsilon_old_keys false)
   long eval_every = 0;           ///< 0: episodes / 50
   std::string traces = "replacing";
 
@@ -65,7 +65,12 @@ struct LearningConfig {
   /// Old keys: episodes [0, switch) use epsilon, the rest epsilon_after. Else the schedule's first switch
   /// (step) or the end of its decay.
   long epsilon_switch() const;
-  double epsilon_at(long episode) const { return epsilon_schedule.at_episode_value(episode, episodes); }
+  double epsilon_at(long episode) const {
+    if (epsilon_old_keys) return episode < epsilon_switch() ? epsilon : epsilon_after;
+    return epsilon_schedule.at_episode_value(episode, episodes);
+  }
+  /// The epsilon schedule: the map, or the old keys' fields as the step schedule [epsilon, epsilon_after].
+  Schedule epsilon_steps() const;
   /// The step per weight of an episode (alpha's schedule, divided by the tilings if so configured).
   double alpha_at(long episode) const;
   /// The epsilon switches (and the ends of decays) a training passes through, then alpha's.

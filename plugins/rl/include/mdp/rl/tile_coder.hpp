@@ -34,10 +34,10 @@ enum class Offsets : std::uint8_t { uniform = 0, asymmetric = 1 };
 
 struct TileVariable {
   std::string name;
-  bool action = false;   ///< an action dimension (else a state variable or a derived feature)
-  bool feature = false;  ///< a derived feature (features.hpp): index past the state variables
+  bool action = false;  ///< an action dimension (else a state variable or a derived feature)
   double min = 0.0, max = 1.0;
   std::uint32_t intervals = 1;
+  bool feature = false;  ///< a derived feature (features.hpp): an input past the state variables
   friend bool operator==(const TileVariable&, const TileVariable&) = default;
 };
 
