@@ -107,6 +107,19 @@ solver:
   epsilon_after: 0
   traces: replacing
   eval_every: 4000
+  # The search space of `mdp tune --solver sarsa-lambda` (docs/tuning.md); the paper's
+  # values above stay the file's own setting, so the reproduction does not change.
+  tune:
+    alpha: {range: [0.002, 0.05], scale: log}
+    lambda: [0.6, 0.99]
+    gamma: [0.95, 0.999]
+    epsilon: {range: [0.01, 0.25], scale: log}
+    epsilon_until: [0.5, 0.95]
+    initial_weight: [-2, 0]
+    tiles.0.tilings: {choices: [5, 10, 20]}
+    tiles.1.tilings: {choices: [10, 20, 40]}
+    tiles.0.variables.T_c.intervals: {range: [13, 52], integer: true}
+    tiles.1.variables.T_c.intervals: {range: [13, 52], integer: true}
   tiles:
     - name: all
       tilings: 10

@@ -82,9 +82,10 @@ TEST_P(MalformedProblem, IsRejectedWithPositionAndKey) {
   const Case c = read_case(file);
   ASSERT_FALSE(c.expect.empty()) << file << " has no '# expect:' line";
   // Positions are exact except for YAML syntax errors, where the parser chooses the column.
-  if (c.expect.find('*') != std::string::npos && c.expect.find("*") < c.expect.find(": "))
+  if (c.expect.find('*') != std::string::npos && c.expect.find("*") < c.expect.find(": ")) {
     EXPECT_NE(c.expect.find("YAML syntax error"), std::string::npos)
         << "only syntax errors may leave the position open";
+  }
   // A key path follows the position: "LINE:COL: key.path: ..." (or a document-level message).
   std::string cmd = std::string("'") + MDP_BINARY + "' validate " + quote(file);
   for (const auto& s : c.sets) cmd += " --set " + quote(s);
