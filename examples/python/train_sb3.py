@@ -7,7 +7,8 @@ results.json + scenarios.csv that `mdp compare ... --include OUT/results.json` a
       --ppo-steps 200000 --dqn-steps 100000
 
 Observations are normalised by a running mean/std (VecNormalize) during training and frozen for
-evaluation; rewards are used as the problem defines them."""
+evaluation; rewards are used as the problem defines them (or scaled by VecNormalize with
+--norm-reward; evaluation always charges the problem's own rewards)."""
 
 import argparse
 import json
@@ -33,9 +34,9 @@ def cpu_seconds():
     return r.ru_utime + r.ru_stime
 
 
-def train(algo, steps, envs, seed, threads):
+def train(algo, steps, envs, seed, threads, norm_reward):
     venv = MdpSb3VecEnv(_paths.CABIN, envs, threads=threads)
-    norm = VecNormalize(venv, norm_obs=True, norm_reward=False)
+    norm = VecNormalize(venv, norm_obs=True, norm_reward=norm_reward, gamma=0.99)
     norm.seed(seed)
     if algo == "ppo":
         model = PPO("MlpPolicy", norm, n_steps=max(64, 4096 // envs), batch_size=512, n_epochs=5, gamma=0.99,
@@ -64,13 +65,14 @@ def main():
     ap.add_argument("--envs", type=int, default=16)
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--threads", type=int, default=1, help="C++ threads stepping the batch")
+    ap.add_argument("--norm-reward", action="store_true", help="train on rewards scaled by a running return std")
     a = ap.parse_args()
     torch.set_num_threads(1)
     policies, runs = {}, {}
     for algo, steps in (("ppo", a.ppo_steps), ("dqn", a.dqn_steps)):
         if steps <= 0:
             continue
-        pol, info = train(algo, steps, a.envs, a.seed, a.threads)
+        pol, info = train(algo, steps, a.envs, a.seed, a.threads, a.norm_reward)
         name = f"sb3-{algo}"
         policies[name], runs[name] = pol, info
         print(f"{name}: {info['env_steps']} steps in {info['train_wall_s']:.1f} s wall, "

@@ -1,8 +1,22 @@
 #include "pool.hpp"
 
+#include <algorithm>
+
 #include "mdp/parallel.hpp"
 
 namespace mdp::python {
+namespace {
+
+inline void relax() {
+#if defined(__x86_64__) || defined(__i386__)
+  __builtin_ia32_pause();
+#endif
+}
+// A step of a 1024-env batch takes ~100 us: a worker that has just finished spins this long for
+// the next one before it sleeps (tens of microseconds), so back-to-back steps rarely pay a wake-up.
+constexpr int kSpin = 4000;
+
+}  // namespace
 
 Pool::Pool(int threads) {
   if (threads <= 0) threads = hardware_threads();
@@ -18,34 +32,40 @@ Pool::~Pool() {
   for (auto& t : workers_) t.join();
 }
 
-void Pool::work() {
+bool Pool::claim(std::uint64_t gen, std::size_t& chunk, std::size_t& count) {
+  std::uint64_t cur = cursor_.load(std::memory_order_acquire);
   for (;;) {
-    if (failed_.load(std::memory_order_relaxed)) return;
-    const std::size_t begin = next_.fetch_add(chunk_);
-    if (begin >= n_) return;
-    try {
-      (*fn_)(begin, std::min(n_, begin + chunk_));
-    } catch (...) {
-      std::lock_guard lock(mu_);
-      if (!error_) error_ = std::current_exception();
-      failed_ = true;
+    if ((cur >> kGenShift) != (gen & ((std::uint64_t{1} << 24) - 1))) return false;
+    if ((cur & kField) >= ((cur >> kCountShift) & kField)) return false;
+    if (cursor_.compare_exchange_weak(cur, cur + 1, std::memory_order_acq_rel)) {
+      chunk = static_cast<std::size_t>(cur & kField);
+      count = static_cast<std::size_t>((cur >> kCountShift) & kField);
+      return true;
     }
   }
 }
 
-namespace {
-inline void relax() {
-#if defined(__x86_64__) || defined(__i386__)
-  __builtin_ia32_pause();
-#endif
+void Pool::work(std::uint64_t gen) {
+  std::size_t c = 0, count = 0;
+  while (claim(gen, c, count)) {
+    if (!failed_.load(std::memory_order_relaxed)) {
+      try {
+        (*fn_)(c * chunk_, std::min(n_, (c + 1) * chunk_));
+      } catch (...) {
+        std::lock_guard lock(mu_);
+        if (!error_) error_ = std::current_exception();
+        failed_ = true;
+      }
+    }
+    if (completed_.fetch_add(1, std::memory_order_acq_rel) + 1 == count) {
+      std::lock_guard lock(mu_);
+      done_.notify_one();
+    }
+  }
 }
-// A step of a 1024-env batch takes ~100 us: a worker that has just finished spins this long for
-// the next one before it sleeps (tens of microseconds), so back-to-back steps never pay a wake-up.
-constexpr int kSpin = 4000;
-}  // namespace
 
 void Pool::worker_loop() {
-  std::size_t seen = 0;
+  std::uint64_t seen = 0;
   for (;;) {
     for (int k = 0; k < kSpin && generation_.load(std::memory_order_acquire) == seen && !stop_.load(); ++k) relax();
     if (generation_.load(std::memory_order_acquire) == seen) {
@@ -54,11 +74,7 @@ void Pool::worker_loop() {
     }
     if (stop_.load()) return;
     seen = generation_.load(std::memory_order_acquire);
-    work();
-    if (busy_.fetch_sub(1, std::memory_order_acq_rel) == 1) {
-      std::lock_guard lock(mu_);
-      done_.notify_one();
-    }
+    work(seen);
   }
 }
 
@@ -69,22 +85,26 @@ void Pool::run(std::size_t n, const std::function<void(std::size_t, std::size_t)
     return;
   }
   const std::size_t parts = static_cast<std::size_t>(threads()) * 4;
+  std::uint64_t gen = 0;
   {
     std::lock_guard lock(mu_);
     fn_ = &fn;
     n_ = n;
-    chunk_ = std::max(min_chunk, (n + parts - 1) / parts);
-    next_ = 0;
+    chunk_ = std::max({min_chunk, (n + parts - 1) / parts, (n + kField - 1) / kField});
+    chunks_ = (n + chunk_ - 1) / chunk_;
+    completed_ = 0;
     failed_ = false;
     error_ = nullptr;
-    busy_ = static_cast<int>(workers_.size());
-    generation_.fetch_add(1, std::memory_order_release);
+    gen = generation_.load() + 1;
+    const std::uint64_t g24 = gen & ((std::uint64_t{1} << 24) - 1);
+    cursor_.store((g24 << kGenShift) | (static_cast<std::uint64_t>(chunks_) << kCountShift), std::memory_order_release);
+    generation_.store(gen, std::memory_order_release);
   }
   wake_.notify_all();
-  work();
-  for (int k = 0; k < kSpin && busy_.load(std::memory_order_acquire) != 0; ++k) relax();
+  work(gen);
+  for (int k = 0; k < kSpin && completed_.load(std::memory_order_acquire) != chunks_; ++k) relax();
   std::unique_lock lock(mu_);
-  done_.wait(lock, [&] { return busy_.load() == 0; });
+  done_.wait(lock, [&] { return completed_.load() == chunks_; });
   fn_ = nullptr;
   if (error_) std::rethrow_exception(error_);
 }

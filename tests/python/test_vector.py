@@ -69,15 +69,19 @@ def test_vector_equals_gymnasium_sync_vector_env():
 
 
 def test_results_do_not_depend_on_the_thread_count():
-    n, steps = 64, 60
+    n, steps = 700, 60  # batches under 128 envs run on the calling thread alone: this one is split
     acts = _actions(n, steps, 60, seed=1)
     runs = []
     for threads in (1, 2, 4):
         vec = libmdp.make_vec(CABIN, n, threads=threads, overrides=SHORT)
         assert vec.threads == threads
         vec.reset(seed=0)
-        runs.append(np.stack([vec.step(acts[t])[0] for t in range(steps)]))
+        runs.append(np.stack([np.concatenate([x.ravel() for x in vec.step(acts[t])[:4]]) for t in range(steps)]))
     assert np.array_equal(runs[0], runs[1]) and np.array_equal(runs[0], runs[2])
+    single = libmdp.make(CABIN, SHORT)  # and env 699 is the single env seeded 699
+    single.reset(seed=699)
+    obs = [single.step(acts[t, 699])[0] for t in range(20)]
+    assert np.array_equal(np.stack(obs), runs[2][:20, 699 * 3:700 * 3])
 
 
 def test_copy_false_returns_the_preallocated_buffers():
