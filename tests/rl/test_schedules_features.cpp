@@ -431,6 +431,18 @@ TEST(DerivedFeatures, BadDeclarationsFailWithPositions) {
                     "solver.tiles.*variables.d", "min and max");
 }
 
+TEST(DerivedFeatures, NonFiniteFeaturesStopAndNothingRandomIsAvailable) {
+  auto p = cabin();
+  FeatureEvaluator fe({{"bad", false, "1 / (T_c - T_c)"}}, FeatureScope::of(*p));
+  std::vector<double> xa(4), s(p->sensor_names().size(), 0.0);
+  const std::vector<double> x = {20, 20, 5};
+  EXPECT_THROW(fe.compute(x, s, p->initial_action(), xa), NumericError);
+  // muparser's functions are pure (sin, exp, abs, min, sum, ...): no random-number function to call.
+  EXPECT_THROW(FeatureEvaluator({{"r", false, "rnd()"}}, FeatureScope::of(*p)), Error);
+  EXPECT_NO_THROW(
+      FeatureEvaluator({{"f", false, "abs(T_c - 22) + min(T_m, T_amb) + (T_c > 30 ? 1 : 0)"}}, FeatureScope::of(*p)));
+}
+
 TEST(DerivedFeatures, EvaluatorsAreOwnedNotShared) {
   // Each learner and policy compiles its own parsers over its own buffer: two evaluators of the same
   // features give the same values however their calls interleave (nothing mutable is shared).
