@@ -10,8 +10,8 @@ FUZZ_SECONDS ?= 180
 # (full debug info would double their build time on two cores).
 SAN_FLAGS ?= -O1 -g1 -DNDEBUG
 DEMO_OUT ?= results/paper
-# As many RL seeds as fit make demo's 10-minute budget on the 2-core machine (REPRODUCTION.md).
-DEMO_SEEDS ?= 8
+# As many RL seeds as fit make demo's 10-minute budget on the 2-core machine: 10 took 576 s (REPRODUCTION.md).
+DEMO_SEEDS ?= 10
 
 DEB_PACKAGES := cmake make g++ pkg-config libeigen3-dev libnlopt-cxx-dev libboost-dev libboost-graph-dev \
   libyaml-cpp-dev libgtest-dev libgmock-dev libbenchmark-dev libfuzzylite-dev libcli11-dev libfmt-dev \
