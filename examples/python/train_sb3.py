@@ -20,7 +20,6 @@ import _paths
 
 _paths.setup()
 
-import numpy as np  # noqa: E402
 import torch  # noqa: E402
 from stable_baselines3 import DQN, PPO  # noqa: E402
 from stable_baselines3.common.vec_env import VecNormalize  # noqa: E402
@@ -42,9 +41,9 @@ def train(algo, steps, envs, seed, threads, norm_reward):
         model = PPO("MlpPolicy", norm, n_steps=max(64, 4096 // envs), batch_size=512, n_epochs=5, gamma=0.99,
                     learning_rate=3e-4, ent_coef=0.01, seed=seed, device="cpu", verbose=0)
     else:
-        model = DQN("MlpPolicy", norm, learning_rate=5e-4, buffer_size=100_000, learning_starts=5_000, batch_size=128,
-                    gamma=0.99, train_freq=4, gradient_steps=1, target_update_interval=2_000,
-                    exploration_fraction=0.3, exploration_final_eps=0.02, seed=seed, device="cpu", verbose=0)
+        model = DQN("MlpPolicy", norm, learning_rate=5e-4, buffer_size=100_000, learning_starts=10_000, batch_size=128,
+                    gamma=0.99, train_freq=1, gradient_steps=2, target_update_interval=2_000,
+                    exploration_fraction=0.2, exploration_final_eps=0.02, seed=seed, device="cpu", verbose=0)
     w0, c0 = time.perf_counter(), cpu_seconds()
     model.learn(steps)
     wall, cpu = time.perf_counter() - w0, cpu_seconds() - c0

@@ -1,7 +1,6 @@
 """libmdp: the toolkit's problems as Gymnasium environments, a vector environment stepped in C++,
 and Python policies scored by the toolkit's evaluator (docs/python.md)."""
 
-from . import libmdp_ext as _ext
 from ._env import MdpEnv, make
 from ._evaluate import Results, as_policy, evaluate
 from ._problem import ActionCodec, load_problem

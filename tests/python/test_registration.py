@@ -5,8 +5,6 @@ import subprocess
 import sys
 
 import gymnasium as gym
-import numpy as np
-import pytest
 from conftest import BUILD_DIR, CABIN, THIRD_PARTY
 
 import libmdp

@@ -3,7 +3,6 @@ then scored by the toolkit's evaluator; an evaluated episode's return is also ch
 Gymnasium rollout of the same policy."""
 
 import numpy as np
-import pytest
 import torch
 from conftest import CABIN
 
