@@ -51,3 +51,21 @@ def test_async_vector_env_matches_ours():
                 assert np.array_equal(x, y)
     finally:
         asyn.close()
+
+
+def test_sb3_subproc_vec_env_runs_our_envs():
+    from stable_baselines3.common.vec_env import SubprocVecEnv
+
+    sub = SubprocVecEnv([lambda: libmdp.make(CABIN) for _ in range(2)], start_method="fork")
+    try:
+        sub.seed(8)
+        obs = sub.reset()
+        local = [libmdp.make(CABIN) for _ in range(2)]
+        assert np.array_equal(obs, np.stack([e.reset(seed=8 + i)[0] for i, e in enumerate(local)]))
+        for _ in range(3):
+            sub.step_async(np.array([5, 40]))
+            o, r, d, _ = sub.step_wait()
+            mine = [local[0].step(5), local[1].step(40)]
+            assert np.array_equal(o, np.stack([m[0] for m in mine])) and r.tolist() == [m[1] for m in mine]
+    finally:
+        sub.close()
