@@ -94,8 +94,7 @@ BenchRun sarsa_loop(const BenchConfig& c) {
   if (p.solver_type() != "sarsa-lambda") return {};
   const auto solver = p.make_solver();
   const auto& cfg = dynamic_cast<const rl::TdSolver&>(*solver).config();
-  rl::TdLearner learner(p, rl::TileCoder(cfg.tiles, p.state_space(), p.actions()), cfg.settings,
-                        rl::TdAlgorithm::sarsa);
+  rl::TdLearner learner(p, cfg.coder(p), cfg.settings, rl::TdAlgorithm::sarsa, cfg.features);
   Rng starts(c.seed), explore(c.seed + 1);
   Episode ep = p.make_episode(c.seed + 2);
   std::vector<double> x0(p.state_space().size());
@@ -103,7 +102,7 @@ BenchRun sarsa_loop(const BenchConfig& c) {
   const Timer t0;
   while (learner.stats().steps < c.steps) {
     p.sample_start(starts, x0);
-    sum += learner.run_episode(ep, x0, cfg.epsilon, explore);
+    sum += learner.run_episode(ep, x0, cfg.epsilon_at(0), explore);
   }
   return {learner.stats().steps, cpu_seconds() - t0.cpu, std::chrono::duration<double>(Clock::now() - t0.wall).count(),
           sum};
