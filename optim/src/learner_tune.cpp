@@ -199,8 +199,8 @@ void write_tuned_solver(const std::filesystem::path& file, const LearnerTuneResu
   for (long e : rung_episodes(r.trials.empty() ? 1 : r.trials.back().episodes, o)) budgets += fmt::format(" {}", e);
   const auto head = fmt::format(
       "# mdp tune --solver {}: successive halving over solver.tune, {} settings (setting 0: the file's own), eta {}, "
-      "rungs of{} episodes, seed {};\n# score: the greedy policy's {}, averaged over {} training scenarios. Best: setting "
-      "{}, score {}{}.\n# Apply with `mdp train PROBLEM --tuned THIS_FILE` (or --set solver.KEY=VALUE).\n",
+      "rungs of{} episodes, seed {};\n# score: the greedy policy's {}, averaged over {} training scenarios. Best: "
+      "setting {}, score {}{}.\n# Apply with `mdp train PROBLEM --tuned THIS_FILE` (or --set solver.KEY=VALUE).\n",
       r.solver, r.settings.size(), o.eta, budgets, o.seed, r.score_figure, r.train_scenarios, r.best, r.best_score,
       r.status == SolveStatus::completed ? "" : fmt::format(" (stopped: {})", to_string(r.status)));
   write_atomic(file, head + y.c_str() + "\n");
