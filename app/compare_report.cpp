@@ -26,29 +26,6 @@ std::string table_cell(const EvalSummary& row, const ReportFigure& column) {
   return fmt::format("{:.4g}", a.mean * column.scale * static_cast<double>(row.scenarios.size()));
 }
 
-/// The oracle's row, and whether the normalised score (R − R_worst)/(R_optimal − R_worst) of the
-/// mean reward is defined (it is not when the oracle does no better than the worst step reward).
-struct Score {
-  const EvalSummary* optimal = nullptr;
-  double worst = 0;
-  bool defined = false;
-  double of(const EvalSummary& r) const {
-    return (r.at("mean_reward").mean - worst) / (optimal->at("mean_reward").mean - worst);
-  }
-};
-
-Score score_of(const Problem& p, const CompareResults& res) {
-  Score s;
-  s.worst = p.reward().worst();
-  for (std::size_t i = 0; i < res.rows.size(); ++i)
-    if (res.info[i].kind == RowKind::oracle) s.optimal = &res.rows[i];
-  if (s.optimal) {
-    const double d = s.optimal->at("mean_reward").mean - s.worst;
-    s.defined = std::isfinite(d) && d != 0;
-  }
-  return s;
-}
-
 /// The relative improvement of RL over each family's best rows: a markdown table and its JSON.
 std::pair<std::string, nlohmann::json> improvement(const ComparePlan& plan, const CompareResults& res) {
   const auto& by = plan.problem->report().rank_by;
@@ -167,22 +144,9 @@ std::string interval_md(const stats::Interval& i) {
   return fmt::format("{:.3f} [{:.3f}, {:.3f}]", i.estimate, i.lo, i.hi);
 }
 
-/// Each family's best tuned row (by rank_by), for the probability-of-improvement table.
-std::vector<std::size_t> best_tuned_rows(const CompareResults& res) {
-  std::map<std::string, std::size_t> best;
-  for (std::size_t i = 0; i < res.rows.size(); ++i) {
-    if (res.info[i].kind != RowKind::tuned) continue;
-    auto [it, fresh] = best.emplace(res.info[i].family, i);
-    if (!fresh && res.rows[i].at("mean_reward").mean > res.rows[it->second].at("mean_reward").mean) it->second = i;
-  }
-  std::vector<std::size_t> out;
-  for (const auto& [f, i] : best) out.push_back(i);
-  return out;
-}
-
 /// table.md's statistics: every row's mean, IQM, median and optimality gap with intervals, and
 /// P(learner > each family's best tuned row).
-std::string statistics_md(const CompareResults& res, const CompareStatistics& st) {
+std::string statistics_md(const ComparePlan& plan, const CompareResults& res, const CompareStatistics& st) {
   std::string md = fmt::format(
       "\nStatistics of the {} over seeds × test scenarios: estimate [95 % stratified bootstrap interval, {} "
       "resamples, seed {}] (docs/statistics.md).\n\n| row | seeds | mean | IQM | median |{}\n|---|---|---|---|---|{}\n",
@@ -194,7 +158,9 @@ std::string statistics_md(const CompareResults& res, const CompareStatistics& st
                       interval_md(r.iqm), interval_md(r.median));
     md += st.normalised ? fmt::format(" {} |\n", interval_md(r.optimality_gap)) : std::string("\n");
   }
-  const auto tuned = best_tuned_rows(res);
+  std::vector<std::size_t> tuned;  // each family's best tuned row
+  for (const auto& b : family_bests(plan, res))
+    if (b.tuned) tuned.push_back(static_cast<std::size_t>(b.tuned - res.rows.data()));
   if (tuned.empty()) return md;
   md +=
       "\nProbability of improvement P(learner > row), paired per scenario (ties count ½), against each family's "
@@ -285,14 +251,25 @@ std::vector<BenchEntry> bench_entries(const ComparePlan& plan, const RunOutputs&
     }
     e.name = b.name;
     e.kind = std::string(to_string(b.kind));
-    e.score = score.defined ? (e.reward.mean - score.worst) / (score.optimal->at("mean_reward").mean - score.worst)
-                            : std::nan("");
+    e.score = score.defined ? score.of_reward(e.reward.mean) : std::nan("");
     out.push_back(std::move(e));
   }
   return out;
 }
 
 }  // namespace
+
+Score score_of(const Problem& p, const CompareResults& res) {
+  Score s;
+  s.worst = p.reward().worst();
+  for (std::size_t i = 0; i < res.rows.size(); ++i)
+    if (res.info[i].kind == RowKind::oracle) s.optimal = &res.rows[i];
+  if (s.optimal) {
+    const double d = s.optimal->at("mean_reward").mean - s.worst;
+    s.defined = std::isfinite(d) && d != 0;
+  }
+  return s;
+}
 
 std::vector<FamilyBest> family_bests(const ComparePlan& plan, const CompareResults& res) {
   const auto& by = plan.problem->report().rank_by;
@@ -326,7 +303,7 @@ std::string write_tables(const ComparePlan& plan, const RunOutputs& run, const C
   }
   write_json((out / "results.json").string(), timings_under_one_key(j));
   write_atomic(out / "scenarios.csv", report_csv(P, res.rows));
-  const auto md = table_md(plan, run, res, score) + statistics_md(res, st);
+  const auto md = table_md(plan, run, res, score) + statistics_md(plan, res, st);
   write_atomic(out / "table.md", md);
   return md;
 }

@@ -167,6 +167,17 @@ void write_plots(const ComparePlan& plan, const RunOutputs& run, const CompareRe
 void run_alpha_study(Context& ctx, const ComparePlan& plan);
 void run_front(Context& ctx, const ComparePlan& plan, const CompareResults& results);
 
+/// The oracle's row, and whether the normalised score (R − R_worst)/(R_optimal − R_worst) of the
+/// mean reward is defined (it is not when the oracle does no better than the worst step reward).
+struct Score {
+  const EvalSummary* optimal = nullptr;
+  double worst = 0;
+  bool defined = false;
+  double of_reward(double r) const { return (r - worst) / (optimal->at("mean_reward").mean - worst); }
+  double of(const EvalSummary& r) const { return of_reward(r.at("mean_reward").mean); }
+};
+Score score_of(const Problem& p, const CompareResults& results);
+
 /// The row name of the best (by the report's rank_by) untuned and tuned row of each family.
 struct FamilyBest {
   std::string family;

@@ -9,24 +9,12 @@
 namespace mdp::app {
 namespace {
 
-/// The normalised score (R − R_worst)/(R_optimal − R_worst) of one figure value, with R_optimal
-/// the oracle row's mean: linear in R, so the mean of the scores is the table's normalised score.
+/// Each run's value of the statistics' figure: the normalised score of its mean reward (linear in
+/// R, so the mean of the scores is the table's normalised score), or the figure itself.
 struct Normaliser {
-  bool defined = false;
-  double worst = 0, optimal = 0;
-  double operator()(double r) const { return defined ? (r - worst) / (optimal - worst) : r; }
+  Score score;
+  double operator()(double r) const { return score.defined ? score.of_reward(r) : r; }
 };
-
-Normaliser normaliser_of(const ComparePlan& plan, const CompareResults& res) {
-  Normaliser n;
-  n.worst = plan.problem->reward().worst();
-  for (std::size_t i = 0; i < res.rows.size(); ++i)
-    if (res.info[i].kind == RowKind::oracle) {
-      n.optimal = res.rows[i].at("mean_reward").mean;
-      n.defined = std::isfinite(n.optimal - n.worst) && n.optimal != n.worst;
-    }
-  return n;
-}
 
 /// One seed's per-scenario values of `figure`, normalised.
 std::vector<double> seed_values(const EvalSummary& row, const std::string& figure, const Normaliser& norm) {
@@ -72,10 +60,10 @@ void row_statistics(RowStatistics& r, const stats::BootstrapOptions& o, std::siz
 
 CompareStatistics compute_statistics(const ComparePlan& plan, const CompareResults& res) {
   CompareStatistics st;
-  const auto norm = normaliser_of(plan, res);
-  st.normalised = norm.defined;
-  st.figure = norm.defined ? "normalised_score" : plan.problem->report().rank_by;
-  const auto& figure = norm.defined ? std::string("mean_reward") : st.figure;
+  const Normaliser norm{score_of(*plan.problem, res)};
+  st.normalised = norm.score.defined;
+  st.figure = st.normalised ? "normalised_score" : plan.problem->report().rank_by;
+  const auto& figure = st.normalised ? std::string("mean_reward") : st.figure;
   st.bootstrap = {plan.options.bootstrap_resamples, plan.options.bootstrap_seed, 0.95};
   if (st.normalised) st.taus = stats::linspace(0.0, 1.0, 101);
   const std::size_t n = res.rows.size();

@@ -15,18 +15,26 @@ from ._problem import ActionCodec, load_problem, observation_space
 _ONE = np.ones(1, dtype=bool)
 
 
-def scenario_option(options: Mapping[str, Any] | None, count: int) -> int | None:
-    """The scenario that reset(options={"scenario": k}) asks for (None: draw one)."""
+DRAW = object()  # scenario_request: no scenario asked for
+
+
+def scenario_request(options: Mapping[str, Any] | None) -> Any:
+    """The value of reset(options={"scenario": ...}) as given (DRAW: none); other options are errors."""
     if options is None:
-        return None
+        return DRAW
     if not isinstance(options, Mapping):
         raise TypeError(f"options: a dict, not {type(options).__name__}")
     unknown = set(options) - {"scenario"}
     if unknown:
         raise ValueError(f"unknown reset options {sorted(unknown)}; the one option is 'scenario'")
-    if "scenario" not in options:
+    return options.get("scenario", DRAW)
+
+
+def scenario_option(options: Mapping[str, Any] | None, count: int) -> int | None:
+    """The scenario that reset(options={"scenario": k}) asks for (None: draw one)."""
+    k = scenario_request(options)
+    if k is DRAW:
         return None
-    k = options["scenario"]
     if isinstance(k, (bool, np.bool_)) or not isinstance(k, (int, np.integer)):
         raise TypeError(f"options['scenario']: an integer, not {type(k).__name__}")
     if not 0 <= int(k) < count:

@@ -12,7 +12,7 @@ from gymnasium.utils import seeding
 from gymnasium.vector.utils import batch_space
 
 from . import libmdp_ext as _ext
-from ._env import info_keys
+from ._env import DRAW, info_keys, scenario_request
 from ._problem import ActionCodec, load_problem, observation_space
 
 
@@ -108,16 +108,10 @@ class MdpVectorEnv(gym.vector.VectorEnv):
         return (obs.copy() if self._copy else obs), info
 
     def _scenario_option(self, options) -> np.ndarray | None:
-        if options is None:
+        requested = scenario_request(options)
+        if requested is DRAW:
             return None
-        if not isinstance(options, Mapping):
-            raise TypeError(f"options: a dict, not {type(options).__name__}")
-        unknown = set(options) - {"scenario"}
-        if unknown:
-            raise ValueError(f"unknown reset options {sorted(unknown)}; the one option is 'scenario'")
-        if "scenario" not in options:
-            return None
-        k = np.broadcast_to(np.asarray(options["scenario"]), (self.num_envs,))
+        k = np.broadcast_to(np.asarray(requested), (self.num_envs,))
         if k.dtype.kind not in "iu":
             raise TypeError(f"options['scenario']: integers, not dtype {k.dtype}")
         if (k < 0).any() or (k >= self._count).any():

@@ -14,25 +14,15 @@
 #include "mdp/error.hpp"
 #include "mdp/rng.hpp"
 #include "mdp/stats.hpp"
+#include "test_util.hpp"
 
 using namespace mdp;
 using namespace mdp::stats;
+using mdp::test::error_of;
 
 namespace {
 
 constexpr double nan_v = std::numeric_limits<double>::quiet_NaN();
-
-/// The Error's message, or "" (and a failure) when f does not throw one.
-template <class F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "expected an mdp::Error";
-  return {};
-}
 
 bool sanitized() {
   const char* v = std::getenv("MDP_SANITIZED");
