@@ -32,12 +32,21 @@ void add_compare_command(CLI::App& app, Context& ctx) {
   cmd->add_option("--threads", o->threads, "worker threads (default: all cores)")->transform(thread_count());
   cmd->add_option("--tune-evals", o->tune_evals, "evaluations per controller when tuning (default 120; quick 12)")
       ->transform(whole_number(1));
-  cmd->add_flag("!--no-tune", o->tune, "skip tuning the hand-coded controllers");
+  cmd->add_option("--tune-episodes", o->tune_episodes,
+                  "the learner search's last rung, in episodes (default: a quarter of solver.episodes; rl@tuned then "
+                  "trains at all of them)")
+      ->transform(whole_number(1));
+  cmd->add_option("--parity", o->parity,
+                  "re-tune this many best tuned controllers with the learner tuning's CPU budget (rows NAME@parity; "
+                  "default 3, 0: none)")
+      ->transform(whole_number(0, 100));
+  cmd->add_flag("!--no-tune", o->tune, "skip tuning the hand-coded controllers and the learner (rl@tuned)");
   cmd->add_flag("!--no-alpha", o->alpha, "skip the learning-rate sensitivity runs");
   cmd->add_flag("!--no-optimal", o->optimal, "skip the dynamic-programming oracle row");
   cmd->add_option("--solvers", o->solvers,
                   "solver benchmark: comma-separated solver types to train and compare (e.g. sarsa-lambda,q-lambda), "
-                  "plus nlopt-tune (the tuned baselines) and dynamic-programming (the oracle); writes solvers.md")
+                  "or NAME=TYPE (a named variant: give its settings with --solver-set NAME:key=value), plus nlopt-tune "
+                  "(the tuned baselines) and dynamic-programming (the oracle); writes solvers.md")
       ->delimiter(',');
   cmd->add_option("--solver-set", o->solver_sets,
                   "an override for one --solvers entry only: SOLVER:key.path=value (repeatable), "

@@ -25,10 +25,11 @@ void run_compare(Context& ctx, const CompareOptions& options) {
   if (options.front) run_front(ctx, plan, nominal);
 
   fmt::print("{}", md);
-  if (!plan.bench.empty()) fmt::print("\n{}", read_file(options.out / "solvers.md"));
+  const bool solvers_md = std::filesystem::exists(options.out / "solvers.md") && (!plan.bench.empty() || options.tune);
+  if (solvers_md) fmt::print("\n{}", read_file(options.out / "solvers.md"));
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   fmt::print("\nwrote {}: results.json, scenarios.csv, table.md, {}resolved.yaml, plots/ ({:.0f} s)\n",
-             options.out.string(), plan.bench.empty() ? "" : "solvers.md, ", seconds);
+             options.out.string(), solvers_md ? "solvers.md, " : "", seconds);
 }
 
 }  // namespace mdp::app

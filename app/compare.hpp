@@ -23,6 +23,11 @@ struct CompareOptions {
   std::uint64_t bootstrap_seed = 1;
   int threads = 0;
   long tune_evals = 0;
+  /// --tune-episodes: the last rung's episodes of the learner's search (0: a quarter of
+  /// solver.episodes; --quick: all of them). rl@tuned then trains at the full solver.episodes.
+  long tune_episodes = 0;
+  /// --parity: re-tune this many of the best tuned controllers with the learner tuning's CPU budget.
+  int parity = 3;
   /// --solvers: the solver benchmark. Learning solver types (trained like `rl`, same seeds, rows
   /// NAME and NAME-seed<k>), `nlopt-tune` (the tuned baselines) and `dynamic-programming` (the
   /// oracle). Empty: no benchmark (the `rl` rows only).

@@ -52,8 +52,8 @@ std::pair<EvalSummary, double> evaluate_spec(const Problem& p, const std::string
 }
 
 /// A learner's seed rows, then its mean row first: `rl`, rl-seed1, ... (the order the table had).
-void add_learner(const ComparePlan& plan, const LearnerEntry& l, const std::vector<EvalSummary>* shared,
-                 CompareResults& out) {
+void add_learner(const ComparePlan& plan, const LearnerEntry& l, const Problem& problem,
+                 const std::vector<EvalSummary>* shared, CompareResults& out) {
   std::vector<EvalSummary> seeds;
   std::vector<double> cost;
   for (std::size_t k = 0; k < l.dirs.size(); ++k) {
@@ -64,7 +64,7 @@ void add_learner(const ComparePlan& plan, const LearnerEntry& l, const std::vect
       cost.push_back(0);
       continue;
     }
-    auto [s, secs] = evaluate_spec(*l.problem, "policy:" + (l.dirs[k] / "policy.bin").string(), label, plan.threads);
+    auto [s, secs] = evaluate_spec(problem, "policy:" + (l.dirs[k] / "policy.bin").string(), label, plan.threads);
     seeds.push_back(std::move(s));
     cost.push_back(secs);
   }
@@ -77,10 +77,13 @@ void add_learner(const ComparePlan& plan, const LearnerEntry& l, const std::vect
 CompareResults evaluate_nominal(const ComparePlan& plan, const RunOutputs& run) {
   const auto& P = *plan.problem;
   CompareResults out;
-  add_learner(plan, plan.learners.front(), nullptr, out);
+  add_learner(plan, plan.learners.front(), P, nullptr, out);
   std::vector<EvalSummary> rl_seeds(out.rows.begin() + 1, out.rows.end());
-  for (std::size_t i = 1; i < plan.learners.size(); ++i)
-    add_learner(plan, plan.learners[i], plan.learners[i].trains ? nullptr : &rl_seeds, out);
+  for (std::size_t i = 1; i < plan.learners.size(); ++i) {
+    const auto& l = plan.learners[i];
+    const Problem& lp = l.source == LearnerEntry::Source::tuned ? *run.tuned_learner : *l.problem;
+    add_learner(plan, l, lp, l.trains ? nullptr : &rl_seeds, out);
+  }
   if (run.oracle) out.add(run.oracle->rollout, {RowKind::oracle, {}, {}, run.oracle->wall_seconds});
   for (const auto& n : plan.controllers) {
     auto [s, secs] = evaluate_spec(P, n, {}, plan.threads);
@@ -89,6 +92,11 @@ CompareResults evaluate_nominal(const ComparePlan& plan, const RunOutputs& run) 
   for (const auto& t : plan.tunings) {
     auto [s, secs] = evaluate_spec(P, t.controller + "@" + t.file.string(), {}, plan.threads);
     out.add(std::move(s), {RowKind::tuned, family_of(P, t.controller), {}, secs});
+  }
+  for (const auto& p : run.parity) {
+    auto [s, secs] =
+        evaluate_spec(P, p.tune.controller + "@" + p.tune.file.string(), p.tune.controller + "@parity", plan.threads);
+    out.add(std::move(s), {RowKind::parity, family_of(P, p.tune.controller), {}, secs});
   }
   for (const auto& e : plan.imports)
     for (auto& s : read_included_rows(plan, e)) {

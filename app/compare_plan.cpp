@@ -7,6 +7,7 @@
 
 #include "compare_stages.hpp"
 #include "mdp/io.hpp"
+#include "mdp/optim/learner_tune.hpp"
 #include "mdp/parallel.hpp"
 
 namespace mdp::app {
@@ -65,8 +66,9 @@ std::map<std::string, std::vector<std::string>> solver_sets(const CompareOptions
     if (colon == std::string::npos || colon == 0 || a.find('=', colon) == std::string::npos)
       throw Error(fmt::format("--solver-set {}: expected SOLVER:key.path=value", a));
     const auto name = a.substr(0, colon);
-    if (std::find(o.solvers.begin(), o.solvers.end(), name) == o.solvers.end())
-      throw Error(fmt::format("--solver-set {}: '{}' is not listed in --solvers", a, name));
+    const bool listed = std::any_of(o.solvers.begin(), o.solvers.end(),
+                                    [&](const std::string& e) { return e == name || e.rfind(name + "=", 0) == 0; });
+    if (!listed) throw Error(fmt::format("--solver-set {}: '{}' is not listed in --solvers", a, name));
     if (name == "nlopt-tune" || name == "dynamic-programming")
       throw Error(fmt::format("--solver-set {}: only learning solvers take settings here", a));
     out[name].push_back(a.substr(colon + 1));
@@ -91,13 +93,32 @@ std::string registered_solvers(const Problem& p) {
   return known;
 }
 
+/// A --solvers entry: TYPE, or NAME=TYPE (a named variant of a learning solver, so one type can be
+/// benchmarked under several settings, each given by --solver-set NAME:key=value).
+struct SolverEntry {
+  std::string name, type;
+};
+SolverEntry parse_solver_entry(const std::string& a) {
+  const auto eq = a.find('=');
+  if (eq == std::string::npos) return {a, a};
+  SolverEntry e{a.substr(0, eq), a.substr(eq + 1)};
+  if (e.name.empty() || e.type.empty()) throw Error(fmt::format("--solvers {}: expected TYPE or NAME=TYPE", a));
+  if (e.name == "rl" || e.name.find_first_of("@:/ ") != std::string::npos || e.name.find("-seed") != std::string::npos)
+    throw Error(
+        fmt::format("--solvers {}: '{}' cannot name a row (not rl, no '@', ':', '/', ' ' or '-seed')", a, e.name));
+  if (e.type == "nlopt-tune" || e.type == "dynamic-programming")
+    throw Error(fmt::format("--solvers {}: only a learning solver takes a NAME=", a));
+  return e;
+}
+
 /// The solver benchmark (--solvers): each entry checked, each other learning solver planned as a
 /// learner with the same solver section (episodes, step sizes, tiles, ...) and another type.
 void plan_bench(Context& ctx, ComparePlan& plan) {
   const auto& o = plan.options;
   const auto& P = *plan.problem;
   auto per_solver = solver_sets(o);
-  for (const auto& name : o.solvers) {
+  for (const auto& entry : o.solvers) {
+    const auto [name, type] = parse_solver_entry(entry);
     for (const auto& b : plan.bench)
       if (b.name == name) throw Error(fmt::format("--solvers: '{}' is listed twice", name));
     BenchItem b{name, BenchItem::Kind::learning, 0};
@@ -108,9 +129,9 @@ void plan_bench(Context& ctx, ComparePlan& plan) {
       if (!o.optimal || !P.registry().has_solver(name))
         throw Error("--solvers dynamic-programming: needs the oracle (drop --no-optimal)");
       b.kind = BenchItem::Kind::oracle;
-    } else if (!P.registry().has_solver(name)) {
-      throw Error(fmt::format("--solvers {}: unknown solver (registered: {})", name, registered_solvers(P)));
-    } else if (name == P.solver_type() && !per_solver.count(name)) {
+    } else if (!P.registry().has_solver(type)) {
+      throw Error(fmt::format("--solvers {}: unknown solver (registered: {})", entry, registered_solvers(P)));
+    } else if (type == P.solver_type() && !per_solver.count(name)) {
       auto l = plan.learners.front();  // the problem's own solver: `rl`'s trainings serve
       l.name = name;
       l.trains = false;
@@ -118,7 +139,7 @@ void plan_bench(Context& ctx, ComparePlan& plan) {
       plan.learners.push_back(std::move(l));
     } else {
       auto s2 = plan.sets;
-      put_set(s2, "solver.type=" + name);
+      put_set(s2, "solver.type=" + type);
       for (const auto& a : per_solver[name]) put_set(s2, a);  // what this learner reads differently
       b.learner = plan.learners.size();
       plan.learners.push_back(
@@ -154,7 +175,46 @@ std::vector<ImportEntry> plan_imports(const CompareOptions& o) {
   return out;
 }
 
+/// The learner's search (rows rl@tuned): rungs up to a quarter of the training episodes (about one
+/// training's cost in all, docs/tuning.md), or the --quick budgets; the trainings use every episode.
+void plan_learner_tuning(ComparePlan& plan) {
+  const auto& o = plan.options;
+  LearnerTuning t;
+  t.file = o.out / "tuned" / "rl.yaml";
+  t.cost_file = o.out / "tuned" / "rl.cost.json";
+  auto& so = t.options;
+  so.seed = 1;
+  so.threads = plan.threads;
+  const long episodes = solver_episodes(*plan.problem);
+  if (o.quick) {
+    so.first_rung = 9;
+    so.rungs = 3;
+    so.train_scenarios = 20;
+  }
+  so.max_episodes = o.tune_episodes > 0 ? o.tune_episodes : (o.quick || episodes < 4 ? episodes : episodes / 4);
+  if (so.max_episodes <= 0)
+    throw Error(fmt::format("{}: solver.episodes is needed to size the learner's tuning", o.problem_file));
+  try {
+    optim::rung_episodes(so.max_episodes, so);
+  } catch (const Error& e) {
+    throw Error(fmt::format("--tune-episodes {}: {}", so.max_episodes, e.what()));
+  }
+  plan.learner_tuning = t;
+  LearnerEntry l;
+  l.name = "rl@tuned";
+  l.source = LearnerEntry::Source::tuned;
+  for (int k = 0; k < o.seeds; ++k) l.dirs.push_back(o.out / "rl-tuned" / fmt::format("seed{}", k + 1));
+  plan.learners.push_back(std::move(l));
+  plan.parity = o.parity;
+}
+
 }  // namespace
+
+std::shared_ptr<const Problem> load_tuned_learner(Context& ctx, const ComparePlan& plan) {
+  auto ov = optim::read_tuned_solver(plan.learner_tuning->file);  // (the first override of a key wins)
+  for (const auto& s : plan.sets) ov.push_back(parse_override(s));
+  return Problem::load(plan.options.problem_file, ctx.registry, std::move(ov));
+}
 
 std::string_view to_string(RowKind kind) {
   switch (kind) {
@@ -166,6 +226,8 @@ std::string_view to_string(RowKind kind) {
       return "controller";
     case RowKind::tuned:
       return "tuned";
+    case RowKind::parity:
+      return "parity";
     case RowKind::oracle:
       return "oracle";
     case RowKind::imported:
@@ -203,9 +265,10 @@ ComparePlan make_plan(Context& ctx, const CompareOptions& o) {
   plan.tune_evals = o.tune_evals > 0 ? o.tune_evals : (o.quick ? 12 : 120);
   plan.learners.push_back(make_learner("rl", plan.problem, o.out / "rl", o.seeds));
   plan_bench(ctx, plan);
-  for (const auto& l : plan.learners)
-    if (l.source == LearnerEntry::Source::tuned)
-      throw Error(fmt::format("{}: tuned learners are not built yet (issue 18)", l.name));
+  if (o.tune && !P.solver_search_space().empty()) plan_learner_tuning(plan);
+  if (o.tune && P.solver_search_space().empty())
+    fmt::print(stderr, "compare: {} declares no solver.tune space: no rl@tuned rows (docs/tuning.md)\n",
+               o.problem_file);
   plan.controllers = P.controller_names();
   if (o.tune)
     for (const auto& n : plan.controllers)

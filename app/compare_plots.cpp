@@ -63,6 +63,13 @@ void learning_curve(const ComparePlan& plan, const std::filesystem::path& plots)
         "set label {0} {2} at {1}, graph 0.92 offset 0.5,0 tc rgb '#aa0000'\n",
         n, at, gp_quote(e.label));
   }
+  // The tuned learner's mean curve beside (its own file: its evaluations may fall on other episodes).
+  std::vector<NumericCsv> tuned;
+  for (const auto& l : plan.learners)
+    if (l.source == LearnerEntry::Source::tuned)
+      for (const auto& d : l.dirs) tuned.push_back(read_numeric_csv(d / "learning_curve.csv"));
+  if (!tuned.empty()) write_atomic(plots / "learning_curve_tuned.dat", curve_data(tuned, panels));
+  const int tseeds = static_cast<int>(tuned.size());
   const int seeds = static_cast<int>(curves.size());
   std::string body = fmt::format(
       "set multiplot layout {},1 title {}\n", panels.size(),
@@ -77,7 +84,13 @@ void learning_curve(const ComparePlan& plan, const std::filesystem::path& plots)
     for (int k = 0; k < seeds; ++k)
       body +=
           fmt::format(", '' using 1:{} with lines lw 1 lc rgb '#9ecae1' dt {} title 'seed {}'", base + k, k + 2, k + 1);
-    body += fmt::format(", '' using 1:{} with lines lw 2.5 lc rgb '#08519c' title 'mean'\n", base + seeds);
+    body += fmt::format(", '' using 1:{} with lines lw 2.5 lc rgb '#08519c' title 'mean'", base + seeds);
+    if (tseeds > 0)
+      body += fmt::format(
+          ", 'learning_curve_tuned.dat' using 1:{} with lines lw 2.5 lc rgb '#e6550d' title "
+          "'rl@tuned (mean of {} seeds)'",
+          2 + static_cast<int>(pi) * (tseeds + 3) + tseeds, tseeds);
+    body += "\n";
     body += "unset arrow\nunset label\n";
   }
   body += "unset multiplot\n";

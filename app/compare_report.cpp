@@ -3,6 +3,7 @@
 // problem's report spec.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 
 #include <fmt/format.h>
@@ -144,6 +145,22 @@ std::string interval_md(const stats::Interval& i) {
   return fmt::format("{:.3f} [{:.3f}, {:.3f}]", i.estimate, i.lo, i.hi);
 }
 
+/// rl@tuned against every tuned row: the paired difference and whether it wins.
+std::string duels_md(const CompareResults& res, const CompareStatistics& st, const std::string& figure) {
+  if (!st.tuned_learner || st.duels.empty()) return "";
+  int won = 0;
+  for (const auto& d : st.duels) won += d.won ? 1 : 0;
+  std::string md = fmt::format(
+      "\n`rl@tuned` against every tuned row: the paired per-scenario difference of the {} (rl@tuned's seed k minus "
+      "the row), estimate [95 % stratified bootstrap interval]; it wins where the whole interval is above 0. "
+      "**It wins {} of {}.**\n\n| row | difference | wins |\n|---|---|---|\n",
+      figure, won, st.duels.size());
+  for (const auto& d : st.duels)
+    md += fmt::format("| {} | {:+.4f} [{:+.4f}, {:+.4f}] | {} |\n", res.rows[d.rival].controller, d.difference.estimate,
+                      d.difference.lo, d.difference.hi, d.won ? "yes" : "no");
+  return md;
+}
+
 /// table.md's statistics: every row's mean, IQM, median and optimality gap with intervals, and
 /// P(learner > each family's best tuned row).
 std::string statistics_md(const ComparePlan& plan, const CompareResults& res, const CompareStatistics& st) {
@@ -158,6 +175,7 @@ std::string statistics_md(const ComparePlan& plan, const CompareResults& res, co
                       interval_md(r.iqm), interval_md(r.median));
     md += st.normalised ? fmt::format(" {} |\n", interval_md(r.optimality_gap)) : std::string("\n");
   }
+  md += duels_md(res, st, plan.problem->report().rank_by);
   std::vector<std::size_t> tuned;  // each family's best tuned row
   for (const auto& b : family_bests(plan, res))
     if (b.tuned) tuned.push_back(static_cast<std::size_t>(b.tuned - res.rows.data()));
@@ -257,6 +275,72 @@ std::vector<BenchEntry> bench_entries(const ComparePlan& plan, const RunOutputs&
   return out;
 }
 
+/// One tuned row's tuning cost: what it searched with and what that cost.
+struct TuningCost {
+  std::string row, kind, method;
+  RunCost cost;
+  double trainings = -1;                                                 ///< learner: trainings run
+  double budget_cpu_seconds = std::numeric_limits<double>::quiet_NaN();  ///< parity: the budget
+};
+
+double trainings_of(const std::filesystem::path& cost_file) {
+  std::error_code ec;
+  if (!std::filesystem::exists(cost_file, ec)) return -1;
+  const auto j = nlohmann::json::parse(read_file(cost_file), nullptr, false);
+  return j.is_object() && j.contains("trainings") && j["trainings"].is_number() ? j["trainings"].get<double>() : -1;
+}
+
+std::vector<TuningCost> tuning_costs(const ComparePlan& plan, const RunOutputs& run) {
+  std::vector<TuningCost> out;
+  if (const auto& lt = plan.learner_tuning) {
+    const auto& o = lt->options;
+    out.push_back(
+        {"rl@tuned", "learner",
+         fmt::format("successive halving: {} settings, eta {}, {} rungs to {} episodes, {} training scenarios",
+                     o.first_rung, o.eta, o.rungs, o.max_episodes, o.train_scenarios),
+         read_cost(lt->cost_file), trainings_of(lt->cost_file)});
+  }
+  for (const auto& t : plan.tunings)
+    out.push_back({t.controller + "@tuned", "controller", fmt::format("NLopt, {} evaluations", plan.tune_evals),
+                   read_cost(t.cost_file)});
+  for (const auto& p : run.parity) {
+    TuningCost c{p.tune.controller + "@parity", "parity",
+                 fmt::format("NLopt, {} evaluations (the learner tuning's CPU at this controller's CPU per "
+                             "evaluation)",
+                             p.evals),
+                 read_cost(p.tune.cost_file)};
+    c.budget_cpu_seconds = p.budget_cpu_seconds;
+    out.push_back(std::move(c));
+  }
+  return out;
+}
+
+nlohmann::json tuning_costs_json(const std::vector<TuningCost>& costs) {
+  auto j = nlohmann::json::object();
+  for (const auto& c : costs) {
+    auto e = cost_json(c.cost);
+    e["kind"] = c.kind;
+    e["method"] = c.method;
+    if (c.trainings >= 0) e["trainings"] = static_cast<long long>(c.trainings);
+    if (std::isfinite(c.budget_cpu_seconds)) e["budget_cpu_seconds"] = c.budget_cpu_seconds;
+    j[c.row] = e;
+  }
+  return j;
+}
+
+std::string tuning_costs_md(const std::vector<TuningCost>& costs) {
+  std::string md =
+      "\n## Tuning costs\n\nEvery tuned row's search, side by side (on the training scenarios only; CPU seconds of "
+      "the tuning threads). `@parity` rows re-tune the best tuned controllers with `rl@tuned`'s tuning CPU as their "
+      "budget.\n\n| row | kind | method | CPU (s) | wall (s) | env steps |\n|---|---|---|---|---|---|\n";
+  for (const auto& c : costs)
+    md += fmt::format("| {} | {} | {} | {} | {} | {} |\n", c.row, c.kind, c.method,
+                      std::isfinite(c.cost.cpu_seconds) ? fmt::format("{:.1f}", c.cost.cpu_seconds) : "—",
+                      std::isfinite(c.cost.wall_seconds) ? fmt::format("{:.1f}", c.cost.wall_seconds) : "—",
+                      c.cost.env_steps >= 0 ? fmt::format("{:.0f}", c.cost.env_steps) : "—");
+  return md;
+}
+
 }  // namespace
 
 Score score_of(const Problem& p, const CompareResults& res) {
@@ -295,12 +379,20 @@ std::string write_tables(const ComparePlan& plan, const RunOutputs& run, const C
   auto j = results_json(plan, run, res, score);
   add_statistics_json(j, res, st);
   const auto entries = bench_entries(plan, run, res, score);
+  const auto costs = tuning_costs(plan, run);
+  std::string solvers_md;
   if (!entries.empty()) {
     j["solvers"] = bench_json(entries);
-    write_atomic(out / "solvers.md", bench_markdown(entries, P.name(), P.test_scenarios().size()));
+    solvers_md = bench_markdown(entries, P.name(), P.test_scenarios().size());
     std::filesystem::create_directories(out / "plots");
     bench_plot(out / "plots", entries);  // (its data are these entries)
   }
+  if (!costs.empty()) {
+    j["tuning_cost"] = tuning_costs_json(costs);
+    if (solvers_md.empty()) solvers_md = fmt::format("# {} — tuning costs\n", P.name());
+    solvers_md += tuning_costs_md(costs);
+  }
+  if (!solvers_md.empty()) write_atomic(out / "solvers.md", solvers_md);
   write_json((out / "results.json").string(), timings_under_one_key(j));
   write_atomic(out / "scenarios.csv", report_csv(P, res.rows));
   const auto md = table_md(plan, run, res, score) + statistics_md(plan, res, st);

@@ -1,6 +1,8 @@
 // Stage 2 of `mdp compare`: every training and tuning in one parallel pool (a job whose output is
 // on disk is skipped, so rerunning the command resumes), then the oracle's solve.
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <functional>
 #include <mutex>
 
@@ -8,7 +10,9 @@
 
 #include "compare_solvers.hpp"
 #include "compare_stages.hpp"
+#include "mdp/controller_spec.hpp"
 #include "mdp/io.hpp"
+#include "mdp/optim/learner_tune.hpp"
 #include "mdp/optim/tune.hpp"
 #include "mdp/parallel.hpp"
 #include "mdp/progress.hpp"
@@ -28,11 +32,12 @@ struct Job {
 
 [[noreturn]] void interrupted() { throw Error("interrupted: rerun the same command to resume"); }
 
-/// Seed k's training of `l` into its folder (skipped when done); what it cost goes to
-/// DIR/train_cost.json (this thread's CPU time: the training and its evaluations run on it).
-Job training(Context& ctx, const ComparePlan& plan, const LearnerEntry& l, int k) {
+/// Seed k's training of `l` (on `problem`) into its folder (skipped when done); what it cost goes
+/// to DIR/train_cost.json (this thread's CPU time: the training and its evaluations run on it).
+Job training(Context& ctx, const ComparePlan& plan, const LearnerEntry& l, std::shared_ptr<const Problem> problem,
+             int k) {
   const auto dir = l.dirs[static_cast<std::size_t>(k)];
-  return {fmt::format("{}-seed{}", l.name, k + 1), [&ctx, &plan, &l, dir, k](ProgressFn progress) {
+  return {fmt::format("{}-seed{}", l.name, k + 1), [&ctx, &plan, problem, dir, k](ProgressFn progress) {
             if (std::filesystem::exists(dir / "done")) return;
             rl::TrainOptions t;
             t.seed = static_cast<std::uint64_t>(k + 1);
@@ -43,7 +48,7 @@ Job training(Context& ctx, const ComparePlan& plan, const LearnerEntry& l, int k
             t.stop = StopCondition(&ctx.stop);
             t.progress = [progress](long d, long n, const std::string&) { progress(d, n); };
             const double cpu0 = thread_cpu_seconds();
-            const auto r = rl::train_to_dir(*l.problem, dir, t);
+            const auto r = rl::train_to_dir(*problem, dir, t);
             if (is_interrupted(r.status)) interrupted();
             RunCost c;
             c.wall_seconds = r.seconds;
@@ -55,17 +60,18 @@ Job training(Context& ctx, const ComparePlan& plan, const LearnerEntry& l, int k
           }};
 }
 
-/// The tuning of one named controller on the training scenarios (skipped when its file exists).
-Job tuning(Context& ctx, const ComparePlan& plan, const TuneEntry& e) {
-  return {e.controller + "@tune", [&ctx, &plan, &e](ProgressFn progress) {
+/// The tuning of one named controller on the training scenarios with `evals` evaluations (skipped
+/// when its file exists).
+Job tuning(Context& ctx, const ComparePlan& plan, const TuneEntry& e, long evals, const std::string& label) {
+  return {label, [&ctx, &plan, e, evals](ProgressFn progress) {
             if (std::filesystem::exists(e.file)) return;
             optim::TuneOptions t;
-            t.max_evals = plan.tune_evals;
+            t.max_evals = evals;
             t.seed = 1;
             t.threads = 1;
             t.stop = StopCondition(&ctx.stop);
             if (plan.options.quick) t.train_scenarios = 50;
-            const long total = plan.tune_evals;
+            const long total = evals;
             t.progress = [progress, total](long evals, long, double) { progress(evals, total); };
             const double cpu0 = thread_cpu_seconds();
             const auto r = optim::tune_controller(*plan.problem, e.controller, t);
@@ -80,12 +86,76 @@ Job tuning(Context& ctx, const ComparePlan& plan, const TuneEntry& e) {
           }};
 }
 
+/// The search over the learner's solver.tune space (skipped when its file exists). Its trainings
+/// run on the plan's threads beside the pool's other jobs; the file is written last, so it marks
+/// the search done.
+Job learner_tuning(Context& ctx, const ComparePlan& plan) {
+  const auto& lt = *plan.learner_tuning;
+  return {"rl@tune", [&ctx, &plan, &lt](ProgressFn progress) {
+            if (std::filesystem::exists(lt.file)) return;
+            auto o = lt.options;
+            o.stop = StopCondition(&ctx.stop);
+            const long total = optim::planned_trainings(o);
+            o.progress = [progress, total](long done, long, double) { progress(done, total); };
+            std::mutex load_mutex;  // (loading may load plugin libraries into the shared registry)
+            const optim::ProblemLoader load = [&](const std::vector<Override>& extra) {
+              std::vector<Override> ov = extra;  // (the first override of a key wins: the trial's)
+              for (const auto& s : plan.sets) ov.push_back(parse_override(s));
+              std::lock_guard lock(load_mutex);
+              return std::shared_ptr<const Problem>(Problem::load(plan.options.problem_file, ctx.registry, ov));
+            };
+            const auto r = optim::tune_learner(*plan.problem, load, o);
+            if (is_interrupted(r.status)) interrupted();
+            optim::write_learner_tune_cost(lt.cost_file, r);
+            optim::write_tuned_solver(lt.file, r, o);
+          }};
+}
+
+/// rl@tuned trains on the run seeds 1..n; the search trained each setting on its own derived seed.
+/// The two sets must not meet, or a reported seed would be one the search chose on.
+void check_disjoint_seeds(const ComparePlan& plan) {
+  const auto& o = plan.learner_tuning->options;
+  for (int i = 0; i < o.first_rung; ++i)
+    for (int k = 1; k <= plan.options.seeds; ++k)
+      if (optim::trial_seed(o, static_cast<std::size_t>(i)) == static_cast<std::uint64_t>(k))
+        throw Error(fmt::format("rl@tuned: run seed {} is one the learner tuning trained setting {} on", k, i));
+}
+
+/// The `parity` best tuned controllers by their tuning objective (the training scenarios they were
+/// tuned on, never the test set), each with the evaluations the learner tuning's CPU budget buys at
+/// its own tuning's CPU per evaluation (never fewer than it had).
+std::vector<ParityEntry> plan_parity(const ComparePlan& plan) {
+  const auto& P = *plan.problem;
+  const double budget = read_cost(plan.learner_tuning->cost_file).cpu_seconds;
+  const auto& train = P.train_scenarios();
+  const std::size_t n = plan.options.quick ? std::min<std::size_t>(50, train.size()) : train.size();
+  const std::vector<std::vector<double>> scenarios(train.begin(), train.begin() + static_cast<long>(n));
+  std::vector<ParityEntry> ranked;
+  for (const auto& t : plan.tunings) {
+    auto c = make_controller(P, t.controller + "@" + t.file.string());
+    ParityEntry e;
+    e.train_objective = evaluate(P, *c.controller, t.controller, scenarios, plan.threads).at(P.report().rank_by).mean;
+    e.budget_cpu_seconds = budget;
+    const auto dir = plan.options.out / "parity";
+    e.tune = {t.controller, dir / (t.controller + ".yaml"), dir / (t.controller + ".cost.json")};
+    const auto cost = read_cost(t.cost_file);
+    const double per_eval = cost.cpu_seconds / cost.evaluations;
+    e.evals = plan.tune_evals;
+    if (std::isfinite(budget) && per_eval > 0) e.evals = std::max(e.evals, std::lround(budget / per_eval));
+    ranked.push_back(std::move(e));
+  }
+  std::stable_sort(ranked.begin(), ranked.end(),
+                   [](const ParityEntry& a, const ParityEntry& b) { return a.train_objective > b.train_objective; });
+  ranked.resize(std::min<std::size_t>(ranked.size(), static_cast<std::size_t>(plan.parity)));
+  return ranked;
+}
+
 /// Runs the jobs on the plan's threads with one progress bar (each job one unit, split by its own
 /// done/total). A job's exception ends the pool and propagates.
-void run_pool(std::vector<Job>& jobs, int threads, Clock::time_point t0) {
+void run_pool(std::vector<Job>& jobs, int threads, Clock::time_point t0, const std::string& title) {
   std::vector<double> frac(jobs.size(), 0.0);
   std::mutex mu;
-  Progress bar("train+tune", 1000);
+  Progress bar(title, 1000);
   parallel_for(jobs.size(), threads, [&](std::size_t i, int) {
     jobs[i].run([&, i](long d, long n) {
       std::lock_guard lock(mu);
@@ -117,17 +187,32 @@ OracleRun solve_oracle(const ComparePlan& plan) {
   return o;
 }
 
+/// rl@tuned's trainings and the budget-parity re-tunes: they need the learner tuning's result.
+void run_after_learner_tuning(Context& ctx, const ComparePlan& plan, RunOutputs& out) {
+  out.tuned_learner = load_tuned_learner(ctx, plan);
+  check_disjoint_seeds(plan);
+  out.parity = plan_parity(plan);
+  std::vector<Job> jobs;
+  for (const auto& l : plan.learners)
+    if (l.source == LearnerEntry::Source::tuned)
+      for (int k = 0; k < plan.options.seeds; ++k) jobs.push_back(training(ctx, plan, l, out.tuned_learner, k));
+  for (const auto& p : out.parity) jobs.push_back(tuning(ctx, plan, p.tune, p.evals, p.tune.controller + "@parity"));
+  run_pool(jobs, plan.threads, Clock::now(), "rl@tuned+parity");
+}
+
 }  // namespace
 
 RunOutputs run_plan(Context& ctx, const ComparePlan& plan) {
   const auto t0 = Clock::now();
   std::vector<Job> jobs;
+  if (plan.learner_tuning) jobs.push_back(learner_tuning(ctx, plan));  // first: rl@tuned waits for it
   for (const auto& l : plan.learners)
-    if (l.trains)
-      for (int k = 0; k < plan.options.seeds; ++k) jobs.push_back(training(ctx, plan, l, k));
-  for (const auto& e : plan.tunings) jobs.push_back(tuning(ctx, plan, e));
-  run_pool(jobs, plan.threads, t0);
+    if (l.trains && l.source == LearnerEntry::Source::trained)
+      for (int k = 0; k < plan.options.seeds; ++k) jobs.push_back(training(ctx, plan, l, l.problem, k));
+  for (const auto& e : plan.tunings) jobs.push_back(tuning(ctx, plan, e, plan.tune_evals, e.controller + "@tune"));
+  run_pool(jobs, plan.threads, t0, "train+tune");
   RunOutputs out;
+  if (plan.learner_tuning) run_after_learner_tuning(ctx, plan, out);
   out.train_seconds = seconds_since(t0);
   if (plan.oracle) out.oracle = solve_oracle(plan);
   return out;

@@ -17,6 +17,7 @@
 #include "compare.hpp"
 #include "mdp/dp/oracle.hpp"
 #include "mdp/evaluate.hpp"
+#include "mdp/optim/learner_tune.hpp"
 #include "mdp/plugin.hpp"
 #include "mdp/stats.hpp"
 
@@ -30,18 +31,20 @@ enum class RowKind {
   learned_mean,  ///< the per-scenario mean over a learner's seeds (`rl`, or a --solvers name)
   controller,    ///< a named controller of the problem, as declared
   tuned,         ///< a named controller with the parameters `mdp tune` found (NAME@tuned)
+  parity,        ///< re-tuned with the learner's tuning CPU budget (NAME@parity)
   oracle,        ///< the dynamic-programming oracle's rollout (`optimal`)
   imported,      ///< read from another run's results.json and scenarios.csv (--include)
 };
 std::string_view to_string(RowKind kind);
 
-/// A learning solver trained for every seed: `rl` (the problem's solver) or a --solvers entry.
+/// A learning solver trained for every seed: `rl` (the problem's solver), a --solvers entry, or
+/// `rl@tuned` (the problem's solver with the settings compare's own search found).
 struct LearnerEntry {
-  /// How its policies come about. Only `trained` is built; tuned learners (a tuning of the
-  /// solver's own parameters before training, issue 18) are planned for and refused for now.
+  /// How its settings come about: the file's (and --set's), or the learner tuning's (then
+  /// `problem` is null until the run stage has tuned: RunOutputs::tuned_learner).
   enum class Source { trained, tuned };
   std::string name;                         ///< its mean row; seeds are NAME-seed<k>
-  std::shared_ptr<const Problem> problem;   ///< the problem with this solver
+  std::shared_ptr<const Problem> problem;   ///< the problem with this solver (null: tuned)
   std::vector<std::filesystem::path> dirs;  ///< one training folder per seed
   std::vector<ScheduleEvent> schedule;      ///< as the solver reports it (marked on learning curves)
   Source source = Source::trained;
@@ -53,6 +56,14 @@ struct TuneEntry {
   std::string controller;
   std::filesystem::path file;       ///< the parameter file (NAME@FILE spec)
   std::filesystem::path cost_file;  ///< what the tuning cost (beside, so the parameters stay timing-free)
+};
+
+/// The search over the problem's `solver.tune` space before `rl@tuned` trains (`mdp tune --solver`
+/// inside compare): on the training scenarios only, at a smaller episode budget than the trainings.
+struct LearnerTuning {
+  std::filesystem::path file;       ///< the tuned settings (FILE.yaml, as `mdp tune --solver` writes)
+  std::filesystem::path cost_file;  ///< FILE.cost.json
+  optim::LearnerTuneOptions options;
 };
 
 /// Rows taken from another run's results (results.json with scenarios.csv beside it).
@@ -82,10 +93,12 @@ struct ComparePlan {
   std::shared_ptr<const Problem> problem;
   int threads = 1;
   long tune_evals = 0;
-  std::vector<LearnerEntry> learners;    ///< [0] is `rl`
-  std::vector<std::string> controllers;  ///< the problem's named controllers, in file order
-  std::vector<TuneEntry> tunings;        ///< those with parameters, when tuning
-  std::optional<dp::DpOptions> oracle;   ///< the DP oracle's grid, when it runs
+  std::vector<LearnerEntry> learners;           ///< [0] is `rl`
+  std::vector<std::string> controllers;         ///< the problem's named controllers, in file order
+  std::vector<TuneEntry> tunings;               ///< those with parameters, when tuning
+  std::optional<LearnerTuning> learner_tuning;  ///< when tuning and the solver declares solver.tune
+  int parity = 0;                       ///< re-tune this many best tuned controllers at the learner tuning's CPU budget
+  std::optional<dp::DpOptions> oracle;  ///< the DP oracle's grid, when it runs
   std::vector<ImportEntry> imports;
   std::vector<PlantEntry> plants{PlantEntry{}};
   std::vector<BenchItem> bench;
@@ -94,6 +107,8 @@ struct ComparePlan {
 /// Loads the problem (and one per benchmarked learner), checks every option and override, and
 /// writes OUT/resolved.yaml. Throws mdp::Error before anything runs.
 ComparePlan make_plan(Context& ctx, const CompareOptions& options);
+/// The problem with the learner tuning's settings (read from its file; they win over --set).
+std::shared_ptr<const Problem> load_tuned_learner(Context& ctx, const ComparePlan& plan);
 
 // --- run --------------------------------------------------------------------------------------
 
@@ -104,13 +119,25 @@ struct OracleRun {
   double grid_estimate = 0;  ///< the grid's estimate of the mean reward
 };
 
-struct RunOutputs {
-  double train_seconds = 0;  ///< the train+tune pool's wall time
-  std::optional<OracleRun> oracle;
+/// A re-tuning of a tuned controller at budget parity: as many evaluations as the learner's
+/// tuning CPU seconds buy at the controller's own measured CPU per evaluation.
+struct ParityEntry {
+  TuneEntry tune;                 ///< its files (NAME@FILE spec; row NAME@parity)
+  long evals = 0;                 ///< the evaluation budget
+  double budget_cpu_seconds = 0;  ///< the learner tuning's CPU seconds
+  double train_objective = 0;     ///< the first tuning's training-scenario mean reward (why chosen)
 };
 
-/// Trains every learner's seeds and tunes the controllers (finished ones are skipped, so a rerun
-/// resumes), then solves the oracle. Ctrl-C: an mdp::Error saying how to resume.
+struct RunOutputs {
+  double train_seconds = 0;  ///< the train+tune pools' wall time
+  std::optional<OracleRun> oracle;
+  std::shared_ptr<const Problem> tuned_learner;  ///< the problem with the tuned settings (rl@tuned)
+  std::vector<ParityEntry> parity;               ///< the budget-parity re-tunes, best first
+};
+
+/// Tunes the learner and the controllers and trains every learner's seeds; then trains
+/// rl@tuned and re-tunes the best controllers at budget parity (finished ones are skipped, so a
+/// rerun resumes), then solves the oracle. Ctrl-C: an mdp::Error saying how to resume.
 RunOutputs run_plan(Context& ctx, const ComparePlan& plan);
 
 // --- evaluate ---------------------------------------------------------------------------------
@@ -143,6 +170,15 @@ struct RowStatistics {
   stats::Profile profile;  ///< normalised only
 };
 
+/// rl@tuned against one NAME@tuned row on the report's rank_by figure (the mean reward): the paired
+/// per-scenario difference, rl@tuned's seed k minus the row, bootstrapped like every interval; won:
+/// the estimate is above 0 and so is the whole interval.
+struct Duel {
+  std::size_t rival = 0;  ///< row index
+  stats::Interval difference;
+  bool won = false;
+};
+
 /// The statistics of every row of a results table, in row order.
 struct CompareStatistics {
   std::string figure;       ///< `normalised_score`, or the report's rank_by figure without an oracle
@@ -151,6 +187,8 @@ struct CompareStatistics {
   std::vector<double> taus;  ///< the performance profiles' thresholds
   std::vector<RowStatistics> rows;
   std::vector<std::vector<stats::Interval>> improvement;  ///< [a][b]: P(row a > row b), paired per scenario
+  std::optional<std::size_t> tuned_learner;               ///< the rl@tuned row, when there is one
+  std::vector<Duel> duels;                                ///< rl@tuned against every tuned row
 };
 CompareStatistics compute_statistics(const ComparePlan& plan, const CompareResults& results);
 /// Adds each row's statistics and the top-level `bootstrap` record to results.json.

@@ -56,6 +56,39 @@ void row_statistics(RowStatistics& r, const stats::BootstrapOptions& o, std::siz
   }
 }
 
+/// rl@tuned's seed rows minus `rival`, scenario by scenario, on `figure`.
+stats::Runs paired_differences(const ComparePlan& plan, const CompareResults& res, const std::string& name,
+                               const EvalSummary& rival, const std::string& figure) {
+  stats::Runs runs;
+  const auto f = rival.index(figure);
+  for (const auto& l : plan.learners)
+    if (l.name == name)
+      for (std::size_t k = 0; k < l.dirs.size(); ++k) {
+        const auto& seed = *res.find(fmt::format("{}-seed{}", name, k + 1));
+        std::vector<double> d(rival.scenarios.size());
+        for (std::size_t i = 0; i < d.size(); ++i) d[i] = seed.scenarios[i].values[f] - rival.scenarios[i].values[f];
+        runs.push_back(std::move(d));
+      }
+  return runs;
+}
+
+void duel_tuned_rows(const ComparePlan& plan, const CompareResults& res, CompareStatistics& st) {
+  const std::string name = "rl@tuned";
+  for (std::size_t i = 0; i < res.rows.size(); ++i)
+    if (res.rows[i].controller == name && res.info[i].kind == RowKind::learned_mean) st.tuned_learner = i;
+  if (!st.tuned_learner) return;
+  const auto& figure = plan.problem->report().rank_by;
+  for (std::size_t b = 0; b < res.rows.size(); ++b) {
+    if (res.info[b].kind != RowKind::tuned) continue;
+    Duel d;
+    d.rival = b;
+    d.difference = stats::bootstrap(paired_differences(plan, res, name, res.rows[b], figure), stats::Statistic::mean,
+                                    stream(st.bootstrap, (std::uint64_t{1} << 42) + b));
+    d.won = d.difference.estimate > 0 && d.difference.lo > 0;
+    st.duels.push_back(d);
+  }
+}
+
 }  // namespace
 
 CompareStatistics compute_statistics(const ComparePlan& plan, const CompareResults& res) {
@@ -81,6 +114,7 @@ CompareStatistics compute_statistics(const ComparePlan& plan, const CompareResul
     o.seed = derive_seed(pairs_seed, ij);
     st.improvement[a][b] = stats::probability_of_improvement(st.rows[a].runs, st.rows[b].runs, true, o);
   });
+  duel_tuned_rows(plan, res, st);
   return st;
 }
 
@@ -105,6 +139,18 @@ void add_statistics_json(nlohmann::json& j, const CompareResults& res, const Com
       if (b != i) poi[res.rows[b].controller] = interval_json(st.improvement[i][b]);
     c["probability_of_improvement"] = poi;
   }
+  if (!st.tuned_learner) return;
+  auto duels = nlohmann::json::object();
+  bool all = !st.duels.empty();
+  for (const auto& d : st.duels) {
+    duels[res.rows[d.rival].controller] = {{"difference", interval_json(d.difference)}, {"won", d.won}};
+    all = all && d.won;
+  }
+  j["tuned_learner_against_tuned"] = {{"row", res.rows[*st.tuned_learner].controller},
+                                      {"figure", j.value("rank_by", std::string("mean_reward"))},
+                                      {"paired", "per scenario, rl@tuned's seed k minus the row"},
+                                      {"rows", duels},
+                                      {"won_all", all}};
 }
 
 }  // namespace mdp::app

@@ -66,7 +66,7 @@ LearnerTrial run_trial(const TrialContext& c, const SearchPoint& point, std::siz
   const auto problem = c.load(extra);
   auto solver = problem->make_solver();
   SolveOptions so;
-  so.seed = derive_seed(c.options.seed, 1000 + setting);
+  so.seed = trial_seed(c.options, setting);
   so.eval_every = episodes;  // the solver measures itself once, at the end, on the same scenarios
   so.eval_scenarios = &c.scenarios;
   SolveHooks hooks;
@@ -117,6 +117,10 @@ std::vector<long> rung_episodes(long max_episodes, const LearnerTuneOptions& o) 
     b.push_back(e);
   }
   return b;
+}
+
+std::uint64_t trial_seed(const LearnerTuneOptions& o, std::size_t setting) {
+  return derive_seed(o.seed, 1000 + setting);
 }
 
 long planned_trainings(const LearnerTuneOptions& o) {

@@ -117,6 +117,8 @@ TEST(Compare, QuickRunWritesEveryOutputWellFormed) {
     expected.push_back(s);
     for (int k = 1; k <= B.seeds; ++k) expected.push_back(fmt::format("{}-seed{}", s, k));
   }
+  expected.push_back("rl@tuned");  // the problem's learner, tuned (paper.yaml declares solver.tune)
+  for (int k = 1; k <= B.seeds; ++k) expected.push_back(fmt::format("rl@tuned-seed{}", k));
   if (B.optimal) expected.push_back("optimal");
   for (const auto& n : names) expected.push_back(n);
   for (const auto& n : names) expected.push_back(n + "@tuned");
@@ -126,6 +128,16 @@ TEST(Compare, QuickRunWritesEveryOutputWellFormed) {
     got.push_back(c["name"].get<std::string>());
     by_name[got.back()] = c;
   }
+  // The three best tuned controllers re-tuned at the learner tuning's budget (which three the test
+  // cannot know in advance: any three of the problem's controllers, each once).
+  std::set<std::string> parity;
+  for (const auto& n : got)
+    if (n.size() > 7 && n.substr(n.size() - 7) == "@parity") {
+      EXPECT_NE(std::find(names.begin(), names.end(), n.substr(0, n.size() - 7)), names.end()) << n;
+      parity.insert(n);
+      expected.push_back(n);
+    }
+  EXPECT_EQ(parity.size(), 3u);
   EXPECT_EQ(std::multiset<std::string>(got.begin(), got.end()),
             std::multiset<std::string>(expected.begin(), expected.end()));
   std::vector<std::string> figures;
@@ -316,7 +328,7 @@ TEST(Compare, QuickRunWritesEveryOutputWellFormed) {
     EXPECT_NE(s["nlopt-tune"]["row"].get<std::string>().find("@tuned"), std::string::npos);
     // nlopt-tune reports the best tuned controller.
     for (const auto& [name, c] : by_name) {
-      if (name.find("@tuned") != std::string::npos) {
+      if (c["kind"] == "tuned") {
         EXPECT_LE(c["mean_reward"].get<double>(), s["nlopt-tune"]["mean_reward"].get<double>()) << name;
       }
     }

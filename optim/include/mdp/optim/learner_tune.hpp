@@ -64,6 +64,9 @@ struct LearnerTuneResult {
 /// The budgets of the rungs (episodes), checked: at least 1 episode at the first rung.
 std::vector<long> rung_episodes(long max_episodes, const LearnerTuneOptions& o);
 
+/// The seed setting `setting` trains with at every rung (from the tuning seed and its index).
+std::uint64_t trial_seed(const LearnerTuneOptions& o, std::size_t setting);
+
 /// Trainings a full search runs: first_rung, then ceil(k / eta) per rung.
 long planned_trainings(const LearnerTuneOptions& o);
 
