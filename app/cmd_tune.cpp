@@ -1,7 +1,10 @@
 // mdp tune: NLopt tuning of one named controller on the training scenarios (writes NAME@FILE.yaml
 // parameters and shows untuned vs tuned on the test set), or with --solver TYPE successive halving
 // over a learning solver's `solver.tune` space (writes FILE.yaml and FILE.cost.json).
+#include <limits>
 #include <mutex>
+
+#include <nlohmann/json.hpp>
 
 #include <fmt/format.h>
 
@@ -11,6 +14,7 @@
 #include "mdp/optim/learner_tune.hpp"
 #include "mdp/optim/tune.hpp"
 #include "mdp/progress.hpp"
+#include "mpi_runner.hpp"
 #include "report.hpp"
 
 namespace mdp::app {
@@ -21,12 +25,49 @@ struct SolverTuneOpts {
   optim::LearnerTuneOptions tune;
 };
 
+/// A trial as text for its trip between ranks (the score of a diverged trial is -inf: not JSON).
+std::string trial_text(const optim::LearnerTrial& t) {
+  return nlohmann::json{
+      {"setting", t.setting},   {"rung", t.rung},   {"episodes", t.episodes},   {"score", t.diverged ? 0.0 : t.score},
+      {"diverged", t.diverged}, {"error", t.error}, {"env_steps", t.env_steps}, {"cpu_seconds", t.cpu_seconds}}
+      .dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+}
+
+optim::LearnerTrial trial_from(const std::string& text) {
+  const auto j = nlohmann::json::parse(text);
+  optim::LearnerTrial t;
+  t.setting = j["setting"];
+  t.rung = j["rung"];
+  t.episodes = j["episodes"];
+  t.diverged = j["diverged"];
+  t.score = t.diverged ? -std::numeric_limits<double>::infinity() : j["score"].get<double>();
+  t.error = j["error"];
+  t.env_steps = j["env_steps"];
+  t.cpu_seconds = j["cpu_seconds"];
+  return t;
+}
+
+/// Under mpirun: each rung's trainings shared over the ranks (one at a time per rank), every rank
+/// then holding every trial, so all ranks promote the same settings; the doubles travel as JSON
+/// numbers, which round-trip exactly.
+optim::TrialRunner mpi_trials(bool quiet) {
+  return [quiet](std::size_t n, const std::function<optim::LearnerTrial(std::size_t)>& trial) {
+    const auto texts = mpi::run_tasks_everywhere(n, [&](std::size_t i) { return trial_text(trial(i)); },
+                                                 {"rung", "trainings", !quiet});
+    std::vector<optim::LearnerTrial> out;
+    for (const auto& t : texts) out.push_back(trial_from(t));
+    return out;
+  };
+}
+
 void tune_solver(Context& ctx, const ProblemOptions& po, const SolverTuneOpts& so, const std::string& out, bool quiet) {
   auto p = load_problem(ctx, po, so.type);
   check_overrides(*p);
   if (out.empty()) throw Error("mdp tune --solver: --out FILE.yaml is required");
   auto opts = so.tune;
-  Progress bar("tune " + p->solver_type(), optim::planned_trainings(opts), !quiet);
+  const bool lead = mpi::rank() == 0;  // (under mpirun rank 0 reports and writes; all ranks train)
+  if (mpi::distributed()) opts.run_trials = mpi_trials(quiet);
+  Progress bar("tune " + p->solver_type(), optim::planned_trainings(opts), !quiet && lead && !mpi::distributed());
   opts.stop = StopCondition(&ctx.stop);
   opts.progress = [&](long done, long, double best) { bar.update(done, fmt::format("best {:.6g}", best)); };
   std::mutex load_mutex;  // (loading may load plugin libraries into the shared registry)
@@ -38,6 +79,7 @@ void tune_solver(Context& ctx, const ProblemOptions& po, const SolverTuneOpts& s
   };
   const auto r = optim::tune_learner(*p, load, opts);
   bar.finish(std::string(to_string(r.status)));
+  if (!lead) return;
   optim::write_tuned_solver(out, r, opts);
   const auto cost = std::filesystem::path(out).replace_extension(".cost.json");
   optim::write_learner_tune_cost(cost, r);
@@ -113,6 +155,9 @@ void add_tune_command(CLI::App& app, Context& ctx) {
       return tune_solver(ctx, o->problem, o->solver, o->out, o->quiet);
     }
     if (o->controller.empty()) throw Error("mdp tune: --controller NAME or --solver TYPE is required");
+    if (mpi::distributed())
+      throw Error(
+          "mdp tune --controller runs in one process; under mpirun only --solver shares its work (docs/mpi.md)");
     auto p = load_problem(ctx, o->problem);
     check_overrides(*p);
     auto c = p->make_named_controller(o->controller);

@@ -1,6 +1,6 @@
-// MPI job distribution for sweeps: a request/answer protocol on MPI_COMM_WORLD.
-// Worker -> 0 (TAG_ASK): int64 finished job index (-1 on the first ask), one status byte
-// (0 ok, 1 error), then the finished job's done.json text (or the error message).
+// MPI task distribution (sweeps, the learner tuning's trials): a request/answer protocol on
+// MPI_COMM_WORLD. Worker -> 0 (TAG_ASK): int64 finished task index (-1 on the first ask), one
+// status byte (0 ok, 1 error), then the finished task's result text (or the error message).
 // 0 -> worker (TAG_GIVE): int64 next job index, or -1: stop. Rank 0 answers from its main
 // thread (the only thread that calls MPI: MPI_THREAD_FUNNELED) and runs jobs in a helper thread.
 #include "mpi_runner.hpp"
@@ -63,17 +63,16 @@ JobResult result_from_done(const Job& job, const std::string& text) {
   return r;
 }
 
-// Runs job i here; returns (ok, done.json text or error message).
-std::pair<bool, std::string> run_here(Context& ctx, const SweepSpec& spec, const Job& job) {
+// Runs task i here; returns (ok, its result text or the error message).
+std::pair<bool, std::string> run_here(const Task& task, std::size_t i) {
   try {
-    run_job(ctx, spec, job, 1);
-    return {true, read_file(job.dir / "done.json")};
+    return {true, task(i)};
   } catch (const std::exception& e) {
-    return {false, fmt::format("{}: {}", job.dir.string(), e.what())};
+    return {false, e.what()};
   }
 }
 
-void worker(Context& ctx, const SweepSpec& spec, const std::vector<Job>& jobs) {
+void worker(std::size_t count, const Task& task) {
   std::int64_t finished = -1;
   std::pair<bool, std::string> outcome{true, {}};
   for (;;) {
@@ -84,41 +83,36 @@ void worker(Context& ctx, const SweepSpec& spec, const std::vector<Job>& jobs) {
     MPI_Send(msg.data(), static_cast<int>(msg.size()), MPI_BYTE, 0, TAG_ASK, MPI_COMM_WORLD);
     std::int64_t next = -1;
     MPI_Recv(&next, 1, MPI_INT64_T, 0, TAG_GIVE, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
-    if (next < 0 || next >= static_cast<std::int64_t>(jobs.size())) return;
-    outcome = run_here(ctx, spec, jobs[static_cast<std::size_t>(next)]);
+    if (next < 0 || next >= static_cast<std::int64_t>(count)) return;
+    outcome = run_here(task, static_cast<std::size_t>(next));
     finished = next;
   }
 }
 
-std::vector<JobResult> coordinator(Context& ctx, const SweepSpec& spec, const std::vector<Job>& jobs) {
-  std::vector<JobResult> results(jobs.size());
+std::vector<std::string> coordinator(std::size_t count, const Task& task, const TaskProgress& p) {
+  std::vector<std::string> results(count);
   std::mutex mu;  // guards next, finished, error and the bar
   std::size_t next = 0, finished = 0;
   std::string error;
-  Progress bar("sweep", static_cast<long>(jobs.size()), spec.progress);
-  const std::string status = fmt::format("{} jobs on {} ranks", jobs.size(), size());
+  Progress bar(p.title, static_cast<long>(count), p.show);
+  const std::string status = fmt::format("{} {} on {} ranks", count, p.unit, size());
   auto take = [&]() -> std::int64_t {
     std::lock_guard lock(mu);
-    if (!error.empty() || next >= jobs.size()) return -1;
+    if (!error.empty() || next >= count) return -1;
     return static_cast<std::int64_t>(next++);
   };
   auto record = [&](std::size_t i, bool ok, const std::string& text, int from) {
     std::lock_guard lock(mu);
-    if (ok) {
-      try {
-        results[i] = result_from_done(jobs[i], text);
-      } catch (const std::exception& e) {
-        if (error.empty()) error = e.what();
-      }
-    } else if (error.empty()) {
+    if (ok)
+      results[i] = text;
+    else if (error.empty())
       error = fmt::format("rank {}: {}", from, text);
-    }
     bar.update(static_cast<long>(++finished), status);
   };
-  // Rank 0 works too: one job at a time, like every other rank.
+  // Rank 0 works too: one task at a time, like every other rank.
   std::thread local([&] {
     for (std::int64_t i; (i = take()) >= 0;) {
-      auto [ok, text] = run_here(ctx, spec, jobs[static_cast<std::size_t>(i)]);
+      auto [ok, text] = run_here(task, static_cast<std::size_t>(i));
       record(static_cast<std::size_t>(i), ok, text, 0);
     }
   });
@@ -139,7 +133,7 @@ std::vector<JobResult> coordinator(Context& ctx, const SweepSpec& spec, const st
     std::int64_t done = -1;
     if (buf.size() > sizeof done) {
       std::memcpy(&done, buf.data(), sizeof done);
-      if (done >= 0 && done < static_cast<std::int64_t>(jobs.size()))
+      if (done >= 0 && done < static_cast<std::int64_t>(count))
         record(static_cast<std::size_t>(done), buf[sizeof done] == 0, buf.substr(sizeof done + 1), st.MPI_SOURCE);
     }
     const std::int64_t give = take();
@@ -150,6 +144,28 @@ std::vector<JobResult> coordinator(Context& ctx, const SweepSpec& spec, const st
   bar.finish();
   if (!error.empty()) throw Error(error);
   return results;
+}
+
+/// Rank 0's texts to every rank, in order (each as its length, then its bytes).
+void broadcast(std::vector<std::string>& texts) {
+  std::string packed;
+  if (rank() == 0)
+    for (const auto& t : texts) {
+      const auto n = static_cast<std::uint64_t>(t.size());
+      packed.append(reinterpret_cast<const char*>(&n), sizeof n).append(t);
+    }
+  auto size = static_cast<std::uint64_t>(packed.size());
+  MPI_Bcast(&size, 1, MPI_UINT64_T, 0, MPI_COMM_WORLD);
+  packed.resize(size);
+  MPI_Bcast(packed.data(), static_cast<int>(size), MPI_BYTE, 0, MPI_COMM_WORLD);
+  texts.assign(texts.size(), {});
+  std::size_t at = 0;
+  for (auto& t : texts) {
+    std::uint64_t n = 0;
+    std::memcpy(&n, packed.data() + at, sizeof n);
+    t = packed.substr(at + sizeof n, n);
+    at += sizeof n + n;
+  }
 }
 
 }  // namespace
@@ -184,10 +200,40 @@ int size() {
   return n;
 }
 
-std::vector<JobResult> run_jobs(Context& ctx, const SweepSpec& spec, const std::vector<Job>& jobs) {
-  if (rank() == 0) return coordinator(ctx, spec, jobs);
-  worker(ctx, spec, jobs);
+std::vector<std::string> run_tasks(std::size_t count, const Task& task, const TaskProgress& progress) {
+  if (rank() == 0) return coordinator(count, task, progress);
+  worker(count, task);
   return {};
+}
+
+std::vector<std::string> run_tasks_everywhere(std::size_t count, const Task& task, const TaskProgress& progress) {
+  std::string error;
+  std::vector<std::string> texts(count);
+  try {
+    if (auto r = run_tasks(count, task, progress); rank() == 0) texts = std::move(r);
+  } catch (const std::exception& e) {
+    error = e.what();  // (rank 0 only: the others learn of it below and stop with it)
+  }
+  std::vector<std::string> status{error};
+  broadcast(status);
+  if (!status.front().empty()) throw Error(status.front());
+  broadcast(texts);
+  return texts;
+}
+
+std::vector<JobResult> run_jobs(Context& ctx, const SweepSpec& spec, const std::vector<Job>& jobs) {
+  const Task task = [&](std::size_t i) {
+    try {
+      run_job(ctx, spec, jobs[i], 1);
+      return read_file(jobs[i].dir / "done.json");
+    } catch (const std::exception& e) {
+      throw Error(fmt::format("{}: {}", jobs[i].dir.string(), e.what()));
+    }
+  };
+  const auto texts = run_tasks(jobs.size(), task, {"sweep", "jobs", spec.progress});
+  std::vector<JobResult> results;
+  for (std::size_t i = 0; i < texts.size(); ++i) results.push_back(result_from_done(jobs[i], texts[i]));
+  return results;
 }
 
 #else  // built without MPI
@@ -206,6 +252,12 @@ void Session::abort(int code) { std::exit(code); }
 int rank() { return 0; }
 int size() { return 1; }
 std::vector<JobResult> run_jobs(Context&, const SweepSpec&, const std::vector<Job>&) {
+  throw Error("this mdp was built without MPI");
+}
+std::vector<std::string> run_tasks(std::size_t, const Task&, const TaskProgress&) {
+  throw Error("this mdp was built without MPI");
+}
+std::vector<std::string> run_tasks_everywhere(std::size_t, const Task&, const TaskProgress&) {
   throw Error("this mdp was built without MPI");
 }
 

@@ -150,10 +150,15 @@ LearnerTuneResult tune_learner(const Problem& base, const ProblemLoader& load, c
   long done = 0;
   double best = -std::numeric_limits<double>::infinity();
   for (int rung = 0; rung < static_cast<int>(budgets.size()); ++rung) {
+    const auto trial = [&](std::size_t i) {
+      return run_trial(ctx, r.settings[alive[i]], alive[i], rung, budgets[static_cast<std::size_t>(rung)]);
+    };
     std::vector<LearnerTrial> trials(alive.size());
-    parallel_for(alive.size(), o.threads, [&](std::size_t i, int) {
-      trials[i] = run_trial(ctx, r.settings[alive[i]], alive[i], rung, budgets[static_cast<std::size_t>(rung)]);
-    });
+    if (o.run_trials)
+      trials = o.run_trials(alive.size(), trial);
+    else
+      parallel_for(alive.size(), o.threads, [&](std::size_t i, int) { trials[i] = trial(i); });
+    if (trials.size() != alive.size()) throw Error("tuning: the trial runner returned the wrong number of trials");
     for (const auto& t : trials) {
       r.env_steps += t.env_steps;
       r.cpu_seconds += t.cpu_seconds;

@@ -6,3 +6,11 @@ if(MDP_WITH_MPI)
             ${CMAKE_CURRENT_BINARY_DIR}/out "${MPIEXEC_EXECUTABLE}")
   set_tests_properties(mpi.sweep_ranks PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 endif()
+
+# The learner tuning's trials over 1, 2 and 3 ranks: the same tuned file as without mpirun.
+if(MDP_WITH_MPI)
+  add_test(NAME mpi.tune_ranks
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tune_ranks.sh $<TARGET_FILE:mdp> ${PROJECT_SOURCE_DIR}
+            ${CMAKE_CURRENT_BINARY_DIR}/tune-out "${MPIEXEC_EXECUTABLE}")
+  set_tests_properties(mpi.tune_ranks PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+endif()

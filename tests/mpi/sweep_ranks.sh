@@ -45,7 +45,7 @@ echo "resume: identical"
 if $MPI -np 2 $MDP compare "$SRC/examples/mountaincar/mountaincar.yaml" --out "$WORK/cmp" >"$WORK/cmp.log" 2>&1; then
   fail "compare ran under mpirun -np 2"
 fi
-grep -q "only \`mdp sweep\` is distributed" "$WORK/cmp.log" ||
+grep -q "only \`mdp sweep\` and \`mdp tune --solver\` are distributed" "$WORK/cmp.log" ||
   { cat "$WORK/cmp.log"; fail "compare: no clear message"; }
 echo "compare: refused"
 exit 0

@@ -21,22 +21,6 @@
 
 namespace mdp::optim {
 
-struct LearnerTuneOptions {
-  long max_episodes = 0;      ///< the last rung's episodes (0: the solver's own `episodes`)
-  int first_rung = 27;        ///< settings trained at the first rung (the file's own is one)
-  int eta = 3;                ///< each rung keeps the best 1/eta, trained eta times longer
-  int rungs = 4;              ///< rung r trains max_episodes / eta^(rungs - 1 - r) episodes
-  std::uint64_t seed = 1;     ///< draws of the settings and the trainings' seeds
-  int threads = 0;            ///< trainings at once (0: all cores)
-  long train_scenarios = 50;  ///< score on the first N training scenarios (0: all)
-  std::function<void(long done, long total, double best)> progress;
-  StopCondition stop;  ///< Ctrl-C: the search stops and says so (nothing half-written)
-};
-
-/// Loads the problem with extra `--set` overrides, which win over the loader's own (put them first:
-/// the first override of a key is the one read).
-using ProblemLoader = std::function<std::shared_ptr<const Problem>(const std::vector<Override>& extra)>;
-
 struct LearnerTrial {
   std::size_t setting = 0;  ///< index into LearnerTuneResult::settings
   int rung = 0;
@@ -47,6 +31,30 @@ struct LearnerTrial {
   long env_steps = 0;        ///< training and scoring
   double cpu_seconds = 0.0;  ///< the training thread's
 };
+
+/// Runs trial(i) for every i in [0, n) and returns the trials in index order. The default (empty)
+/// runs them on the options' threads in this process; `mdp tune --solver` under mpirun shares them
+/// over the ranks (docs/mpi.md). Every trial depends only on its index, so results do not depend on
+/// who ran it.
+using TrialRunner =
+    std::function<std::vector<LearnerTrial>(std::size_t n, const std::function<LearnerTrial(std::size_t)>& trial)>;
+
+struct LearnerTuneOptions {
+  long max_episodes = 0;      ///< the last rung's episodes (0: the solver's own `episodes`)
+  int first_rung = 27;        ///< settings trained at the first rung (the file's own is one)
+  int eta = 3;                ///< each rung keeps the best 1/eta, trained eta times longer
+  int rungs = 4;              ///< rung r trains max_episodes / eta^(rungs - 1 - r) episodes
+  std::uint64_t seed = 1;     ///< draws of the settings and the trainings' seeds
+  int threads = 0;            ///< trainings at once (0: all cores)
+  long train_scenarios = 50;  ///< score on the first N training scenarios (0: all)
+  std::function<void(long done, long total, double best)> progress;
+  StopCondition stop;      ///< Ctrl-C: the search stops and says so (nothing half-written)
+  TrialRunner run_trials;  ///< empty: parallel_for on `threads`
+};
+
+/// Loads the problem with extra `--set` overrides, which win over the loader's own (put them first:
+/// the first override of a key is the one read).
+using ProblemLoader = std::function<std::shared_ptr<const Problem>(const std::vector<Override>& extra)>;
 
 struct LearnerTuneResult {
   std::string solver;
