@@ -22,22 +22,17 @@ REST='T_m: {min: 10, max: 40, intervals: 7}, T_amb: {min: 0, max: 40, intervals:
 declare -A GROUPS_
 GROUPS_[exploration]="lambda0.9|solver.lambda=0.9
 lambda0.8|solver.lambda=0.8
-lambda0.6|solver.lambda=0.6
 eps0.05|solver.epsilon=0.05
-eps0.02|solver.epsilon=0.02
 eps-until0.5|solver.epsilon_until=0.5"
 GROUPS_[steps]="gamma0.995|solver.gamma=0.995
 gamma0.999|solver.gamma=0.999
-gamma0.95|solver.gamma=0.95
 alpha0.005|solver.alpha=0.005
-alpha0.02|solver.alpha=0.02
 alpha-exp|solver.alpha={schedule: exponential, start: 0.02, end: 0.002, over: 1}"
 GROUPS_[representation]="fine-state|solver.tiles.0.variables.T_c.intervals=50;solver.tiles.0.variables.T_m.intervals=30;solver.tiles.0.variables.T_amb.intervals=20;solver.tiles.1.variables.T_c.intervals=50
 action-separate|solver.tiles.0.variables={T_c: {min: 0, max: 50, intervals: 26}, $REST, $ACT_SEP};solver.tiles.1.variables={T_c: {min: 0, max: 50, intervals: 26}, $ACT_SEP}
 et-vent|solver.features={et: {sensor: et}};solver.tune={$TUNE_NO_TC};solver.tiles.1.variables={et: {min: 0, max: 50, intervals: 26}, $ACT}
 et-both|solver.features={et: {sensor: et}};solver.tune={$TUNE_NO_TC};solver.tiles.0.variables={et: {min: 0, max: 50, intervals: 26}, $REST, $ACT};solver.tiles.1.variables={et: {min: 0, max: 50, intervals: 26}, $ACT}
-init-1|solver.initial_weight=-1
-init-2|solver.initial_weight=-2"
+init-1|solver.initial_weight=-1"
 GROUPS_[budget]="episodes20k|solver.episodes=20000;solver.eval_every=1000
 episodes1M|solver.episodes=1000000;solver.eval_every=20000"
 ORDER=(exploration steps representation budget)
