@@ -119,7 +119,17 @@ solver:
     tiles.0.tilings: {choices: [5, 10, 20]}
     tiles.1.tilings: {choices: [10, 20, 40]}
     tiles.0.variables.T_c.intervals: {range: [13, 52], integer: true}
-    tiles.1.variables.T_c.intervals: {range: [13, 52], integer: true}
+    # What the second group tiles: the paper's cabin air temperature, or the equivalent temperature
+    # the comfort band is defined on (the et sensor's output, declared below as a feature);
+    # docs/rl-study.md measures the difference.
+    tiles.1.variables:
+      choices:
+        - "{T_c: {min: 0, max: 50, intervals: 26}, T_i: {min: 0, max: 60, intervals: 3}, v_i: {min: 1, max: 100, intervals: 3}, A_r: {min: 0, max: 1, intervals: 3}}"
+        - "{et: {min: 0, max: 50, intervals: 26}, T_i: {min: 0, max: 60, intervals: 3}, v_i: {min: 1, max: 100, intervals: 3}, A_r: {min: 0, max: 1, intervals: 3}}"
+  # The et sensor's output as a quantity a tiling may name (the paper's tiles do not: its training is
+  # unchanged; the search space above may choose it).
+  features:
+    et: {sensor: et}
   tiles:
     - name: all
       tilings: 10

@@ -27,7 +27,8 @@ double thread_cpu() {
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
-/// The value the problem file gives KEY of its solver section, as resolved (defaults included).
+/// The value the problem file gives KEY of its solver section, as resolved (defaults included): a
+/// scalar as written, a map or list as flow YAML (which a --set reads back as the same node).
 std::string current_value(const Problem& p, const std::string& key) {
   YAML::Node n = YAML::Clone(p.config().resolved["solver"]);
   std::size_t from = 0;
@@ -37,8 +38,11 @@ std::string current_value(const Problem& p, const std::string& key) {
     n = n.IsSequence() ? n[std::stoul(seg)] : n[seg];
     from = dot + 1;
   }
-  if (!n || !n.IsScalar()) throw Error(fmt::format("solver.tune.{}: the solver section has no value for it", key));
-  return n.Scalar();
+  if (!n) throw Error(fmt::format("solver.tune.{}: the solver section has no value for it", key));
+  if (n.IsScalar()) return n.Scalar();
+  YAML::Emitter flow;  // a map or list (e.g. a tiling group's variables, a choice among layouts), as one line
+  flow << YAML::Flow << n;
+  return flow.c_str();
 }
 
 std::vector<SearchPoint> draw_settings(const Problem& base, const LearnerTuneOptions& o) {

@@ -74,9 +74,17 @@ TEST(CompareTuned, TunedLearnerRowsParityCostsAndPairedDifferences) {
     EXPECT_EQ(used["episodes"].as<int>(), episodes()) << "rl@tuned trains at the full solver.episodes";
     for (const auto& kv : tuned) {
       const auto key = kv.first.as<std::string>();
-      if (key.find('.') != std::string::npos) continue;  // (tile keys are paths: checked by the loader)
+      if (key.find('.') != std::string::npos) continue;  // (tile keys are paths: below)
       EXPECT_EQ(used[key].as<std::string>(), kv.second.as<std::string>()) << key;
     }
+    // The second group's variables are a choice between layouts (T_c or the et feature): the
+    // chosen map, written as flow YAML in the tuned file, is what the training tiled.
+    std::set<std::string> chosen, tiled;
+    for (const auto& v : YAML::Load(tuned["tiles.1.variables"].as<std::string>()))
+      chosen.insert(v.first.as<std::string>());
+    for (const auto& v : used["tiles"][1]["variables"]) tiled.insert(v.first.as<std::string>());
+    EXPECT_EQ(chosen, tiled);
+    EXPECT_TRUE(chosen.count("T_c") || chosen.count("et"));
   }
 
   // --- tuning costs side by side -----------------------------------------------------------------
