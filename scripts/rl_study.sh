@@ -33,9 +33,15 @@ action-separate|solver.tiles.0.variables={T_c: {min: 0, max: 50, intervals: 26},
 et-vent|solver.features={et: {sensor: et}};solver.tune={$TUNE_NO_TC};solver.tiles.1.variables={et: {min: 0, max: 50, intervals: 26}, $ACT}
 et-both|solver.features={et: {sensor: et}};solver.tune={$TUNE_NO_TC};solver.tiles.0.variables={et: {min: 0, max: 50, intervals: 26}, $REST, $ACT};solver.tiles.1.variables={et: {min: 0, max: 50, intervals: 26}, $ACT}
 init-1|solver.initial_weight=-1"
+# Combinations of what helped alone (et in the second group, lambda 0.9, separate action tiles, less exploration).
+ET_VENT='solver.features={et: {sensor: et}};solver.tune={'"$TUNE_NO_TC"'};solver.tiles.1.variables={et: {min: 0, max: 50, intervals: 26}, '"$ACT"'}'
+ET_VENT_SEP='solver.features={et: {sensor: et}};solver.tune={'"$TUNE_NO_TC"'};solver.tiles.0.variables={T_c: {min: 0, max: 50, intervals: 26}, '"$REST, $ACT_SEP"'};solver.tiles.1.variables={et: {min: 0, max: 50, intervals: 26}, '"$ACT_SEP"'}'
+GROUPS_[combinations]="et-vent+lambda0.9|$ET_VENT;solver.lambda=0.9
+et-vent+lambda0.9+eps0.05|$ET_VENT;solver.lambda=0.9;solver.epsilon=0.05
+et-vent+lambda0.9+action-separate|$ET_VENT_SEP;solver.lambda=0.9"
 GROUPS_[budget]="episodes20k|solver.episodes=20000;solver.eval_every=1000
 episodes1M|solver.episodes=1000000;solver.eval_every=20000"
-ORDER=(exploration steps representation budget)
+ORDER=(representation exploration steps combinations budget)
 [ $# -gt 0 ] && ORDER=("$@")
 
 for g in "${ORDER[@]}"; do
