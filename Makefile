@@ -10,8 +10,10 @@ FUZZ_SECONDS ?= 180
 # (full debug info would double their build time on two cores).
 SAN_FLAGS ?= -O1 -g1 -DNDEBUG
 DEMO_OUT ?= results/paper
-# As many RL seeds as fit make demo's 10-minute budget on the 2-core machine: 10 took 576 s (REPRODUCTION.md).
-DEMO_SEEDS ?= 10
+# make demo's 10-minute budget on the 2-core machine (REPRODUCTION.md): 3 seeds of rl and of rl@tuned,
+# the learner's search up to 30,000 episodes (its trainings then use all 200,000), the budget-parity re-tunes.
+DEMO_SEEDS ?= 3
+DEMO_ARGS ?= --tune-episodes 30000
 
 DEB_PACKAGES := cmake make g++ pkg-config libeigen3-dev libnlopt-cxx-dev libboost-dev libboost-graph-dev \
   libyaml-cpp-dev libgtest-dev libgmock-dev libbenchmark-dev libfuzzylite-dev libcli11-dev libfmt-dev \
@@ -39,7 +41,7 @@ build: configure
 	cmake --build $(BUILD) -j $(JOBS)
 
 demo: build
-	./$(BUILD)/mdp compare examples/cabin/paper.yaml --out $(DEMO_OUT) --seeds $(DEMO_SEEDS)
+	./$(BUILD)/mdp compare examples/cabin/paper.yaml --out $(DEMO_OUT) --seeds $(DEMO_SEEDS) $(DEMO_ARGS)
 
 test: build
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)

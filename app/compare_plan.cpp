@@ -184,7 +184,7 @@ void plan_learner_tuning(ComparePlan& plan) {
   t.cost_file = o.out / "tuned" / "rl.cost.json";
   auto& so = t.options;
   so.seed = 1;
-  so.threads = plan.threads;
+  so.threads = std::max(1, plan.threads / 2);  // (in the pool, beside its other jobs)
   const long episodes = solver_episodes(*plan.problem);
   if (o.quick) {
     so.first_rung = 9;

@@ -3,8 +3,12 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
+#include <exception>
 #include <functional>
 #include <mutex>
+#include <optional>
+#include <thread>
 
 #include <fmt/format.h>
 
@@ -28,16 +32,18 @@ using ProgressFn = std::function<void(long done, long total)>;
 struct Job {
   std::string label;
   std::function<void(ProgressFn)> run;
+  std::vector<std::size_t> after = {};  ///< jobs of the same pool that must finish first
 };
 
 [[noreturn]] void interrupted() { throw Error("interrupted: rerun the same command to resume"); }
 
 /// Seed k's training of `l` (on `problem`) into its folder (skipped when done); what it cost goes
 /// to DIR/train_cost.json (this thread's CPU time: the training and its evaluations run on it).
-Job training(Context& ctx, const ComparePlan& plan, const LearnerEntry& l, std::shared_ptr<const Problem> problem,
-             int k) {
+/// `problem` is read when the job runs (rl@tuned's is loaded by the learner tuning job it waits for).
+Job training(Context& ctx, const ComparePlan& plan, const LearnerEntry& l,
+             const std::shared_ptr<const Problem>& problem, int k) {
   const auto dir = l.dirs[static_cast<std::size_t>(k)];
-  return {fmt::format("{}-seed{}", l.name, k + 1), [&ctx, &plan, problem, dir, k](ProgressFn progress) {
+  return {fmt::format("{}-seed{}", l.name, k + 1), [&ctx, &plan, &problem, dir, k](ProgressFn progress) {
             if (std::filesystem::exists(dir / "done")) return;
             rl::TrainOptions t;
             t.seed = static_cast<std::uint64_t>(k + 1);
@@ -86,29 +92,24 @@ Job tuning(Context& ctx, const ComparePlan& plan, const TuneEntry& e, long evals
           }};
 }
 
-/// The search over the learner's solver.tune space (skipped when its file exists). Its trainings
-/// run on the plan's threads beside the pool's other jobs; the file is written last, so it marks
-/// the search done.
-Job learner_tuning(Context& ctx, const ComparePlan& plan) {
+/// The search over the learner's solver.tune space on the training scenarios; writes its file last.
+void search_learner(Context& ctx, const ComparePlan& plan, const ProgressFn& progress) {
   const auto& lt = *plan.learner_tuning;
-  return {"rl@tune", [&ctx, &plan, &lt](ProgressFn progress) {
-            if (std::filesystem::exists(lt.file)) return;
-            auto o = lt.options;
-            o.stop = StopCondition(&ctx.stop);
-            const long total = optim::planned_trainings(o);
-            o.progress = [progress, total](long done, long, double) { progress(done, total); };
-            std::mutex load_mutex;  // (loading may load plugin libraries into the shared registry)
-            const optim::ProblemLoader load = [&](const std::vector<Override>& extra) {
-              std::vector<Override> ov = extra;  // (the first override of a key wins: the trial's)
-              for (const auto& s : plan.sets) ov.push_back(parse_override(s));
-              std::lock_guard lock(load_mutex);
-              return std::shared_ptr<const Problem>(Problem::load(plan.options.problem_file, ctx.registry, ov));
-            };
-            const auto r = optim::tune_learner(*plan.problem, load, o);
-            if (is_interrupted(r.status)) interrupted();
-            optim::write_learner_tune_cost(lt.cost_file, r);
-            optim::write_tuned_solver(lt.file, r, o);
-          }};
+  auto o = lt.options;
+  o.stop = StopCondition(&ctx.stop);
+  const long total = optim::planned_trainings(o);
+  o.progress = [progress, total](long done, long, double) { progress(done, total); };
+  std::mutex load_mutex;  // (loading may load plugin libraries into the shared registry)
+  const optim::ProblemLoader load = [&](const std::vector<Override>& extra) {
+    std::vector<Override> ov = extra;  // (the first override of a key wins: the trial's)
+    for (const auto& s : plan.sets) ov.push_back(parse_override(s));
+    std::lock_guard lock(load_mutex);
+    return std::shared_ptr<const Problem>(Problem::load(plan.options.problem_file, ctx.registry, ov));
+  };
+  const auto r = optim::tune_learner(*plan.problem, load, o);
+  if (is_interrupted(r.status)) interrupted();
+  optim::write_learner_tune_cost(lt.cost_file, r);
+  optim::write_tuned_solver(lt.file, r, o);
 }
 
 /// rl@tuned trains on the run seeds 1..n; the search trained each setting on its own derived seed.
@@ -119,6 +120,16 @@ void check_disjoint_seeds(const ComparePlan& plan) {
     for (int k = 1; k <= plan.options.seeds; ++k)
       if (optim::trial_seed(o, static_cast<std::size_t>(i)) == static_cast<std::uint64_t>(k))
         throw Error(fmt::format("rl@tuned: run seed {} is one the learner tuning trained setting {} on", k, i));
+}
+
+/// The learner's search (skipped when its file exists: the file is written last, so it marks the
+/// search done), then the problem with its settings into `tuned`, for the rl@tuned trainings.
+Job learner_tuning(Context& ctx, const ComparePlan& plan, std::shared_ptr<const Problem>& tuned) {
+  return {"rl@tune", [&ctx, &plan, &tuned](ProgressFn progress) {
+            if (!std::filesystem::exists(plan.learner_tuning->file)) search_learner(ctx, plan, progress);
+            tuned = load_tuned_learner(ctx, plan);
+            check_disjoint_seeds(plan);
+          }};
 }
 
 /// The `parity` best tuned controllers by their tuning objective (the training scenarios they were
@@ -150,23 +161,59 @@ std::vector<ParityEntry> plan_parity(const ComparePlan& plan) {
   return ranked;
 }
 
-/// Runs the jobs on the plan's threads with one progress bar (each job one unit, split by its own
-/// done/total). A job's exception ends the pool and propagates.
+/// Runs the jobs on `threads` workers with one progress bar (each job one unit, split by its own
+/// done/total). A worker takes the first job, in list order, whose `after` jobs have finished. A
+/// job's exception ends the pool (no new job starts) and is rethrown once every worker stopped.
 void run_pool(std::vector<Job>& jobs, int threads, Clock::time_point t0, const std::string& title) {
   std::vector<double> frac(jobs.size(), 0.0);
-  std::mutex mu;
+  std::vector<char> started(jobs.size(), 0), finished(jobs.size(), 0);
+  std::exception_ptr error;
+  std::mutex mu;  // guards all of the above and the bar
+  std::condition_variable changed;
   Progress bar(title, 1000);
-  parallel_for(jobs.size(), threads, [&](std::size_t i, int) {
-    jobs[i].run([&, i](long d, long n) {
-      std::lock_guard lock(mu);
-      frac[i] = n > 0 ? static_cast<double>(d) / static_cast<double>(n) : 0.0;
-      double s = 0;
-      for (double f : frac) s += f;
-      bar.update(static_cast<long>(1000 * s / static_cast<double>(jobs.size())), jobs[i].label);
-    });
-    std::lock_guard lock(mu);
-    frac[i] = 1.0;
-  });
+  const auto ready = [&](std::size_t i) {
+    return std::all_of(jobs[i].after.begin(), jobs[i].after.end(), [&](std::size_t d) { return finished[d] != 0; });
+  };
+  const auto next = [&](std::unique_lock<std::mutex>& lock) -> std::optional<std::size_t> {
+    for (;;) {
+      bool pending = false;
+      for (std::size_t i = 0; i < jobs.size() && !error; ++i)
+        if (!started[i]) {
+          pending = true;
+          if (ready(i)) return started[i] = 1, i;
+        }
+      if (error || !pending) return std::nullopt;
+      changed.wait(lock);
+    }
+  };
+  const auto work = [&] {
+    std::unique_lock lock(mu);
+    while (const auto i = next(lock)) {
+      lock.unlock();
+      std::exception_ptr failed;
+      try {
+        jobs[*i].run([&, k = *i](long d, long n) {
+          std::lock_guard guard(mu);
+          frac[k] = n > 0 ? static_cast<double>(d) / static_cast<double>(n) : 0.0;
+          double sum = 0;
+          for (double f : frac) sum += f;
+          bar.update(static_cast<long>(1000 * sum / static_cast<double>(jobs.size())), jobs[k].label);
+        });
+      } catch (...) {
+        failed = std::current_exception();
+      }
+      lock.lock();
+      finished[*i] = 1;
+      frac[*i] = 1.0;
+      if (failed && !error) error = failed;
+      changed.notify_all();
+    }
+  };
+  std::vector<std::thread> workers;
+  const auto n = std::min<std::size_t>(jobs.size(), static_cast<std::size_t>(std::max(1, threads)));
+  for (std::size_t w = 0; w < n; ++w) workers.emplace_back(work);
+  for (auto& w : workers) w.join();
+  if (error) std::rethrow_exception(error);
   bar.finish(fmt::format("{:.0f} s", seconds_since(t0)));
 }
 
@@ -187,32 +234,51 @@ OracleRun solve_oracle(const ComparePlan& plan) {
   return o;
 }
 
-/// rl@tuned's trainings and the budget-parity re-tunes: they need the learner tuning's result.
-void run_after_learner_tuning(Context& ctx, const ComparePlan& plan, RunOutputs& out) {
-  out.tuned_learner = load_tuned_learner(ctx, plan);
-  check_disjoint_seeds(plan);
-  out.parity = plan_parity(plan);
-  std::vector<Job> jobs;
-  for (const auto& l : plan.learners)
-    if (l.source == LearnerEntry::Source::tuned)
-      for (int k = 0; k < plan.options.seeds; ++k) jobs.push_back(training(ctx, plan, l, out.tuned_learner, k));
-  for (const auto& p : out.parity) jobs.push_back(tuning(ctx, plan, p.tune, p.evals, p.tune.controller + "@parity"));
-  run_pool(jobs, plan.threads, Clock::now(), "rl@tuned+parity");
+/// Budget parity's re-tune k, after the learner tuning and every controller tuning: the first of
+/// them to run ranks the controllers (plan_parity) for all.
+Job parity_tuning(Context& ctx, const ComparePlan& plan, std::size_t k, std::once_flag& once,
+                  std::vector<ParityEntry>& parity) {
+  return {fmt::format("parity-{}", k + 1), [&ctx, &plan, k, &once, &parity](ProgressFn progress) {
+            std::call_once(once, [&] { parity = plan_parity(plan); });
+            if (k >= parity.size()) return;
+            const auto& p = parity[k];
+            tuning(ctx, plan, p.tune, p.evals, p.tune.controller + "@parity").run(progress);
+          }};
 }
 
 }  // namespace
 
 RunOutputs run_plan(Context& ctx, const ComparePlan& plan) {
   const auto t0 = Clock::now();
+  RunOutputs out;
+  std::once_flag parity_once;
+  // One pool, in priority order: the learner tuning (rl@tuned's trainings and the parity re-tunes
+  // wait for it), the controller tunings (the parity re-tunes wait for them too), the re-tunes,
+  // then the trainings, which wait for nothing but the learner tuning.
   std::vector<Job> jobs;
-  if (plan.learner_tuning) jobs.push_back(learner_tuning(ctx, plan));  // first: rl@tuned waits for it
+  std::vector<std::size_t> first;  // what the parity re-tunes wait for
+  if (plan.learner_tuning) {
+    first.push_back(jobs.size());
+    jobs.push_back(learner_tuning(ctx, plan, out.tuned_learner));
+  }
+  for (const auto& e : plan.tunings) {
+    first.push_back(jobs.size());
+    jobs.push_back(tuning(ctx, plan, e, plan.tune_evals, e.controller + "@tune"));
+  }
+  const std::size_t parity = plan.learner_tuning ? std::min<std::size_t>(plan.parity, plan.tunings.size()) : 0;
+  for (std::size_t k = 0; k < parity; ++k) {
+    jobs.push_back(parity_tuning(ctx, plan, k, parity_once, out.parity));
+    jobs.back().after = first;
+  }
+  for (const auto& l : plan.learners)
+    for (int k = 0; l.source == LearnerEntry::Source::tuned && k < plan.options.seeds; ++k) {
+      jobs.push_back(training(ctx, plan, l, out.tuned_learner, k));
+      jobs.back().after = {0};  // (the learner tuning)
+    }
   for (const auto& l : plan.learners)
     if (l.trains && l.source == LearnerEntry::Source::trained)
       for (int k = 0; k < plan.options.seeds; ++k) jobs.push_back(training(ctx, plan, l, l.problem, k));
-  for (const auto& e : plan.tunings) jobs.push_back(tuning(ctx, plan, e, plan.tune_evals, e.controller + "@tune"));
   run_pool(jobs, plan.threads, t0, "train+tune");
-  RunOutputs out;
-  if (plan.learner_tuning) run_after_learner_tuning(ctx, plan, out);
   out.train_seconds = seconds_since(t0);
   if (plan.oracle) out.oracle = solve_oracle(plan);
   return out;
