@@ -11,9 +11,9 @@ FUZZ_SECONDS ?= 180
 SAN_FLAGS ?= -O1 -g1 -DNDEBUG
 DEMO_OUT ?= results/paper
 # make demo's 10-minute budget on the 2-core machine (REPRODUCTION.md): 3 seeds of rl and of rl@tuned,
-# the learner's search up to 30,000 episodes (its trainings then use all 200,000), the budget-parity re-tunes.
+# the learner's search up to 20,000 episodes (its trainings then use all 200,000), the budget-parity re-tunes.
 DEMO_SEEDS ?= 3
-DEMO_ARGS ?= --tune-episodes 30000
+DEMO_ARGS ?= --tune-episodes 20000
 
 DEB_PACKAGES := cmake make g++ pkg-config libeigen3-dev libnlopt-cxx-dev libboost-dev libboost-graph-dev \
   libyaml-cpp-dev libgtest-dev libgmock-dev libbenchmark-dev libfuzzylite-dev libcli11-dev libfmt-dev \
