@@ -33,14 +33,15 @@ action-separate|solver.tiles.0.variables={T_c: {min: 0, max: 50, intervals: 26},
 et-vent|solver.features={et: {sensor: et}};solver.tune={$TUNE_NO_TC};solver.tiles.1.variables={et: {min: 0, max: 50, intervals: 26}, $ACT}
 et-both|solver.features={et: {sensor: et}};solver.tune={$TUNE_NO_TC};solver.tiles.0.variables={et: {min: 0, max: 50, intervals: 26}, $REST, $ACT};solver.tiles.1.variables={et: {min: 0, max: 50, intervals: 26}, $ACT}
 init-1|solver.initial_weight=-1"
-# Combinations of what helped alone (et in the second group, lambda 0.9, separate action tiles, less exploration).
+# Combinations of what helped alone (et in the second group, lambda 0.8, separate action tiles, less exploration).
 ET_VENT='solver.features={et: {sensor: et}};solver.tune={'"$TUNE_NO_TC"'};solver.tiles.1.variables={et: {min: 0, max: 50, intervals: 26}, '"$ACT"'}'
 ET_VENT_SEP='solver.features={et: {sensor: et}};solver.tune={'"$TUNE_NO_TC"'};solver.tiles.0.variables={T_c: {min: 0, max: 50, intervals: 26}, '"$REST, $ACT_SEP"'};solver.tiles.1.variables={et: {min: 0, max: 50, intervals: 26}, '"$ACT_SEP"'}'
-GROUPS_[combinations]="et-vent+lambda0.9|$ET_VENT;solver.lambda=0.9
-et-vent+lambda0.9+eps0.05|$ET_VENT;solver.lambda=0.9;solver.epsilon=0.05
-et-vent+lambda0.9+action-separate|$ET_VENT_SEP;solver.lambda=0.9"
-GROUPS_[budget]="episodes20k|solver.episodes=20000;solver.eval_every=1000
-episodes1M|solver.episodes=1000000;solver.eval_every=20000"
+GROUPS_[combinations]="et-vent+lambda0.8|$ET_VENT;solver.lambda=0.8
+et-vent+lambda0.8+eps0.05|$ET_VENT;solver.lambda=0.8;solver.epsilon=0.05
+et-vent+lambda0.8+action-separate|$ET_VENT_SEP;solver.lambda=0.8"
+GROUPS_[budget]="episodes20k|solver.episodes=20000;solver.eval_every=1000"
+# Five times the paper's budget: about 1,000 CPU seconds per seed on the 2-core machine (not yet run).
+GROUPS_[budget-1M]="episodes1M|solver.episodes=1000000;solver.eval_every=20000"
 ORDER=(representation exploration steps combinations budget)
 [ $# -gt 0 ] && ORDER=("$@")
 

@@ -86,7 +86,8 @@ TEST(NoAllocation, DerivedFeaturesAndGroupScales) {
           while (t.compare(e, 4, "    ") == 0) e = t.find('\n', e) + 1;
           t.erase(a + 1, e - a - 1);
         }
-        t.replace(t.find("  tiles:\n"), 9,
+        const std::string own = "  features:\n    et: {sensor: et}\n  tiles:\n";  // (the file's: replaced)
+        t.replace(t.find(own), own.size(),
                   "  features:\n    dT: {expr: \"T_c - T_m\"}\n    et: {sensor: et}\n  tiles:\n"
                   "    - {tilings: 4, alpha_scale: 0.5, variables: {dT: {min: -20, max: 20, intervals: 8}, "
                   "et: {min: 0, max: 50, intervals: 10}, T_i: {intervals: 3}}}\n");

@@ -349,7 +349,8 @@ TEST(DerivedFeatures, SensorFeatureIsTheSensorsOutput) {
   }
 }
 
-const std::string paper_tiles = "  tiles:\n";
+// (paper.yaml declares the et feature for its search space: the edits replace that declaration)
+const std::string paper_tiles = "  features:\n    et: {sensor: et}\n  tiles:\n";
 const std::string paper_features =
     "  features:\n"
     "    dT: {expr: \"T_c - T_m\"}\n"
