@@ -88,7 +88,7 @@ void learning_curve(const ComparePlan& plan, const std::filesystem::path& plots)
     if (tseeds > 0)
       body += fmt::format(
           ", 'learning_curve_tuned.dat' using 1:{} with lines lw 2.5 lc rgb '#e6550d' title "
-          "'rl@tuned (mean of {} seeds)'",
+          "'rl@tuned (mean of {} seeds)' noenhanced",
           2 + static_cast<int>(pi) * (tseeds + 3) + tseeds, tseeds);
     body += "\n";
     body += "unset arrow\nunset label\n";
