@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <memory>
 #include <sstream>
 #include <stdexcept>
@@ -84,6 +85,23 @@ inline std::vector<std::string> split(const std::string& s, char sep) {
 inline std::string trim(const std::string& s) {
   const auto a = s.find_first_not_of(' '), b = s.find_last_not_of(' ');
   return a == std::string::npos ? std::string() : s.substr(a, b - a + 1);
+}
+
+/// scenarios.csv's `figure` column per row, in scenario order.
+inline std::map<std::string, std::vector<double>> per_scenario(const std::filesystem::path& csv,
+                                                               const std::string& figure) {
+  std::istringstream in(slurp(csv));
+  std::string line;
+  std::getline(in, line);
+  const auto head = split(line, ',');
+  const auto col = static_cast<std::size_t>(std::find(head.begin(), head.end(), figure) - head.begin());
+  std::map<std::string, std::vector<double>> out;
+  while (std::getline(in, line))
+    if (!line.empty()) {
+      const auto cells = split(line, ',');
+      out[cells[0]].push_back(std::stod(cells.at(col)));
+    }
+  return out;
 }
 
 using mdp::test::TempDir;  // tests/common/temp_dir.hpp

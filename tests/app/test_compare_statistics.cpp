@@ -26,22 +26,6 @@ std::string mc_args(const std::filesystem::path& out, int threads = 2) {
       quote(source_dir() / "examples/mountaincar/mountaincar.yaml"), quote(out), threads, sanitized() ? 20 : 100);
 }
 
-/// scenarios.csv's `figure` column per row, in scenario order.
-std::map<std::string, std::vector<double>> per_scenario(const std::filesystem::path& csv, const std::string& figure) {
-  std::istringstream in(slurp(csv));
-  std::string line;
-  std::getline(in, line);
-  const auto head = split(line, ',');
-  const auto col = static_cast<std::size_t>(std::find(head.begin(), head.end(), figure) - head.begin());
-  std::map<std::string, std::vector<double>> out;
-  while (std::getline(in, line))
-    if (!line.empty()) {
-      const auto cells = split(line, ',');
-      out[cells[0]].push_back(std::stod(cells.at(col)));
-    }
-  return out;
-}
-
 /// The interquartile mean as scipy.stats.trim_mean(x, 0.25) defines it, written out here.
 double trimmed_mean(std::vector<double> x) {
   std::sort(x.begin(), x.end());

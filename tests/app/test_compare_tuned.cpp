@@ -30,22 +30,6 @@ std::string tuned_args(const std::filesystem::path& out, const std::string& extr
       quote(cabin_file()), quote(out), episodes(), extra);
 }
 
-/// scenarios.csv's `figure` column per row, in scenario order.
-std::map<std::string, std::vector<double>> per_scenario(const std::filesystem::path& csv, const std::string& figure) {
-  std::istringstream in(slurp(csv));
-  std::string line;
-  std::getline(in, line);
-  const auto head = split(line, ',');
-  const auto col = static_cast<std::size_t>(std::find(head.begin(), head.end(), figure) - head.begin());
-  std::map<std::string, std::vector<double>> out;
-  while (std::getline(in, line))
-    if (!line.empty()) {
-      const auto cells = split(line, ',');
-      out[cells[0]].push_back(std::stod(cells.at(col)));
-    }
-  return out;
-}
-
 TEST(CompareTuned, TunedLearnerRowsParityCostsAndPairedDifferences) {
   TempDir tmp("tuned");
   const auto out = tmp / "out";

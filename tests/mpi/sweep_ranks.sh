@@ -4,16 +4,8 @@
 # sweep.json, sweep.csv and table.md byte for byte, then checks resuming after a lost job.
 set -u
 MDP=$1 SRC=$2 WORK=$3 MPIRUN=${4:-}
-[ -n "$MPIRUN" ] || MPIRUN=$(command -v mpirun || true)
-if [ -n "${MDP_SANITIZED:-}" ]; then echo "skip: sanitizer build (MDP_SANITIZED)"; exit 77; fi
-if [ -z "$MPIRUN" ] || [ ! -x "$MPIRUN" ]; then echo "skip: no mpirun"; exit 77; fi
-# Shared memory and loopback only, as root, more ranks than cores allowed.
-MPI="$MPIRUN --allow-run-as-root --oversubscribe --mca btl self,vader --mca oob_tcp_if_include lo \
-  --mca btl_vader_single_copy_mechanism none"
-if ! $MPI -np 2 true >/dev/null 2>&1; then echo "skip: mpirun cannot start two ranks here"; exit 77; fi
-rm -rf "$WORK" && mkdir -p "$WORK" || exit 1
+. "$(dirname "$0")/mpi_env.sh"
 ARGS="sweep $SRC/examples/mountaincar/mountaincar.yaml --grid solver.lambda=0.9,0.95 --seeds 2 --set solver.episodes=50"
-fail() { echo "FAIL: $*"; exit 1; }
 same() {  # same DIR_A DIR_B: the rank-independent outputs are identical
   for f in sweep.json sweep.csv table.md; do
     cmp "$1/$f" "$2/$f" || fail "$2/$f differs from $1/$f"

@@ -5,16 +5,9 @@
 # the same cost accounting apart from times; `--controller` is refused under mpirun.
 set -u
 MDP=$1 SRC=$2 WORK=$3 MPIRUN=${4:-}
-[ -n "$MPIRUN" ] || MPIRUN=$(command -v mpirun || true)
-if [ -n "${MDP_SANITIZED:-}" ]; then echo "skip: sanitizer build (MDP_SANITIZED)"; exit 77; fi
-if [ -z "$MPIRUN" ] || [ ! -x "$MPIRUN" ]; then echo "skip: no mpirun"; exit 77; fi
-MPI="$MPIRUN --allow-run-as-root --oversubscribe --mca btl self,vader --mca oob_tcp_if_include lo \
-  --mca btl_vader_single_copy_mechanism none"
-if ! $MPI -np 2 true >/dev/null 2>&1; then echo "skip: mpirun cannot start two ranks here"; exit 77; fi
-rm -rf "$WORK" && mkdir -p "$WORK" || exit 1
+. "$(dirname "$0")/mpi_env.sh"
 ARGS="tune $SRC/examples/cabin/paper.yaml --solver sarsa-lambda --episodes 45 --first-rung 9 --rungs 3 \
   --train-scenarios 4 --set scenarios.train.count=4 --set scenarios.test.count=2 --quiet"
-fail() { echo "FAIL: $*"; exit 1; }
 steps() { grep -o '"env_steps": [0-9]*' "$1"; }
 $MDP $ARGS --threads 2 --out "$WORK/plain.yaml" >"$WORK/plain.log" 2>&1 || { cat "$WORK/plain.log"; fail "plain run"; }
 grep -q "^  - {rung: 2," "$WORK/plain.yaml" || fail "plain: no third rung in the tuned file"
