@@ -4,6 +4,7 @@
 #include "mdp/classic/register.hpp"
 #include "mdp/controllers/register.hpp"
 #include "mdp/dp/oracle.hpp"
+#include "mdp/mpc/register.hpp"
 #include "mdp/optim/register.hpp"
 #include "mdp/rl/register.hpp"
 
@@ -16,6 +17,7 @@ void register_all_plugins(Registry& registry) {
   rl::register_plugins(registry);
   controllers::register_plugins(registry);
   dp::register_plugins(registry);
+  mpc::register_plugins(registry);
   optim::register_plugins(registry);
 }
 

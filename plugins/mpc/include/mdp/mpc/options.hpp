@@ -1,0 +1,38 @@
+#pragma once
+// The `mpc` controller's settings, read strictly from its YAML section (docs/mpc.md).
+#include <optional>
+#include <string>
+
+#include "mdp/config.hpp"
+#include "mdp/problem.hpp"
+
+namespace mdp::mpc {
+
+/// Bounds of the tunable integers (also the YAML ranges); buffers are sized for these at most.
+inline constexpr int kMaxHorizon = 200;
+inline constexpr int kMaxBlock = 50;
+
+struct MpcOptions {
+  enum class Method {
+    exact,       ///< depth-first search over every held-action sequence (branch-and-bound with a bound)
+    relaxation,  ///< NLopt over continuous per-block action values, rounded to the listed values
+  };
+  int horizon = 20;         ///< look-ahead in steps (clipped to the steps left in the episode)
+  int block = 10;           ///< steps each decision's action is held (move blocking)
+  bool discounted = false;  ///< false: the undiscounted return (the KPI); true: problem.discount()
+  int terminal_hold = 0;    ///< `terminal: {hold: N}`: the leaf's last action held N more steps
+  /// `step_reward_bound`: an upper bound on one step's reward; enables branch-and-bound.
+  std::optional<double> step_reward_bound;
+  Method method = Method::exact;
+  std::string algorithm = "sbplx";  ///< relaxation: NLopt derivative-free algorithm
+  int max_evaluations = 300;        ///< relaxation: objective evaluations per decision
+};
+
+/// Reads an `mpc` controller section. Throws ConfigError (FILE:LINE:COL) on bad input, e.g. a
+/// block longer than the horizon. The caller (the registry) finish()es `node`.
+MpcOptions read_options(const Problem& problem, const ConfigNode& node);
+
+/// Number of decisions (held blocks) over `horizon` steps: ceil(horizon / block).
+inline int decision_count(int horizon, int block) { return horizon <= 0 ? 0 : (horizon + block - 1) / block; }
+
+}  // namespace mdp::mpc

@@ -1,0 +1,65 @@
+#pragma once
+// The exact optimiser: depth-first search over the move-blocked tree of held actions, stepping the
+// problem itself (Problem::step, so absorption and penalties are the evaluator's). The state after
+// each block is stepped once per prefix (one Episode per depth); with an upper bound on one step's
+// reward, subtrees that cannot beat the best sequence found are pruned (branch-and-bound).
+#include <cstddef>
+#include <optional>
+#include <span>
+#include <vector>
+
+#include "mdp/problem.hpp"
+
+namespace mdp::mpc {
+
+/// One planning problem: from a state, `blocks` held actions, then a tail holding the last one.
+struct PlanSpec {
+  std::span<const int> blocks;  ///< steps per decision (each >= 1)
+  int tail = 0;                 ///< steps the leaf's last action is held after the blocks
+  double gamma = 1.0;           ///< per-step discount (1: the undiscounted sum)
+  std::optional<double> step_reward_bound;
+};
+
+class TreeSearch {
+ public:
+  /// Buffers for up to `max_decisions` decisions; the Problem must outlive the search.
+  TreeSearch(const Problem& problem, int max_decisions);
+  /// Resizes the buffers (not on the hot path: call from set_parameters).
+  void reserve(int max_decisions);
+
+  /// Optimises from `root` (an episode already at the start state). Returns the best sequence's
+  /// value; best() holds the sequence (ties: lexicographically lowest action indices). `hint`, a
+  /// previous plan, is tried first (it only orders the search; the result does not depend on it).
+  /// Allocates nothing.
+  double search(const Episode& root, const PlanSpec& spec, std::span<const std::size_t> hint);
+
+  std::span<const std::size_t> best() const { return {best_.data(), decisions_}; }
+  /// Blocks stepped in the last search (each costs its length in model steps), for benchmarks.
+  long blocks_stepped() const { return blocks_stepped_; }
+
+ private:
+  void descend(int depth);
+  void leaf(int depth);
+  /// Steps episode `depth + 1` from `depth` holding `a` for the block; returns the block's reward.
+  double step_block(int depth, std::size_t a);
+  bool prunable(int depth) const;
+  bool better(double value) const;
+
+  const Problem* problem_;
+  std::vector<Episode> episodes_;     ///< [d]: the state at the start of decision d
+  std::vector<double> value_;         ///< [d]: discounted reward collected before decision d
+  std::vector<double> discount_at_;   ///< [d]: gamma^(steps before decision d)
+  std::vector<double> future_bound_;  ///< [d]: bound on the reward from decision d on
+  std::vector<std::size_t> sequence_, best_;
+  std::span<const int> blocks_;
+  std::span<const std::size_t> hint_;
+  std::size_t decisions_ = 0;
+  int tail_ = 0;
+  double gamma_ = 1.0;
+  bool bounded_ = false;
+  double best_value_ = 0.0;
+  bool have_best_ = false;
+  long blocks_stepped_ = 0;
+};
+
+}  // namespace mdp::mpc

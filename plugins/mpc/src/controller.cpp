@@ -1,0 +1,82 @@
+#include "mdp/mpc/controller.hpp"
+
+#include <algorithm>
+
+namespace mdp::mpc {
+
+MpcController::MpcController(const Problem& problem, const MpcOptions& options)
+    : problem_(&problem),
+      options_(options),
+      search_(problem, decision_count(options.horizon, options.block)),
+      relaxation_(problem, options.algorithm, options.max_evaluations, decision_count(options.horizon, options.block)),
+      root_(problem.make_episode(problem.solver_seed())),
+      last_(problem.initial_action_index()) {
+  params_.add({"horizon", static_cast<double>(options.horizon), 1, kMaxHorizon, true, "look-ahead in control steps"});
+  params_.add({"block", static_cast<double>(options.block), 1, kMaxBlock, true, "steps each planned action is held"});
+  apply_parameters();
+}
+
+void MpcController::set_parameters(std::span<const double> values) {
+  params_.assign(values);
+  apply_parameters();
+}
+
+// Sizes every buffer for the new (H, B), so act() never allocates.
+void MpcController::apply_parameters() {
+  options_.horizon = static_cast<int>(params_.value(0));
+  options_.block = std::min(static_cast<int>(params_.value(1)), options_.horizon);
+  const int decisions = decision_count(options_.horizon, options_.block);
+  search_.reserve(decisions);
+  relaxation_.reserve(decisions);
+  const auto n = static_cast<std::size_t>(decisions);
+  blocks_.resize(n);
+  plan_.resize(n);
+  hint_.resize(n);
+  plan_size_ = std::min(plan_size_, n);
+}
+
+void MpcController::reset() {
+  plan_size_ = 0;
+  last_ = problem_->initial_action_index();
+}
+
+std::size_t MpcController::split(int steps) {
+  const std::size_t n = static_cast<std::size_t>(decision_count(steps, options_.block));
+  for (std::size_t d = 0; d < n; ++d)
+    blocks_[d] = std::min(options_.block, steps - static_cast<int>(d) * options_.block);  // the last one shorter
+  return n;
+}
+
+std::size_t MpcController::act(const Observation& obs) {
+  const Problem& p = *problem_;
+  const int left = p.horizon() - obs.step;
+  const int steps = std::min(options_.horizon, left);
+  // Past the horizon, or in an absorbed (illegal) state, every action is worth the same: keep the last.
+  if (steps <= 0 || !p.state_space().contains(obs.state)) return last_;
+  p.reset(root_, obs.state);
+  if (root_.terminated) return last_;
+  root_.rng.reseed(p.solver_seed());  // the same plan for the same state, whatever came before
+  const std::size_t n = split(steps);
+  const PlanSpec spec{std::span<const int>(blocks_.data(), n), std::min(options_.terminal_hold, left - steps),
+                      options_.discounted ? p.discount() : 1.0, options_.step_reward_bound};
+  std::copy_n(plan_.begin(), plan_size_, hint_.begin());
+  const std::span<const std::size_t> hint(hint_.data(), plan_size_);
+  std::span<const std::size_t> best;
+  if (options_.method == MpcOptions::Method::relaxation) {
+    last_value_ = relaxation_.search(root_, spec, hint);
+    best = relaxation_.best();
+  } else {
+    last_value_ = search_.search(root_, spec, hint);
+    best = search_.best();
+  }
+  std::copy(best.begin(), best.end(), plan_.begin());
+  plan_size_ = n;
+  last_ = plan_[0];
+  return last_;
+}
+
+std::unique_ptr<Controller> make_mpc(const Problem& problem, const ConfigNode& node) {
+  return std::make_unique<MpcController>(problem, read_options(problem, node));
+}
+
+}  // namespace mdp::mpc

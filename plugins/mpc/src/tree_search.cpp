@@ -1,0 +1,119 @@
+#include "mdp/mpc/tree_search.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace mdp::mpc {
+
+TreeSearch::TreeSearch(const Problem& problem, int max_decisions) : problem_(&problem) { reserve(max_decisions); }
+
+void TreeSearch::reserve(int max_decisions) {
+  const auto n = static_cast<std::size_t>(std::max(1, max_decisions));
+  // Every Episode comes from make_episode, so copy-assigning one to another never allocates.
+  while (episodes_.size() < n + 1) episodes_.push_back(problem_->make_episode(problem_->solver_seed()));
+  value_.resize(n + 1);
+  discount_at_.resize(n + 1);
+  future_bound_.resize(n + 1);
+  sequence_.resize(n);
+  best_.resize(n);
+}
+
+double TreeSearch::search(const Episode& root, const PlanSpec& spec, std::span<const std::size_t> hint) {
+  decisions_ = spec.blocks.size();
+  blocks_ = spec.blocks;
+  hint_ = hint;
+  tail_ = spec.tail;
+  gamma_ = spec.gamma;
+  bounded_ = spec.step_reward_bound.has_value();
+  have_best_ = false;
+  blocks_stepped_ = 0;
+  if (decisions_ == 0 || decisions_ > sequence_.size()) return 0.0;
+
+  // Discount at each decision, multiplied step by step exactly as step_block() does.
+  discount_at_[0] = 1.0;
+  int total = tail_;
+  for (std::size_t d = 0; d < decisions_; ++d) {
+    double g = discount_at_[d];
+    for (int j = 0; j < blocks_[d]; ++j) g *= gamma_;
+    discount_at_[d + 1] = g;
+    total += blocks_[d];
+  }
+  if (bounded_) {
+    // A terminated episode earns 0 per remaining step, so the per-step bound is at least 0.
+    const double u = std::max(*spec.step_reward_bound, 0.0);
+    int start = 0;
+    for (std::size_t d = 0; d <= decisions_; ++d) {
+      const int left = total - start;
+      future_bound_[d] =
+          gamma_ == 1.0 ? u * left : u * discount_at_[d] * (1.0 - std::pow(gamma_, left)) / (1.0 - gamma_);
+      if (d < decisions_) start += blocks_[d];
+    }
+  }
+  episodes_[0] = root;
+  value_[0] = 0.0;
+  descend(0);
+  return best_value_;
+}
+
+void TreeSearch::descend(int depth) {
+  const auto d = static_cast<std::size_t>(depth);
+  if (d == decisions_ || episodes_[d].terminated) {
+    std::fill(sequence_.begin() + depth, sequence_.begin() + static_cast<std::ptrdiff_t>(decisions_), 0);
+    leaf(depth);
+    return;
+  }
+  // An absorbed state pays the penalty whatever is done: only the lowest index (the tie rule).
+  const std::size_t count = episodes_[d].absorbed ? 1 : problem_->actions().size();
+  const bool hinted = d < hint_.size() && hint_[d] < count;
+  const std::size_t first = hinted ? hint_[d] : 0;
+  for (std::size_t i = 0; i < count; ++i) {
+    // The hint first, then every other action in index order.
+    const std::size_t a = i == 0 ? first : (hinted && i <= first ? i - 1 : i);
+    sequence_[d] = a;
+    value_[d + 1] = value_[d] + step_block(depth, a);
+    if (d + 1 < decisions_ && prunable(depth + 1)) continue;
+    descend(depth + 1);
+  }
+}
+
+void TreeSearch::leaf(int depth) {
+  const auto d = static_cast<std::size_t>(depth);
+  double v = value_[d];
+  if (d == decisions_ && tail_ > 0 && !episodes_[d].terminated) {
+    if (prunable(depth)) return;
+    Episode& e = episodes_[d];
+    const std::size_t a = sequence_[decisions_ - 1];
+    double g = discount_at_[d];
+    for (int j = 0; j < tail_ && !e.terminated; ++j, g *= gamma_) v += g * problem_->step(e, a).reward;
+  }
+  if (!better(v)) return;
+  std::copy(sequence_.begin(), sequence_.begin() + static_cast<std::ptrdiff_t>(decisions_), best_.begin());
+  best_value_ = v;
+  have_best_ = true;
+}
+
+double TreeSearch::step_block(int depth, std::size_t a) {
+  const auto d = static_cast<std::size_t>(depth);
+  Episode& next = episodes_[d + 1];
+  next = episodes_[d];
+  double r = 0.0, g = discount_at_[d];
+  for (int j = 0; j < blocks_[d] && !next.terminated; ++j, g *= gamma_) r += g * problem_->step(next, a).reward;
+  ++blocks_stepped_;
+  return r;
+}
+
+bool TreeSearch::prunable(int depth) const {
+  if (!bounded_ || !have_best_) return false;
+  // Strictly worse only (with a rounding margin), so a tied sequence with lower indices survives.
+  const double slack = 1e-9 * (1.0 + std::abs(best_value_));
+  return value_[static_cast<std::size_t>(depth)] + future_bound_[static_cast<std::size_t>(depth)] < best_value_ - slack;
+}
+
+bool TreeSearch::better(double value) const {
+  if (!have_best_ || value > best_value_) return true;
+  if (value < best_value_) return false;
+  return std::lexicographical_compare(sequence_.begin(), sequence_.begin() + static_cast<std::ptrdiff_t>(decisions_),
+                                      best_.begin(), best_.begin() + static_cast<std::ptrdiff_t>(decisions_));
+}
+
+}  // namespace mdp::mpc

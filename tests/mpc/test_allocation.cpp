@@ -1,0 +1,63 @@
+// act() allocates nothing: a whole cabin episode under a counting operator new, also after
+// set_parameters and in a clone.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include "mpc_fixture.hpp"
+
+namespace {
+std::atomic<long> g_allocations{0};
+}  // namespace
+
+void* operator new(std::size_t n) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+// Our operator new above allocates with malloc, so free is the matching release; GCC cannot see
+// through the replacement and warns (-Wmismatched-new-delete) when it inlines a delete.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#pragma GCC diagnostic pop
+
+namespace mdp::mpc {
+namespace {
+
+long allocations_over_episode(const Problem& p, Controller& c, int steps) {
+  Episode ep = p.make_episode(1);
+  p.reset(ep, p.train_scenarios()[0]);
+  c.reset();
+  const long before = g_allocations.load();
+  for (int t = 0; t < steps; ++t) {
+    const auto a = c.act(p.observe(ep));
+    p.step(ep, a);
+  }
+  return g_allocations.load() - before;
+}
+
+TEST(HotPath, ActAllocatesNothing) {
+  testing::Fixture f;
+  auto p = f.cabin({"controllers.m.type=mpc", "controllers.m.horizon=6", "controllers.m.block=3",
+                    "controllers.m.step_reward_bound=0", "controllers.m.terminal.hold=4"});
+  auto c = p->make_named_controller("m");
+  EXPECT_EQ(allocations_over_episode(*p, *c, 20), 0);
+  c->set_parameters(std::vector<double>{8, 4});
+  EXPECT_EQ(allocations_over_episode(*p, *c, 20), 0);
+  auto copy = c->clone();
+  EXPECT_EQ(allocations_over_episode(*p, *copy, 20), 0);
+}
+
+TEST(HotPath, ActAtTheEpisodesEndAllocatesNothing) {
+  testing::Fixture f;
+  auto p = f.tiny("type: mpc, horizon: 5, block: 2, terminal: {hold: 3}", 0.37, 9);
+  auto c = p->make_named_controller("mpc");
+  EXPECT_EQ(allocations_over_episode(*p, *c, p->horizon()), 0);
+}
+
+}  // namespace
+}  // namespace mdp::mpc
