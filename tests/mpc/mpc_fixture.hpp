@@ -27,11 +27,20 @@ struct Fixture {
         dp::testing::tiny_yaml(gain, horizon, penalty) + "controllers:\n  mpc: {" + controller + "}\n", "tiny.yaml",
         *registry);
   }
-  /// examples/cabin/paper.yaml with the controller section set by overrides.
+  /// examples/cabin/paper.yaml with one more controller, `m: {type: mpc}`, its keys set by
+  /// overrides (`controllers.m.horizon=6`).
   std::shared_ptr<const Problem> cabin(const std::vector<std::string>& sets) {
     std::vector<Override> ov;
     for (const auto& s : sets) ov.push_back(parse_override(s));
-    return Problem::load(example("cabin/paper.yaml"), *registry, std::move(ov));
+    std::ifstream in(example("cabin/paper.yaml"));
+    std::stringstream text;
+    text << in.rdbuf();
+    std::string yaml = text.str();
+    const std::string section = "\ncontrollers:\n";
+    const auto at = yaml.find(section);
+    if (at == std::string::npos) throw Error("paper.yaml has no controllers section");
+    yaml.insert(at + section.size(), "  m: {type: mpc}\n");
+    return Problem::load_string(yaml, "paper.yaml", *registry, std::move(ov), example("cabin"));
   }
 };
 
@@ -42,19 +51,6 @@ inline std::unique_ptr<MpcController> controller(const Problem& p, const std::st
   c.release();
   return std::unique_ptr<MpcController>(m);
 }
-
-/// Observation of a fresh episode at x0, at step `t`.
-struct Start {
-  Episode ep;
-  Start(const Problem& p, std::span<const double> x0, int t = 0) : ep(p.make_episode(1)) {
-    p.reset(ep, x0);
-    ep.t = t;
-  }
-  Observation observe(const Problem& p) {
-    auto o = p.observe(ep);
-    return o;
-  }
-};
 
 /// The closed-loop return of `c` from x0 over the whole episode.
 inline double rollout(const Problem& p, Controller& c, std::span<const double> x0) {

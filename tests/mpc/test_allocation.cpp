@@ -40,10 +40,10 @@ long allocations_over_episode(const Problem& p, Controller& c, int steps) {
   return g_allocations.load() - before;
 }
 
-TEST(HotPath, ActAllocatesNothing) {
+TEST(MpcHotPath, ActAllocatesNothing) {
   testing::Fixture f;
-  auto p = f.cabin({"controllers.m.type=mpc", "controllers.m.horizon=6", "controllers.m.block=3",
-                    "controllers.m.step_reward_bound=0", "controllers.m.terminal.hold=4"});
+  auto p = f.cabin({"controllers.m.horizon=6", "controllers.m.block=3", "controllers.m.step_reward_bound=0",
+                    "controllers.m.terminal.hold=4"});
   auto c = p->make_named_controller("m");
   EXPECT_EQ(allocations_over_episode(*p, *c, 20), 0);
   c->set_parameters(std::vector<double>{8, 4});
@@ -52,7 +52,7 @@ TEST(HotPath, ActAllocatesNothing) {
   EXPECT_EQ(allocations_over_episode(*p, *copy, 20), 0);
 }
 
-TEST(HotPath, ActAtTheEpisodesEndAllocatesNothing) {
+TEST(MpcHotPath, ActAtTheEpisodesEndAllocatesNothing) {
   testing::Fixture f;
   auto p = f.tiny("type: mpc, horizon: 5, block: 2, terminal: {hold: 3}", 0.37, 9);
   auto c = p->make_named_controller("mpc");

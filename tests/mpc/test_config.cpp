@@ -28,23 +28,23 @@ void expect_error(const std::string& section, const std::string& key, const std:
   EXPECT_NE(what.find(words), std::string::npos);
 }
 
-TEST(Config, BlockLongerThanHorizon) {
+TEST(MpcConfig, BlockLongerThanHorizon) {
   expect_error("type: mpc, horizon: 5, block: 6", "controllers.mpc.block", "longer than the horizon");
 }
 
-TEST(Config, HorizonMustBePositive) {
+TEST(MpcConfig, HorizonMustBePositive) {
   expect_error("type: mpc, horizon: 0", "controllers.mpc.horizon", "");
   expect_error("type: mpc, horizon: -3, block: 1", "controllers.mpc.horizon", "");
   expect_error("type: mpc, horizon: 2.5", "controllers.mpc.horizon", "");
 }
 
-TEST(Config, UnknownKeys) {
+TEST(MpcConfig, UnknownKeys) {
   expect_error("type: mpc, horizn: 5", "horizn", "");
   expect_error("type: mpc, terminal: {hodl: 3}", "hodl", "");
   expect_error("type: mpc, method: relaxation, relaxation: {algo: sbplx}", "algo", "");
 }
 
-TEST(Config, BadValues) {
+TEST(MpcConfig, BadValues) {
   expect_error("type: mpc, method: annealing", "controllers.mpc.method", "");
   expect_error("type: mpc, block: 0", "controllers.mpc.block", "");
   expect_error("type: mpc, terminal: {hold: -1}", "controllers.mpc.terminal.hold", "");
@@ -52,7 +52,7 @@ TEST(Config, BadValues) {
   expect_error("type: mpc, step_reward_bound: [1]", "controllers.mpc.step_reward_bound", "");
 }
 
-TEST(Config, DefaultsAndParameters) {
+TEST(MpcConfig, DefaultsAndParameters) {
   Fixture f;
   auto p = f.tiny("type: mpc");
   auto c = p->make_named_controller("mpc");

@@ -24,10 +24,10 @@ std::size_t first_act(const Problem& p, MpcController& c, std::vector<double> x0
 }
 
 // x' = x + u toward a reachable target c: the optimum steps toward c once per step, then holds
-// u = 0 (index 1); every other sequence is strictly worse.
-TEST(Optimum, ReproducesTheClosedFormOpenLoopSequence) {
+// u = 0 (index 1); every other sequence is strictly worse (a harsh penalty: leaving never pays).
+TEST(MpcOptimum, ReproducesTheClosedFormOpenLoopSequence) {
   Fixture f;
-  auto p = f.tiny("type: mpc, horizon: 7, block: 1");
+  auto p = f.tiny("type: mpc, horizon: 7, block: 1", 1.0, 7, -50);
   auto c = controller(*p);
   struct Case {
     double x0, target;
@@ -46,6 +46,8 @@ TEST(Optimum, ReproducesTheClosedFormOpenLoopSequence) {
     const auto plan = c->last_plan();
     EXPECT_EQ(std::vector<std::size_t>(plan.begin(), plan.end()), expected);
     EXPECT_NEAR(c->last_value(), brute_force(*p, std::vector<double>{k.x0, k.target}, 1, 1.0), 1e-12);
+    const double planned = c->last_value();
+    EXPECT_NEAR(rollout(*p, *c, std::vector<double>{k.x0, k.target}), planned, 1e-12);  // re-planning agrees
   }
 }
 
@@ -69,7 +71,7 @@ std::vector<std::size_t> enumerate_best(const Problem& p, std::vector<double> x0
   return best;
 }
 
-TEST(Optimum, MoveBlockedPlanEqualsEnumerationWithAShorterLastBlock) {
+TEST(MpcOptimum, MoveBlockedPlanEqualsEnumerationWithAShorterLastBlock) {
   Fixture f;
   for (double gain : {1.0, 0.37}) {
     for (int block : {1, 2, 3, 7}) {
@@ -89,7 +91,7 @@ TEST(Optimum, MoveBlockedPlanEqualsEnumerationWithAShorterLastBlock) {
   }
 }
 
-TEST(Optimum, HorizonIsClippedToTheStepsLeft) {
+TEST(MpcOptimum, HorizonIsClippedToTheStepsLeft) {
   Fixture f;
   auto p = f.tiny("type: mpc, horizon: 7, block: 3");
   auto c = controller(*p);
@@ -102,7 +104,7 @@ TEST(Optimum, HorizonIsClippedToTheStepsLeft) {
   EXPECT_NEAR(c->last_value(), -0.1, 1e-12);
 }
 
-TEST(Optimum, DiscountedObjectiveUsesTheProblemDiscount) {
+TEST(MpcOptimum, DiscountedObjectiveUsesTheProblemDiscount) {
   Fixture f;
   auto p = Problem::load_string(dp::testing::tiny_yaml(0.37, 7, -0.5, 0.8) +
                                     "controllers:\n  mpc: {type: mpc, horizon: 7, block: 2, discounted: true}\n",
@@ -115,9 +117,9 @@ TEST(Optimum, DiscountedObjectiveUsesTheProblemDiscount) {
 }
 
 // Terminal hold: the leaf's last action held N more steps, within the episode.
-TEST(Optimum, TerminalHoldExtendsTheLeafsLastAction) {
+TEST(MpcOptimum, TerminalHoldExtendsTheLeafsLastAction) {
   Fixture f;
-  auto p = f.tiny("type: mpc, horizon: 2, block: 1, terminal: {hold: 3}");
+  auto p = f.tiny("type: mpc, horizon: 2, block: 1, terminal: {hold: 3}", 1.0, 7, -50);
   auto c = controller(*p);
   first_act(*p, *c, {0, 9});
   // Two planned steps then three more of the second action: +1 all along is best (x = 5).
@@ -132,35 +134,43 @@ TEST(Optimum, TerminalHoldExtendsTheLeafsLastAction) {
 struct OracleCase {
   double gain;
   int horizon, points, hold;
-  double penalty, grid_error;
+  double penalty;
 };
 
 // MPC over the whole episode with B = the oracle's hold optimises over the same held sequences
-// exactly: its value is at least the oracle's rollout and within the grid's error of V_0.
-TEST(Optimum, MatchesTheDpOracle) {
+// exactly: its value is at least the oracle's rollout and within the grid's error of V_0. On an
+// exact grid that error is 0; off it, the oracle's own estimate of it is the change of V_0 from a
+// 4x coarser grid (second-order convergence: about 15 times the finer grid's error).
+TEST(MpcOptimum, MatchesTheDpOracle) {
   Fixture f;
-  const std::vector<std::vector<double>> S{{0.3, 6.3}, {8.8, 2.2}, {5.05, 5.5}, {9.9, 14.0}, {4, 12}};
-  for (const OracleCase k : {OracleCase{1.0, 7, 11, 2, -0.5, 1e-9}, OracleCase{1.0, 7, 11, 3, -0.5, 1e-9},
-                             OracleCase{0.37, 9, 161, 1, -50, 2e-3}, OracleCase{0.37, 9, 161, 3, -50, 2e-3}}) {
+  // Integer starts on the exact grid (every successor a grid point), any starts off it.
+  const std::vector<std::vector<double>> exact{{0, 3}, {4, 12}, {9, 15}, {10, 20}, {4, 3}};
+  const std::vector<std::vector<double>> off{{0.3, 6.3}, {8.8, 2.2}, {5.05, 5.5}, {9.9, 14.0}};
+  for (const OracleCase k : {OracleCase{1.0, 7, 11, 2, -0.5}, OracleCase{1.0, 7, 11, 3, -0.5},
+                             OracleCase{0.37, 9, 161, 1, -50}, OracleCase{0.37, 9, 161, 3, -50}}) {
     auto p = f.tiny(fmt::format("type: mpc, horizon: {}, block: {}", k.horizon, k.hold), k.gain, k.horizon, k.penalty);
+    const auto& S = k.gain == 1.0 ? exact : off;
     dp::DpOptions o;
     o.grid = {{"x", k.points}};
     o.hold = k.hold;
     const auto r = dp::solve_optimal(*p, o, S, 1);
+    o.grid = {{"x", (k.points - 1) / 4 + 1}};
+    const auto coarse = dp::solve_optimal(*p, o, S, 1);
     auto c = controller(*p);
     for (std::size_t i = 0; i < S.size(); ++i) {
       SCOPED_TRACE(fmt::format("gain {} hold {} start {}", k.gain, k.hold, i));
+      const double grid_error = k.gain == 1.0 ? 1e-9 : std::abs(r.grid_value[i] - coarse.grid_value[i]);
       c->reset();
       first_act(*p, *c, S[i]);
-      const double oracle_return = r.rollout.scenarios[i].values[1];
-      EXPECT_GE(c->last_value(), oracle_return - 1e-9);
-      EXPECT_NEAR(c->last_value(), r.grid_value[i], k.grid_error);
+      EXPECT_GE(c->last_value(), r.rollout.scenarios[i].values[1] - 1e-9);  // "return"
+      EXPECT_NEAR(c->last_value(), r.grid_value[i], grid_error);
+      EXPECT_LT(grid_error, 0.1 * (1 + std::abs(r.grid_value[i])));  // a sane grid
     }
   }
 }
 
 // With B = 1 and the whole episode the closed loop is the true optimum: never below the oracle.
-TEST(Optimum, ClosedLoopWithBlockOneIsTheOptimum) {
+TEST(MpcOptimum, ClosedLoopWithBlockOneIsTheOptimum) {
   Fixture f;
   auto p = f.tiny("type: mpc, horizon: 9, block: 1", 0.37, 9, -50);
   dp::DpOptions o;

@@ -9,9 +9,9 @@ namespace {
 using testing::controller;
 using testing::Fixture;
 
-TEST(Relaxation, NeverBeatsTheExactSearchAndStaysInTheActionSet) {
+TEST(MpcRelaxation, NeverBeatsTheExactSearchAndStaysInTheActionSet) {
   Fixture f;
-  const std::vector<std::string> base{"controllers.m.type=mpc", "controllers.m.horizon=20", "controllers.m.block=10"};
+  const std::vector<std::string> base{"controllers.m.horizon=20", "controllers.m.block=10"};
   auto exact = f.cabin(base);
   auto relaxed_sets = base;
   relaxed_sets.push_back("controllers.m.method=relaxation");
@@ -31,7 +31,7 @@ TEST(Relaxation, NeverBeatsTheExactSearchAndStaysInTheActionSet) {
 }
 
 // On the integrator (continuous u accepted) the relaxation finds the optimum of a simple case.
-TEST(Relaxation, FindsAnEasyOptimum) {
+TEST(MpcRelaxation, FindsAnEasyOptimum) {
   Fixture f;
   auto p = f.tiny("type: mpc, horizon: 3, block: 3, method: relaxation, relaxation: {max_evaluations: 100}", 1.0, 7);
   auto c = controller(*p);

@@ -25,13 +25,13 @@ Plan plan_at(const Problem& p, MpcController& c, std::span<const double> x0, int
 }
 
 std::vector<std::string> cabin_mpc(const std::string& extra) {
-  std::vector<std::string> s{"controllers.m.type=mpc", "controllers.m.horizon=6", "controllers.m.block=3"};
+  std::vector<std::string> s{"controllers.m.horizon=6", "controllers.m.block=3"};
   if (!extra.empty()) s.push_back(extra);
   return s;
 }
 
 // The cabin's reward is never positive: 0 bounds one step's reward.
-TEST(BranchAndBound, SameActionAsExhaustiveOnTheCabin) {
+TEST(MpcBranchAndBound, SameActionAsExhaustiveOnTheCabin) {
   Fixture f;
   auto exhaustive = f.cabin(cabin_mpc(""));
   auto bounded = f.cabin(cabin_mpc("controllers.m.step_reward_bound=0"));
@@ -59,7 +59,7 @@ TEST(BranchAndBound, SameActionAsExhaustiveOnTheCabin) {
   EXPECT_LT(pruned_blocks, all_blocks);  // the bound really prunes
 }
 
-TEST(BranchAndBound, SameActionAsExhaustiveOnTheIntegrator) {
+TEST(MpcBranchAndBound, SameActionAsExhaustiveOnTheIntegrator) {
   Fixture f;
   for (const char* extra : {"", ", terminal: {hold: 2}"}) {
     auto pe = f.tiny(std::string("type: mpc, horizon: 6, block: 2") + extra, 0.37, 9);
@@ -75,7 +75,7 @@ TEST(BranchAndBound, SameActionAsExhaustiveOnTheIntegrator) {
 }
 
 // The previous plan only orders the search: a controller with a history plans what a fresh one does.
-TEST(Search, PlanDoesNotDependOnHistory) {
+TEST(MpcSearch, PlanDoesNotDependOnHistory) {
   Fixture f;
   auto p = f.cabin(cabin_mpc("controllers.m.step_reward_bound=0"));
   auto used = controller(*p, "m");
@@ -89,7 +89,7 @@ TEST(Search, PlanDoesNotDependOnHistory) {
   }
 }
 
-TEST(Search, CloneIsIndependent) {
+TEST(MpcSearch, CloneIsIndependent) {
   Fixture f;
   auto p = f.tiny("type: mpc, horizon: 6, block: 2", 0.37, 9);
   auto c = controller(*p);
@@ -108,7 +108,7 @@ TEST(Search, CloneIsIndependent) {
   EXPECT_EQ(c->last_plan().size(), 2u);
 }
 
-TEST(Search, SetParametersResizesAndClampsTheBlock) {
+TEST(MpcSearch, SetParametersResizesAndClampsTheBlock) {
   Fixture f;
   auto p = f.tiny("type: mpc, horizon: 3, block: 1", 0.37, 9);
   auto c = controller(*p);

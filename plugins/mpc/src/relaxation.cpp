@@ -126,12 +126,13 @@ double Relaxation::search(const Episode& root, const PlanSpec& spec, std::span<c
   root_ = root;
   spec_ = spec;
   const auto& A = problem_->actions();
-  // The hint (the previous plan, padded with its last action) is the start point and the fallback.
-  for (std::size_t d = 0; d < decisions_; ++d)
-    hinted_[d] = hint.empty() ? A.nearest(std::span<const double>(lo_)) : hint[std::min(d, hint.size() - 1)];
+  // The start point: the hint (the previous plan, padded with its last action), else the middle of
+  // every range; the hint (else the rounded middle) is also the fallback.
   for (std::size_t d = 0; d < decisions_; ++d)
     for (std::size_t k = 0; k < u_.size(); ++k)
-      z_[d * u_.size() + k] = span_[k] > 0 ? (A.value(hinted_[d], k) - lo_[k]) / span_[k] : 0.0;
+      z_[d * u_.size() + k] =
+          hint.empty() || span_[k] == 0 ? 0.5 : (A.value(hint[std::min(d, hint.size() - 1)], k) - lo_[k]) / span_[k];
+  round(z_, hinted_);
   const auto n = decisions_ * u_.size();
   std::vector<double> z(z_.begin(), z_.begin() + static_cast<std::ptrdiff_t>(n));
   nlopt::opt opt(algorithm_of(algorithm_), static_cast<unsigned>(n));
@@ -139,6 +140,7 @@ double Relaxation::search(const Episode& root, const PlanSpec& spec, std::span<c
   opt.set_upper_bounds(std::vector<double>(n, 1.0));
   opt.set_max_objective(objective, this);
   opt.set_maxeval(max_evaluations_);
+  opt.set_initial_step(0.25);  // a quarter of every range: the search starts broad
   double f = 0.0;
   try {
     opt.optimize(z, f);
