@@ -54,6 +54,17 @@ void add_compare_command(CLI::App& app, Context& ctx) {
   cmd->add_option("--include", o->includes,
                   "rows of another run: RESULTS.json[:ROW,ROW...] (its scenarios.csv beside it; the same problem and "
                   "test scenarios), added to the tables (repeatable)");
+  cmd->add_flag("--mpc", o->mpc,
+                "add the problem's model-predictive controllers (type mpc) and their grid tunings (rows mpc, "
+                "mpc@tuned)");
+  cmd->add_option("--mismatch", o->mismatch,
+                  "also evaluate every row on perturbed plants at these relative widths of the problem's "
+                  "plant_variation (e.g. 0.1,0.2,0.3; implies --mpc); writes OUT/mismatch/")
+      ->delimiter(',');
+  cmd->add_option("--mpc-grid", o->mpc_grid,
+                  "the horizon:block pairs mpc@tuned tries on the training scenarios (default "
+                  "10:5,20:5,20:10,30:10,40:10,60:20)")
+      ->delimiter(',');
   cmd->add_option("--set", o->sets, "override a configuration value: key.path=value (repeatable)");
   cmd->callback([&ctx, o] {
     install_stop_handler(ctx);

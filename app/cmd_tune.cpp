@@ -6,6 +6,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cmath>
+#include <sstream>
+
 #include <fmt/format.h>
 
 #include "app.hpp"
@@ -90,6 +93,38 @@ void tune_solver(Context& ctx, const ProblemOptions& po, const SolverTuneOpts& s
   fmt::print("\nwrote {} and {}\n", out, cost.string());
 }
 
+/// --grid NAME=V1,V2,... (repeatable): every combination, the first NAME varying slowest.
+std::vector<std::vector<std::pair<std::string, double>>> grid_points(const std::vector<std::string>& axes) {
+  std::vector<std::vector<std::pair<std::string, double>>> points;
+  if (axes.empty()) return points;
+  points.emplace_back();
+  for (const auto& axis : axes) {
+    const auto eq = axis.find('=');
+    if (eq == std::string::npos || eq == 0) throw Error(fmt::format("--grid {}: expected NAME=V1,V2,...", axis));
+    std::vector<double> values;
+    std::stringstream in(axis.substr(eq + 1));
+    for (std::string v; std::getline(in, v, ',');) {
+      std::size_t used = 0;
+      double x = 0;
+      try {
+        x = std::stod(v, &used);
+      } catch (const std::exception&) {}
+      if (used == 0 || used != v.size() || !std::isfinite(x))
+        throw Error(fmt::format("--grid {}: '{}' is not a number", axis, v));
+      values.push_back(x);
+    }
+    if (values.empty()) throw Error(fmt::format("--grid {}: no values", axis));
+    std::vector<std::vector<std::pair<std::string, double>>> next;
+    for (const auto& p : points)
+      for (double v : values) {
+        next.push_back(p);
+        next.back().emplace_back(axis.substr(0, eq), v);
+      }
+    points = std::move(next);
+  }
+  return points;
+}
+
 }  // namespace
 
 void add_tune_command(CLI::App& app, Context& ctx) {
@@ -100,6 +135,7 @@ void add_tune_command(CLI::App& app, Context& ctx) {
     double max_seconds = 0.0;  // wall-clock budget (0: none)
     bool test = true, quiet = false, list = false;
     SolverTuneOpts solver;
+    std::vector<std::string> grid;  // --grid NAME=V1,V2,...
   };
   auto o = std::make_shared<Opts>();
   auto* cmd = app.add_subcommand("tune", "tune a named controller's parameters with NLopt on the training scenarios");
@@ -145,6 +181,9 @@ void add_tune_command(CLI::App& app, Context& ctx) {
   cmd->add_option("--train-scenarios", o->tune.train_scenarios, "use the first N training scenarios (0: all)")
       ->transform(whole_number(0));
   cmd->add_option("--fixed", o->tune.fixed, "parameters held at their defaults (repeatable)");
+  cmd->add_option("--grid", o->grid,
+                  "a grid search instead of NLopt: NAME=V1,V2,... (repeatable; every combination is evaluated, e.g. "
+                  "--grid horizon=10,20,40 --grid block=5,10 for an mpc controller)");
   cmd->add_flag("!--no-test", o->test, "skip the untuned-vs-tuned evaluation on the test set");
   cmd->add_flag("--quiet", o->quiet, "no progress bar");
   cmd->callback([&ctx, o] {
@@ -167,8 +206,10 @@ void add_tune_command(CLI::App& app, Context& ctx) {
       return;
     }
     if (o->out.empty()) throw Error("mdp tune: --out FILE.yaml is required");
-    Progress bar("tune " + o->controller, o->tune.max_evals, !o->quiet);
     auto opts = o->tune;
+    opts.grid = grid_points(o->grid);
+    if (!opts.grid.empty()) opts.max_evals = static_cast<long>(opts.grid.size()) + 1;
+    Progress bar("tune " + o->controller, opts.max_evals, !o->quiet);
     opts.stop = StopCondition(&ctx.stop, o->max_seconds);
     opts.progress = [&](long done, long, double best) { bar.update(done, fmt::format("best {:.6g}", best)); };
     const auto r = optim::tune_controller(*p, *c, o->controller, opts);

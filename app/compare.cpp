@@ -17,16 +17,18 @@ void run_compare(Context& ctx, const CompareOptions& options) {
              plan.problem->test_scenarios().size(), options.seeds, plan.controllers.size(), plan.threads);
   const auto run = run_plan(ctx, plan);
   const auto results = evaluate_plan(plan, run);
-  const auto& nominal = results.front();  // (one plant until perturbed plants are built)
+  const auto& nominal = results.front();
   const auto st = compute_statistics(plan, nominal);
   const auto md = write_tables(plan, run, nominal, st);
   write_plots(plan, run, nominal, st);
+  write_mismatch(plan, run, results, st);
   if (options.alpha) run_alpha_study(ctx, plan);
   if (options.front) run_front(ctx, plan, nominal);
 
   fmt::print("{}", md);
   const bool solvers_md = std::filesystem::exists(options.out / "solvers.md") && (!plan.bench.empty() || options.tune);
   if (solvers_md) fmt::print("\n{}", read_file(options.out / "solvers.md"));
+  if (plan.plants.size() > 1) fmt::print("\n{}", read_file(options.out / "mismatch.md"));
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   fmt::print("\nwrote {}: results.json, scenarios.csv, table.md, {}resolved.yaml, plots/ ({:.0f} s)\n",
              options.out.string(), solvers_md ? "solvers.md, " : "", seconds);

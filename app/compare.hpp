@@ -38,6 +38,13 @@ struct CompareOptions {
   /// --include RESULTS.json[:ROW,ROW...]: rows of another run (results.json with its scenarios.csv
   /// beside it, on the same problem and test scenarios) added to the table and the JSON.
   std::vector<std::string> includes;
+  /// --mpc: the problem's `mpc` controllers (left out otherwise) and their grid tunings, mpc@tuned.
+  bool mpc = false;
+  /// --mismatch LEVELS: also evaluate every row on perturbed test plants at these relative widths
+  /// (the problem's plant_variation; implies --mpc).
+  std::vector<double> mismatch;
+  /// --mpc-grid: the (horizon, block) pairs an mpc@tuned tuning tries, "H:B,H:B,...".
+  std::vector<std::string> mpc_grid;
 };
 
 void run_compare(Context& ctx, const CompareOptions& options);

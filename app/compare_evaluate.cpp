@@ -1,11 +1,13 @@
 // Stage 3 of `mdp compare`: every row of the plan on the test scenarios, with what it is (its
 // kind), its family and what its evaluation cost.
+#include <atomic>
 #include <chrono>
 
 #include <fmt/format.h>
 
 #include "compare_stages.hpp"
 #include "mdp/controller_spec.hpp"
+#include "mdp/evaluate.hpp"
 
 namespace mdp::app {
 namespace {
@@ -42,17 +44,77 @@ EvalSummary mean_over(const std::vector<EvalSummary>& runs, const std::string& n
   return s;
 }
 
-/// Evaluates a controller spec (NAME, NAME@FILE, policy:FILE) on `p`'s test scenarios, timed.
-std::pair<EvalSummary, double> evaluate_spec(const Problem& p, const std::string& spec, const std::string& name,
-                                             int threads) {
-  const auto t0 = Clock::now();
-  auto c = make_controller(p, spec);
-  auto s = evaluate(p, *c.controller, name.empty() ? c.name : name, p.test_scenarios(), threads);
-  return {std::move(s), seconds_since(t0)};
-}
+/// Measures a controller's own compute time per decision (an MPC's: BOPTEST's time ratio is this
+/// over the control step). Clones share the totals.
+class TimedController final : public Controller {
+ public:
+  struct Totals {
+    std::atomic<long long> nanoseconds{0}, decisions{0};
+  };
+  TimedController(std::unique_ptr<Controller> inner, std::shared_ptr<Totals> totals)
+      : inner_(std::move(inner)), totals_(std::move(totals)) {}
+  std::size_t act(const Observation& obs) override {
+    const auto t0 = Clock::now();
+    const auto a = inner_->act(obs);
+    totals_->nanoseconds += std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - t0).count();
+    ++totals_->decisions;
+    return a;
+  }
+  void reset() override { inner_->reset(); }
+  std::unique_ptr<Controller> clone() const override {
+    return std::make_unique<TimedController>(inner_->clone(), totals_);
+  }
+
+ private:
+  std::unique_ptr<Controller> inner_;
+  std::shared_ptr<Totals> totals_;
+};
+
+/// Where the rows run: the nominal model, or each test scenario on its own perturbed plant.
+struct RowEvaluator {
+  const ComparePlan& plan;
+  const PlantEntry& plant;
+
+  /// A controller spec (NAME, NAME@FILE, policy:FILE) built on `p` (the nominal model: what the
+  /// controller knows), on the test scenarios; timed, and per decision for an mpc controller.
+  EvalSummary run(const Problem& p, const std::string& spec, const std::string& name, RowInfo& info) const {
+    const auto t0 = Clock::now();
+    auto c = make_controller(p, spec);
+    const auto base = spec.substr(0, spec.find('@'));
+    std::shared_ptr<TimedController::Totals> totals;
+    if (spec.rfind("policy:", 0) != 0 && p.controller_type(base) == "mpc") {
+      totals = std::make_shared<TimedController::Totals>();
+      c.controller = std::make_unique<TimedController>(std::move(c.controller), totals);
+    }
+    auto s = plant.mismatch
+                 ? evaluate_on_plants(plant.problems, *c.controller, name.empty() ? c.name : name, p.test_scenarios(),
+                                      plan.threads)
+                 : evaluate(p, *c.controller, name.empty() ? c.name : name, p.test_scenarios(), plan.threads);
+    info.eval_seconds = seconds_since(t0);
+    if (totals && totals->decisions > 0)
+      info.decision_seconds = 1e-9 * static_cast<double>(totals->nanoseconds) / static_cast<double>(totals->decisions);
+    return s;
+  }
+
+  /// The oracle's row: solved on the nominal model in the run stage, or re-solved on each plant.
+  void add_oracle(const RunOutputs& run, CompareResults& out) const {
+    if (!run.oracle) return;
+    if (!plant.mismatch) {
+      out.add(run.oracle->rollout, {RowKind::oracle, {}, {}, run.oracle->wall_seconds});
+      return;
+    }
+    const auto t0 = Clock::now();
+    const auto& plants = plant.problems;
+    const ScenarioController solve_on_plant = [&](std::size_t i) {
+      return dp::make_policy(*plants[i], *plan.oracle, 1);
+    };
+    auto s = evaluate_on_plants(plants, solve_on_plant, "optimal", plan.problem->test_scenarios(), plan.threads);
+    out.add(std::move(s), {RowKind::oracle, {}, {}, seconds_since(t0)});
+  }
+};
 
 /// A learner's seed rows, then its mean row first: `rl`, rl-seed1, ... (the order the table had).
-void add_learner(const ComparePlan& plan, const LearnerEntry& l, const Problem& problem,
+void add_learner(const RowEvaluator& ev, const LearnerEntry& l, const Problem& problem,
                  const std::vector<EvalSummary>* shared, CompareResults& out) {
   std::vector<EvalSummary> seeds;
   std::vector<double> cost;
@@ -64,9 +126,9 @@ void add_learner(const ComparePlan& plan, const LearnerEntry& l, const Problem& 
       cost.push_back(0);
       continue;
     }
-    auto [s, secs] = evaluate_spec(problem, "policy:" + (l.dirs[k] / "policy.bin").string(), label, plan.threads);
-    seeds.push_back(std::move(s));
-    cost.push_back(secs);
+    RowInfo info;
+    seeds.push_back(ev.run(problem, "policy:" + (l.dirs[k] / "policy.bin").string(), label, info));
+    cost.push_back(info.eval_seconds);
   }
   double total = 0;
   for (double c : cost) total += c;
@@ -74,36 +136,36 @@ void add_learner(const ComparePlan& plan, const LearnerEntry& l, const Problem& 
   for (std::size_t k = 0; k < seeds.size(); ++k) out.add(std::move(seeds[k]), {RowKind::learned, {}, {}, cost[k]});
 }
 
-CompareResults evaluate_nominal(const ComparePlan& plan, const RunOutputs& run) {
+/// Every row of the plan on one plant entry (imported rows: on the nominal model only).
+CompareResults evaluate_rows(const ComparePlan& plan, const RunOutputs& run, const PlantEntry& plant) {
   const auto& P = *plan.problem;
+  const RowEvaluator ev{plan, plant};
   CompareResults out;
-  add_learner(plan, plan.learners.front(), P, nullptr, out);
+  add_learner(ev, plan.learners.front(), P, nullptr, out);
   std::vector<EvalSummary> rl_seeds(out.rows.begin() + 1, out.rows.end());
   for (std::size_t i = 1; i < plan.learners.size(); ++i) {
     const auto& l = plan.learners[i];
     const Problem& lp = l.source == LearnerEntry::Source::tuned ? *run.tuned_learner : *l.problem;
-    add_learner(plan, l, lp, l.trains ? nullptr : &rl_seeds, out);
+    add_learner(ev, l, lp, l.trains ? nullptr : &rl_seeds, out);
   }
-  if (run.oracle) out.add(run.oracle->rollout, {RowKind::oracle, {}, {}, run.oracle->wall_seconds});
-  for (const auto& n : plan.controllers) {
-    auto [s, secs] = evaluate_spec(P, n, {}, plan.threads);
-    out.add(std::move(s), {RowKind::controller, family_of(P, n), {}, secs});
-  }
-  for (const auto& t : plan.tunings) {
-    auto [s, secs] = evaluate_spec(P, t.controller + "@" + t.file.string(), {}, plan.threads);
-    out.add(std::move(s), {RowKind::tuned, family_of(P, t.controller), {}, secs});
-  }
-  for (const auto& p : run.parity) {
-    auto [s, secs] =
-        evaluate_spec(P, p.tune.controller + "@" + p.tune.file.string(), p.tune.controller + "@parity", plan.threads);
-    out.add(std::move(s), {RowKind::parity, family_of(P, p.tune.controller), {}, secs});
-  }
+  ev.add_oracle(run, out);
+  const auto add = [&](const std::string& spec, const std::string& name, RowKind kind, const std::string& family) {
+    RowInfo info{kind, family_of(P, family), {}, 0, 0};
+    auto s = ev.run(P, spec, name, info);
+    out.add(std::move(s), info);
+  };
+  for (const auto& n : plan.controllers) add(n, {}, RowKind::controller, n);
+  for (const auto& t : plan.tunings) add(t.controller + "@" + t.file.string(), {}, RowKind::tuned, t.controller);
+  for (const auto& p : run.parity)
+    add(p.tune.controller + "@" + p.tune.file.string(), p.tune.controller + "@parity", RowKind::parity,
+        p.tune.controller);
+  if (plant.mismatch) return out;
   for (const auto& e : plan.imports)
     for (auto& s : read_included_rows(plan, e)) {
       if (out.find(s.controller))
         throw Error(
             fmt::format("--include {}: row '{}' is already a row of this run", e.results.string(), s.controller));
-      out.add(std::move(s), {RowKind::imported, {}, e.results.string(), 0});
+      out.add(std::move(s), {RowKind::imported, {}, e.results.string(), 0, 0});
     }
   return out;
 }
@@ -124,10 +186,9 @@ void CompareResults::add(EvalSummary row, RowInfo row_info) {
 std::vector<CompareResults> evaluate_plan(const ComparePlan& plan, const RunOutputs& run) {
   std::vector<CompareResults> out;
   for (const auto& plant : plan.plants) {
-    if (plant.mismatch != 0.0)
-      throw Error(
-          fmt::format("evaluation on a perturbed plant (mismatch {}) is not built yet (issue 18)", plant.mismatch));
-    out.push_back(evaluate_nominal(plan, run));
+    if (plant.mismatch)
+      fmt::print(stderr, "compare: evaluating every row on the plants at mismatch {} ...\n", *plant.mismatch);
+    out.push_back(evaluate_rows(plan, run, plant));
   }
   return out;
 }

@@ -208,6 +208,68 @@ void plan_learner_tuning(ComparePlan& plan) {
   plan.parity = o.parity;
 }
 
+/// --mpc-grid's "H:B" pairs as tuning points (default: a small grid around short look-aheads).
+std::vector<std::vector<std::pair<std::string, double>>> mpc_grid(const CompareOptions& o) {
+  const std::vector<std::string> fallback{"10:5", "20:5", "20:10", "30:10", "40:10", "60:20"};
+  std::vector<std::vector<std::pair<std::string, double>>> out;
+  for (const auto& pair : o.mpc_grid.empty() ? fallback : o.mpc_grid) {
+    const auto colon = pair.find(':');
+    std::size_t used_h = 0, used_b = 0;
+    long h = 0, b = 0;
+    try {
+      h = std::stol(pair.substr(0, colon), &used_h);
+      b = colon == std::string::npos ? 0 : std::stol(pair.substr(colon + 1), &used_b);
+    } catch (const std::exception&) {}
+    if (colon == std::string::npos || used_h != colon || used_b != pair.size() - colon - 1 || h < 1 || b < 1 || b > h)
+      throw Error(fmt::format("--mpc-grid {}: expected HORIZON:BLOCK, whole numbers with 1 <= BLOCK <= HORIZON", pair));
+    out.push_back({{"horizon", static_cast<double>(h)}, {"block", static_cast<double>(b)}});
+  }
+  return out;
+}
+
+/// The nominal model, then one perturbed plant per test scenario at each --mismatch level.
+void plan_plants(ComparePlan& plan) {
+  for (double level : plan.options.mismatch) {
+    for (const auto& p : plan.plants)
+      if (p.mismatch == level) throw Error(fmt::format("--mismatch {}: the level is listed twice", level));
+    PlantEntry e;
+    e.mismatch = level;
+    e.problems = perturbed_test_plants(*plan.problem, level);
+    plan.plants.push_back(std::move(e));
+  }
+}
+
+/// With --mismatch: `rl@randomised`, the problem's learner trained on perturbed plants at the
+/// largest level (domain randomisation, solver.plant_variation), same seeds and episodes as rl.
+void plan_randomised_learner(Context& ctx, ComparePlan& plan) {
+  const auto& o = plan.options;
+  if (o.mismatch.empty() || plan.problem->solver_type().empty()) return;
+  if (plan.problem->solver_type() == "dynamic-programming") return;
+  auto sets = plan.sets;
+  const double level = *std::max_element(o.mismatch.begin(), o.mismatch.end());
+  if (!has_set(sets, "solver.plant_variation"))
+    put_set(sets, fmt::format("solver.plant_variation={{level: {}, plants: 32}}", level));
+  auto p = load_checked(ctx, o.problem_file, sets);
+  plan.learners.push_back(make_learner("rl@randomised", std::move(p), o.out / "rl-randomised", o.seeds));
+}
+
+/// The named controllers that are rows (an `mpc` one only with --mpc), and their tunings.
+void plan_controllers(ComparePlan& plan) {
+  const auto& P = *plan.problem;
+  const auto& o = plan.options;
+  for (const auto& n : P.controller_names())
+    if (plan.mpc || P.controller_type(n) != "mpc") plan.controllers.push_back(n);
+  if (!o.tune) return;
+  const auto grid = plan.mpc ? mpc_grid(o) : std::vector<std::vector<std::pair<std::string, double>>>{};
+  for (const auto& n : plan.controllers)
+    if (!P.make_named_controller(n)->parameters().empty()) {  // (nothing to tune otherwise)
+      plan.tunings.push_back({n, o.out / "tuned" / (n + ".yaml"), o.out / "tuned" / (n + ".cost.json"), {}});
+      if (P.controller_type(n) == "mpc") plan.tunings.back().grid = grid;
+    }
+  std::sort(plan.tunings.begin(), plan.tunings.end(),  // the @tuned rows in name order, as they always were
+            [](const TuneEntry& a, const TuneEntry& b) { return a.controller < b.controller; });
+}
+
 }  // namespace
 
 std::shared_ptr<const Problem> load_tuned_learner(Context& ctx, const ComparePlan& plan) {
@@ -269,13 +331,11 @@ ComparePlan make_plan(Context& ctx, const CompareOptions& o) {
   if (o.tune && P.solver_search_space().empty())
     fmt::print(stderr, "compare: {} declares no solver.tune space: no rl@tuned rows (docs/tuning.md)\n",
                o.problem_file);
-  plan.controllers = P.controller_names();
-  if (o.tune)
-    for (const auto& n : plan.controllers)
-      if (!P.make_named_controller(n)->parameters().empty())  // (nothing to tune otherwise)
-        plan.tunings.push_back({n, o.out / "tuned" / (n + ".yaml"), o.out / "tuned" / (n + ".cost.json")});
-  std::sort(plan.tunings.begin(), plan.tunings.end(),  // the @tuned rows in name order, as they always were
-            [](const TuneEntry& a, const TuneEntry& b) { return a.controller < b.controller; });
+  plan.mpc = o.mpc || !o.mismatch.empty();
+  if (!o.mpc_grid.empty() && !plan.mpc) throw Error("--mpc-grid: needs --mpc (or --mismatch)");
+  plan_controllers(plan);
+  plan_plants(plan);
+  plan_randomised_learner(ctx, plan);
   if (o.optimal && P.registry().has_solver("dynamic-programming")) {
     dp::DpOptions d;
     for (const auto& v : moving_variables(P)) d.grid.push_back({v, o.quick ? 26 : 51});

@@ -48,6 +48,19 @@ std::pair<std::string, nlohmann::json> improvement(const ComparePlan& plan, cons
   return {md, j};
 }
 
+/// What a perturbed level's rows ran on: the relative width and the keys with their families.
+nlohmann::json plant_json(const Problem& p, double level) {
+  nlohmann::json keys = nlohmann::json::array();
+  for (const auto& v : p.plant_variation())
+    keys.push_back({{"key", "transition." + v.key},
+                    {"family", v.family == PlantVariation::Family::normal ? "normal" : "uniform"},
+                    {"nominal", v.nominal}});
+  return {{"mismatch", level},
+          {"plants", "one per test scenario, drawn from the scenario's seed"},
+          {"variation", keys},
+          {"oracle", "re-solved on each plant"}};
+}
+
 nlohmann::json results_json(const ComparePlan& plan, const RunOutputs& run, const CompareResults& res,
                             const Score& score) {
   auto j = report_json(*plan.problem, res.rows, "test");
@@ -67,6 +80,13 @@ nlohmann::json results_json(const ComparePlan& plan, const RunOutputs& run, cons
   j["timing_seconds"] = {{"train_and_tune", run.train_seconds},
                          {"optimal", run.oracle ? run.oracle->wall_seconds : 0.0},
                          {"evaluation", eval}};
+  // Model-predictive rows: compute per decision, and BOPTEST's time ratio (it over the control step).
+  for (std::size_t i = 0; i < res.rows.size(); ++i)
+    if (res.info[i].decision_seconds > 0)
+      j["timing_seconds"]["decision"][res.rows[i].controller] = {
+          {"per_decision", res.info[i].decision_seconds},
+          {"time_ratio", res.info[i].decision_seconds / plan.problem->dt()}};
+  if (plan.plant_level) j["plant"] = plant_json(*plan.problem, *plan.plant_level);
   return j;
 }
 
@@ -392,7 +412,7 @@ std::string write_tables(const ComparePlan& plan, const RunOutputs& run, const C
     if (solvers_md.empty()) solvers_md = fmt::format("# {} — tuning costs\n", P.name());
     solvers_md += tuning_costs_md(costs);
   }
-  if (!solvers_md.empty()) write_atomic(out / "solvers.md", solvers_md);
+  if (!solvers_md.empty() && !plan.plant_level) write_atomic(out / "solvers.md", solvers_md);
   write_json((out / "results.json").string(), timings_under_one_key(j));
   write_atomic(out / "scenarios.csv", report_csv(P, res.rows));
   const auto md = table_md(plan, run, res, score) + statistics_md(plan, res, st);

@@ -77,7 +77,12 @@ Job tuning(Context& ctx, const ComparePlan& plan, const TuneEntry& e, long evals
             t.threads = 1;
             t.stop = StopCondition(&ctx.stop);
             if (plan.options.quick) t.train_scenarios = 50;
-            const long total = evals;
+            if (!e.grid.empty()) {
+              t.grid = e.grid;
+              t.max_evals = static_cast<long>(e.grid.size()) + 1;
+              t.train_scenarios = 20;
+            }
+            const long total = t.max_evals;
             t.progress = [progress, total](long evals, long, double) { progress(evals, total); };
             const double cpu0 = thread_cpu_seconds();
             const auto r = optim::tune_controller(*plan.problem, e.controller, t);
@@ -143,12 +148,13 @@ std::vector<ParityEntry> plan_parity(const ComparePlan& plan) {
   const std::vector<std::vector<double>> scenarios(train.begin(), train.begin() + static_cast<long>(n));
   std::vector<ParityEntry> ranked;
   for (const auto& t : plan.tunings) {
+    if (!t.grid.empty()) continue;  // (an MPC's grid is not an evaluation budget)
     auto c = make_controller(P, t.controller + "@" + t.file.string());
     ParityEntry e;
     e.train_objective = evaluate(P, *c.controller, t.controller, scenarios, plan.threads).at(P.report().rank_by).mean;
     e.budget_cpu_seconds = budget;
     const auto dir = plan.options.out / "parity";
-    e.tune = {t.controller, dir / (t.controller + ".yaml"), dir / (t.controller + ".cost.json")};
+    e.tune = {t.controller, dir / (t.controller + ".yaml"), dir / (t.controller + ".cost.json"), {}};
     const auto cost = read_cost(t.cost_file);
     const double per_eval = cost.cpu_seconds / cost.evaluations;
     e.evals = plan.tune_evals;

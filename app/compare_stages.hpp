@@ -56,6 +56,9 @@ struct TuneEntry {
   std::string controller;
   std::filesystem::path file;       ///< the parameter file (NAME@FILE spec)
   std::filesystem::path cost_file;  ///< what the tuning cost (beside, so the parameters stay timing-free)
+  /// Not empty: a grid search over these points (an mpc controller's horizon and block), on 20
+  /// training scenarios; such a tuning takes no part in budget parity.
+  std::vector<std::vector<std::pair<std::string, double>>> grid;
 };
 
 /// The search over the problem's `solver.tune` space before `rl@tuned` trains (`mdp tune --solver`
@@ -72,10 +75,11 @@ struct ImportEntry {
   std::vector<std::string> rows;  ///< empty: every row
 };
 
-/// The plant the rows are evaluated on: the nominal model, or one perturbed by a relative width
-/// (plant variation, issue 18: not built yet; a non-zero level is refused at evaluation).
+/// The plants the rows are evaluated on: the nominal model (no plants), or one perturbed plant
+/// per test scenario at a relative width of the problem's plant_variation (--mismatch).
 struct PlantEntry {
-  double mismatch = 0.0;
+  std::optional<double> mismatch;                        ///< empty: the nominal model
+  std::vector<std::shared_ptr<const Problem>> problems;  ///< per test scenario (perturbed only)
 };
 
 /// One entry of the solver benchmark (--solvers).
@@ -100,7 +104,9 @@ struct ComparePlan {
   int parity = 0;                       ///< re-tune this many best tuned controllers at the learner tuning's CPU budget
   std::optional<dp::DpOptions> oracle;  ///< the DP oracle's grid, when it runs
   std::vector<ImportEntry> imports;
-  std::vector<PlantEntry> plants{PlantEntry{}};
+  std::vector<PlantEntry> plants{PlantEntry{}};  ///< [0] the nominal model, then each --mismatch level
+  bool mpc = false;                              ///< the mpc controllers are rows (--mpc, --mismatch)
+  std::optional<double> plant_level;             ///< set on a copy that reports one perturbed level
   std::vector<BenchItem> bench;
 };
 
@@ -147,6 +153,9 @@ struct RowInfo {
   std::string family;       ///< controllers: the law without its sensor (bang-bang-air -> bang-bang)
   std::string source;       ///< imported: the results file it came from
   double eval_seconds = 0;  ///< wall time of its evaluation (controllers with their own costs, e.g. MPC)
+  /// Model-predictive rows: the controller's own compute time per decision (CPU-thread seconds
+  /// in act(), over the decisions taken); 0 for other rows.
+  double decision_seconds = 0;
 };
 
 struct CompareResults {
@@ -201,6 +210,10 @@ std::string write_tables(const ComparePlan& plan, const RunOutputs& run, const C
 /// plots/learning_curve, plots/profiles and the problem's trajectory plots.
 void write_plots(const ComparePlan& plan, const RunOutputs& run, const CompareResults& results,
                  const CompareStatistics& st);
+/// --mismatch: each level's tables (OUT/mismatch/LEVEL/) and the summary over levels
+/// (mismatch.md, mismatch.json, plots/mismatch): results[0] is the nominal model's.
+void write_mismatch(const ComparePlan& plan, const RunOutputs& run, const std::vector<CompareResults>& results,
+                    const CompareStatistics& nominal_statistics);
 /// The learning-rate study (alpha.json, plots/alpha) and, with --front, the front (plots/front).
 void run_alpha_study(Context& ctx, const ComparePlan& plan);
 void run_front(Context& ctx, const ComparePlan& plan, const CompareResults& results);

@@ -44,6 +44,18 @@ transition:
   ports:
     - {name: vent, node: cabin, return: cabin, fresh: ambient, flow: v_i, vent_temperature: T_i, recirculation: A_r}
 
+# Plants that differ from the model (`mdp compare --mismatch 0.1,0.2,0.3`, docs/mismatch.md): each
+# test scenario runs on a cabin whose capacities, conductances and heat gains are the values above
+# times a factor within ±level (uniform; the gains normal with level = 2 standard deviations),
+# drawn from the scenario's seed. Controllers keep this nominal model.
+plant_variation:
+  nodes.0.capacity_factor: uniform      # cabin air and furnishings' capacity
+  nodes.1.capacity: uniform             # interior mass
+  conductances.0.conductance: uniform   # cabin-ambient (the shell)
+  conductances.1.conductance: uniform   # cabin-mass
+  heat_sources.0.power: normal          # solar gain
+  heat_sources.1.power: normal          # occupants
+
 reward:
   type: comfort-energy
   comfort_band: [23, 25]      # degC of equivalent temperature

@@ -123,24 +123,23 @@ Aggregate aggregate(std::span<const double> v) {
   return a;
 }
 
-EvalSummary evaluate(const Problem& p, const Controller& prototype, const std::string& name,
-                     const std::vector<std::vector<double>>& scenarios, int threads) {
+namespace {
+
+/// Figures per scenario: `plant(i)` runs scenario i with the controller `controller(i, worker)`.
+template <class PlantOf, class ControllerOf>
+EvalSummary evaluate_with(const Problem& p, PlantOf plant, ControllerOf controller, const std::string& name,
+                          const std::vector<std::vector<double>>& scenarios, int workers) {
   EvalSummary s;
   s.controller = name;
   s.figure_names = figure_names(p);
   s.scenarios.resize(scenarios.size());
-  if (threads <= 0) threads = hardware_threads();
-  const int workers = std::max(1, std::min<int>(threads, static_cast<int>(scenarios.size())));
-  std::vector<std::unique_ptr<Controller>> ctrl(static_cast<std::size_t>(workers));
   std::vector<Episode> eps;
-  for (int w = 0; w < workers; ++w) {
-    ctrl[static_cast<std::size_t>(w)] = prototype.clone();
-    eps.push_back(p.make_episode());
-  }
+  for (int w = 0; w < workers; ++w) eps.push_back(p.make_episode());
   parallel_for(scenarios.size(), workers, [&](std::size_t i, int w) {
     auto& ep = eps[static_cast<std::size_t>(w)];
-    ep.rng.reseed(derive_seed(p.solver_seed(), 1'000'000 + i));  // per scenario, not per worker
-    s.scenarios[i] = run_episode(p, *ctrl[static_cast<std::size_t>(w)], ep, scenarios[i]);
+    const Problem& q = plant(i);
+    ep.rng.reseed(derive_seed(q.solver_seed(), 1'000'000 + i));  // per scenario, not per worker
+    s.scenarios[i] = run_episode(q, controller(i, w), ep, scenarios[i]);
   });
   std::vector<double> col(scenarios.size());
   for (std::size_t f = 0; f < s.figure_names.size(); ++f) {
@@ -148,6 +147,63 @@ EvalSummary evaluate(const Problem& p, const Controller& prototype, const std::s
     s.aggregates.push_back(aggregate(col));
   }
   return s;
+}
+
+int worker_count(int threads, std::size_t scenarios) {
+  if (threads <= 0) threads = hardware_threads();
+  return std::max(1, std::min<int>(threads, static_cast<int>(scenarios)));
+}
+
+std::vector<std::unique_ptr<Controller>> clones(const Controller& prototype, int workers) {
+  std::vector<std::unique_ptr<Controller>> c;
+  for (int w = 0; w < workers; ++w) c.push_back(prototype.clone());
+  return c;
+}
+
+void check_plants(std::span<const std::shared_ptr<const Problem>> plants, std::size_t scenarios) {
+  if (plants.size() != scenarios || plants.empty())
+    throw Error(fmt::format("evaluate_on_plants: {} plants for {} scenarios", plants.size(), scenarios));
+  for (const auto& q : plants)
+    if (!q || q->space_hash() != plants.front()->space_hash())
+      throw Error("evaluate_on_plants: every plant must have the same state and action spaces");
+}
+
+}  // namespace
+
+EvalSummary evaluate(const Problem& p, const Controller& prototype, const std::string& name,
+                     const std::vector<std::vector<double>>& scenarios, int threads) {
+  const int workers = worker_count(threads, scenarios.size());
+  auto ctrl = clones(prototype, workers);
+  return evaluate_with(
+      p, [&](std::size_t) -> const Problem& { return p; },
+      [&](std::size_t, int w) -> Controller& { return *ctrl[static_cast<std::size_t>(w)]; }, name, scenarios, workers);
+}
+
+EvalSummary evaluate_on_plants(std::span<const std::shared_ptr<const Problem>> plants, const Controller& prototype,
+                               const std::string& name, const std::vector<std::vector<double>>& scenarios,
+                               int threads) {
+  check_plants(plants, scenarios.size());
+  const int workers = worker_count(threads, scenarios.size());
+  auto ctrl = clones(prototype, workers);
+  return evaluate_with(
+      *plants.front(), [&](std::size_t i) -> const Problem& { return *plants[i]; },
+      [&](std::size_t, int w) -> Controller& { return *ctrl[static_cast<std::size_t>(w)]; }, name, scenarios, workers);
+}
+
+EvalSummary evaluate_on_plants(std::span<const std::shared_ptr<const Problem>> plants, const ScenarioController& make,
+                               const std::string& name, const std::vector<std::vector<double>>& scenarios,
+                               int threads) {
+  check_plants(plants, scenarios.size());
+  const int workers = worker_count(threads, scenarios.size());
+  std::vector<std::unique_ptr<Controller>> ctrl(static_cast<std::size_t>(workers));
+  return evaluate_with(
+      *plants.front(), [&](std::size_t i) -> const Problem& { return *plants[i]; },
+      [&](std::size_t i, int w) -> Controller& {
+        auto& c = ctrl[static_cast<std::size_t>(w)];
+        c = make(i);
+        return *c;
+      },
+      name, scenarios, workers);
 }
 
 }  // namespace mdp

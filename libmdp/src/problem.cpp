@@ -141,6 +141,7 @@ std::shared_ptr<const Problem> Problem::build(ConfigNode root, Registry& registr
   p->term_names_ = p->reward_->term_names();
   p->reward_info_names_ = p->reward_->info_names();
   p->start_ = registry.make_start(mctx, root.child("start"));
+  p->read_plant_variation_section(root);
 
   if (root.has("out_of_bounds")) {
     auto oob = root.child("out_of_bounds");
@@ -214,6 +215,7 @@ std::shared_ptr<const Problem> Problem::build(ConfigNode root, Registry& registr
   p->solver_seed_ = static_cast<std::uint64_t>(sc.integer("solver_seed", 3003, Range{0, 9.0e15}));
   sc.finish();
   if (test.seed == train.seed) sc.fail("train", "the training and test sets must use different seeds");
+  p->test_seed_ = test.seed;
   p->draw_scenarios(p->test_, test);
   p->draw_scenarios(p->train_, train);
 
@@ -224,6 +226,8 @@ std::shared_ptr<const Problem> Problem::build(ConfigNode root, Registry& registr
   for (const auto& [k, n] : p->controller_nodes_) registry.make_controller(*p, n);
   p->read_solver(root, solver_type);
   root.finish();
+  p->root_ = root;
+  p->solver_type_requested_ = solver_type;
   // Everything is recorded now; from here on the problem is shared read-only (see ConfigDocument).
   p->doc_->frozen = true;
   return p;
@@ -258,6 +262,76 @@ void Problem::check_search_keys() const {
                                     solver_node_->string("type"), d.key, did_you_mean(d.key, read)));
 }
 
+namespace {
+
+/// The value recorded at a full key path (`transition.nodes.1.capacity`) of the resolved tree.
+std::optional<double> resolved_number(const ConfigDocument& doc, const std::string& path) {
+  YAML::Node cur = doc.resolved;
+  std::size_t start = 0;
+  while (start <= path.size()) {
+    const auto dot = path.find('.', start);
+    const auto seg = path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+    YAML::Node next;
+    if (cur.IsSequence()) {
+      if (seg.empty() || seg.find_first_not_of("0123456789") != std::string::npos) return std::nullopt;
+      const auto i = std::stoul(seg);
+      if (i >= cur.size()) return std::nullopt;
+      next = cur[i];
+    } else if (cur.IsMap()) {
+      next = cur[seg];
+    }
+    if (!next.IsDefined()) return std::nullopt;
+    cur.reset(next);
+    if (dot == std::string::npos) break;
+    start = dot + 1;
+  }
+  if (!cur.IsScalar()) return std::nullopt;
+  try {
+    return cur.as<double>();
+  } catch (const YAML::Exception&) {
+    return std::nullopt;
+  }
+}
+
+}  // namespace
+
+/// Each key must be a number the transition read (its nominal value, overrides applied).
+void Problem::read_plant_variation_section(const ConfigNode& root) {
+  if (!root.has("plant_variation")) return;
+  const auto section = root.child("plant_variation");
+  plant_variation_ = read_plant_variation(section);
+  if (plant_variation_.empty()) section.fail("list at least one transition key");
+  std::vector<std::string> read;
+  for (const auto& k : doc_->consumed)
+    if (k.rfind("transition.", 0) == 0) read.push_back(k.substr(11));
+  for (auto& v : plant_variation_) {
+    const bool was_read = std::find(read.begin(), read.end(), v.key) != read.end();
+    const auto value = was_read ? resolved_number(*doc_, "transition." + v.key) : std::nullopt;
+    if (!value)
+      throw ConfigError(fmt::format("{}: plant_variation.{}: the transition has no numeric setting '{}'{}", v.where,
+                                    v.key, v.key, did_you_mean(v.key, read)));
+    if (*value == 0)
+      throw ConfigError(fmt::format("{}: plant_variation.{}: its value is 0, which a relative variation leaves at 0",
+                                    v.where, v.key));
+    v.nominal = *value;
+  }
+}
+
+std::shared_ptr<const Problem> Problem::with_overrides(const std::vector<Override>& overrides) const {
+  auto root = root_->detached();
+  auto& mine = root.shared_document()->overrides;
+  for (const auto& o : overrides) {
+    auto same = std::find_if(mine.begin(), mine.end(), [&](const Override& m) { return m.path == o.path; });
+    if (same != mine.end())
+      *same = o;
+    else
+      mine.push_back(o);
+  }
+  auto p = build(root, *registry_, solver_type_requested_);
+  const_cast<Problem&>(*p).source_file_ = source_file_;
+  return p;
+}
+
 void Problem::draw_scenarios(std::vector<std::vector<double>>& out, const ScenarioSetSpec& spec) const {
   Rng rng(derive_seed(spec.seed, 0));
   out.assign(spec.count, std::vector<double>(state_.size()));
@@ -285,6 +359,13 @@ std::unique_ptr<Controller> Problem::make_named_controller(const std::string& na
     if (k == name) return registry_->make_controller(*this, n.detached());
   throw Error(fmt::format("unknown controller '{}' (this problem declares: {}; or use constant:..., policy:FILE)", name,
                           fmt::join(controller_names(), ", ")));
+}
+
+std::string Problem::controller_type(const std::string& name) const {
+  for (const auto& [k, n] : controller_nodes_)
+    if (k == name) return n.peek("type").value_or("");
+  throw Error(
+      fmt::format("unknown controller '{}' (this problem declares: {})", name, fmt::join(controller_names(), ", ")));
 }
 
 std::unique_ptr<Solver> Problem::make_solver() const {

@@ -77,6 +77,11 @@ struct Run {
       if (integer[k]) v = std::round(v);
       values[free[k]] = v;
     }
+    return eval_values(u);
+  }
+
+  /// The same at the full parameter vector `values` (u: its unit-cube point, for the best seen).
+  double eval_values(const double* u) {
     proto->set_parameters(values);
     const auto s = evaluate(problem, *proto, name, scenarios, opt.threads);
     ++evals;
@@ -155,6 +160,28 @@ struct Run {
   }
 };
 
+/// Evaluates every grid point in order (within the evaluation budget and the stop condition).
+void grid_search(Run& r, const ParameterSet& params, const std::string& name) {
+  const auto start = r.values;
+  for (const auto& point : r.opt.grid) {
+    if (r.out_of_budget()) return;
+    r.values = start;
+    for (const auto& [key, v] : point) {
+      const auto i = params.find(key);
+      if (!i)
+        throw Error(fmt::format("tuning {}: the grid names '{}', which is not a parameter (parameters: {})", name, key,
+                                fmt::join(params.names(), ", ")));
+      if (!params[*i].contains(v))
+        throw Error(fmt::format("tuning {}: grid value {} = {} is outside its range ({})", name, key, v,
+                                params[*i].describe_range()));
+      r.values[*i] = v;
+    }
+    std::vector<double> u(r.free.size(), 0.0);
+    r.eval_values(u.data());
+  }
+  r.stopped = SolveStatus::converged;  // (every point seen)
+}
+
 }  // namespace
 
 std::vector<std::string> algorithm_names() {
@@ -219,6 +246,17 @@ TuneResult tune_controller(const Problem& problem, const Controller& prototype, 
   out.train_scenarios = static_cast<long>(n);
   out.train_before = r.best;
 
+  if (!options.grid.empty()) {
+    grid_search(r, params, name);
+    r.proto->set_parameters(r.best_values);
+    out.best = r.proto->parameters();
+    out.train_after = r.best;
+    out.evals = r.evals;
+    out.env_steps = r.env_steps;
+    out.seconds = r.seconds();
+    out.status = *r.stopped;
+    return out;
+  }
   const long rest = options.max_evals - 1;
   const long g_budget = !use_global  ? 0
                         : !use_local ? rest
@@ -242,10 +280,12 @@ TuneResult tune_controller(const Problem& problem, const Controller& prototype, 
 }
 
 void write_tuned_file(const std::filesystem::path& file, const TuneResult& r, const TuneOptions& o) {
+  const auto method = o.grid.empty() ? fmt::format("NLopt {} then {}, seed {}", o.global, o.local, o.seed)
+                                     : fmt::format("a grid of {} points", o.grid.size());
   const auto comment = fmt::format(
-      "tuned by NLopt {} then {}, seed {}, {} evaluations (stopped by {}); mean reward on {} training scenarios "
+      "tuned by {}, {} evaluations (stopped by {}); mean reward on {} training scenarios "
       "{:.9g} -> {:.9g}",
-      o.global, o.local, o.seed, r.evals, to_string(r.status), r.train_scenarios, r.train_before, r.train_after);
+      method, r.evals, to_string(r.status), r.train_scenarios, r.train_before, r.train_after);
   write_parameter_file(file, r.controller, r.best, comment);
 }
 

@@ -74,7 +74,18 @@ std::string describe_extras(const LearningConfig& c) {
   std::vector<std::string> f;
   for (const auto& x : c.features) f.push_back(fmt::format("{} = {}{}", x.name, x.sensor ? "sensor " : "", x.text));
   if (!f.empty()) s += fmt::format(", features {}", fmt::join(f, "; "));
+  if (c.plant_count > 0) s += fmt::format(", trained on {} plants within ±{:g} %", c.plant_count, 100 * c.plant_level);
   return s;
+}
+
+void read_plant_variation(LearningConfig& c, const Problem& p, const ConfigNode& n) {
+  if (!n.has("plant_variation")) return;
+  const auto v = n.child("plant_variation");
+  c.plant_level = v.number("level", Range{0, kMaxMismatch});
+  c.plant_count = static_cast<long>(v.integer("plants", 32, Range{1, 10000}));
+  v.finish();
+  if (p.plant_variation().empty())
+    n.fail("plant_variation", "training on perturbed plants needs the problem's top-level `plant_variation:` section");
 }
 
 }  // namespace
@@ -102,6 +113,7 @@ LearningConfig LearningConfig::read(const Problem& p, const ConfigNode& n, const
   c.settings.max_abs = n.number("divergence_bound", 1e9, Range::positive());
   c.settings.init = n.number("initial_weight", 0.0);
   c.settings.alpha = c.alpha_at(0);
+  read_plant_variation(c, p, n);
   return c;
 }
 

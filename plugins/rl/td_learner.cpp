@@ -41,7 +41,7 @@ TdSettings checked(TdSettings s, TdAlgorithm a) {
 
 TdLearner::TdLearner(const Problem& problem, TileCoder coder, const TdSettings& settings, TdAlgorithm algorithm,
                      std::vector<FeatureSpec> features)
-    : p_(problem),
+    : p_(&problem),
       s_(checked(settings, algorithm)),
       algo_(algorithm),
       beta_(settings.gamma * settings.lambda),
@@ -67,7 +67,7 @@ void TdLearner::set_alpha(double alpha) {
 }
 
 void TdLearner::encode_features(Episode& ep) {
-  if (features_.needs_sensors()) p_.observe(ep);
+  if (features_.needs_sensors()) p_->observe(ep);
   features_.compute(ep.x, ep.sensors, ep.action, xa_);
   coder().state_part(xa_, sp_.data());
 }
@@ -101,8 +101,8 @@ void TdLearner::cut() {
 
 double TdLearner::absorbing_tail(const Episode& ep, double& ret) const {
   // Every remaining step of the horizon pays the penalty: learned as the final reward.
-  const int m = p_.horizon() - ep.t;
-  const double pen = p_.out_of_bounds_penalty(), gamma = s_.gamma;
+  const int m = p_->horizon() - ep.t;
+  const double pen = p_->out_of_bounds_penalty(), gamma = s_.gamma;
   double tail = 0.0, g = 1.0;
   for (int k = 0; k < m; ++k) {
     g *= gamma;
@@ -221,7 +221,7 @@ void TdLearner::apply(Deferred& deferred) noexcept {
 
 template <class Rule>
 double TdLearner::episode(Episode& ep, std::span<const double> x0, double epsilon, Rng& explore) {
-  p_.reset(ep, x0);
+  p_->reset(ep, x0);
   if (ep.terminated) return 0.0;
   const double gamma = s_.gamma;
   Deferred deferred;
@@ -233,7 +233,7 @@ double TdLearner::episode(Episode& ep, std::span<const double> x0, double epsilo
   for (;;) {
     const std::size_t a = c.action;
     const double q = visit<Rule>(a, deferred);
-    const StepOutcome out = p_.step(ep, a);
+    const StepOutcome out = p_->step(ep, a);
     ++stats_.steps;
     ret += out.reward;
     double delta = out.reward - q;

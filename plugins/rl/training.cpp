@@ -183,6 +183,12 @@ SolveResult train_learner(const Problem& p, const SolveOptions& o, const SolveHo
   std::string status;
   std::vector<double> x0(p.state_space().size());
   SolveResult result;
+  // Domain randomisation: the plants are drawn from the run's seed; an episode's plant from its
+  // index alone, so a resumed run meets the same plants.
+  const auto plants =
+      cfg.plant_count > 0
+          ? perturbed_plants(p, cfg.plant_level, static_cast<std::size_t>(cfg.plant_count), derive_seed(base, 4))
+          : std::vector<std::shared_ptr<const Problem>>{};
   while (done < total) {
     if (hooks.stop()) {
       save_checkpoint();
@@ -193,6 +199,8 @@ SolveResult train_learner(const Problem& p, const SolveOptions& o, const SolveHo
     // Both per episode, at its start; a constant alpha stays the learner's own settings.alpha.
     if (cfg.alpha.kind != Schedule::Kind::constant) learner.set_alpha(cfg.alpha_at(done));
     p.sample_start(starts, x0);
+    if (!plants.empty())
+      learner.set_plant(*plants[derive_seed(derive_seed(base, 5), static_cast<std::uint64_t>(done)) % plants.size()]);
     ret_sum += learner.run_episode(ep, x0, eps, explore);
     ++ret_count;
     ++done;
@@ -217,6 +225,7 @@ SolveResult train_learner(const Problem& p, const SolveOptions& o, const SolveHo
     if (o.checkpoint_every > 0 && done % o.checkpoint_every == 0 && done < total) save_checkpoint();
     if (hooks.progress) hooks.progress(done, total, status);
   }
+  learner.set_plant(p);  // (the plants go out of scope here)
   result.episodes = done;
   result.env_steps = learner.stats().steps;
   auto q = snapshot();

@@ -2,6 +2,7 @@
 // Runs any controller over a scenario set and reduces per-scenario figures to means with 95 %
 // confidence intervals. Scenarios run in parallel; results do not depend on the thread count.
 #include <functional>
+#include <memory>
 #include <span>
 #include <string>
 #include <vector>
@@ -44,6 +45,19 @@ EpisodeFigures run_episode(const Problem& p, Controller& c, Episode& ep, std::sp
 /// Evaluates `prototype` (cloned per worker) on `scenarios`; threads <= 0: all cores.
 EvalSummary evaluate(const Problem& p, const Controller& prototype, const std::string& name,
                      const std::vector<std::vector<double>>& scenarios, int threads = 0);
+
+/// Scenario i runs on its own plant, *plants[i]: a perturbed load of the problem the controller
+/// was built for (same spaces, sensors and metrics; plant_variation.hpp). The controller keeps
+/// whatever model it was built with. Results do not depend on the thread count.
+EvalSummary evaluate_on_plants(std::span<const std::shared_ptr<const Problem>> plants, const Controller& prototype,
+                               const std::string& name, const std::vector<std::vector<double>>& scenarios,
+                               int threads = 0);
+/// A controller made for each scenario (one that is built on that scenario's plant, e.g. the DP
+/// oracle re-solved on it). `make` is called from the worker threads.
+using ScenarioController = std::function<std::unique_ptr<Controller>(std::size_t scenario)>;
+EvalSummary evaluate_on_plants(std::span<const std::shared_ptr<const Problem>> plants, const ScenarioController& make,
+                               const std::string& name, const std::vector<std::vector<double>>& scenarios,
+                               int threads = 0);
 
 /// Mean, sample standard deviation and 95 % CI half-width.
 Aggregate aggregate(std::span<const double> values);

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "mdp/config.hpp"
+#include "mdp/plant_variation.hpp"
 #include "mdp/plugin.hpp"
 #include "mdp/registry.hpp"
 #include "mdp/report_spec.hpp"
@@ -107,6 +108,8 @@ class Problem {
   /// Fixed, seeded scenario sets (start states), the same for every controller and run.
   const std::vector<std::vector<double>>& test_scenarios() const { return test_; }
   const std::vector<std::vector<double>>& train_scenarios() const { return train_; }
+  /// Seed of the test set (its plants under a mismatch derive from it: scenario_plant_seed).
+  std::uint64_t test_seed() const { return test_seed_; }
   /// Seed of the third stream, for solvers that draw their own start states.
   std::uint64_t solver_seed() const { return solver_seed_; }
   void sample_start(Rng& rng, std::span<double> x) const;
@@ -114,6 +117,8 @@ class Problem {
   /// Named controllers declared in the problem (e.g. "bang-bang-air").
   std::vector<std::string> controller_names() const;
   std::unique_ptr<Controller> make_named_controller(const std::string& name) const;
+  /// The `type:` of a named controller (throws for an unknown name).
+  std::string controller_type(const std::string& name) const;
   /// A new controller / solver built from a private copy of its section (ConfigNode::detached):
   /// safe from any thread; nothing is recorded into the problem.
   /// The solver of the file's section (or of the type given to load()).
@@ -128,6 +133,12 @@ class Problem {
   /// Resolved configuration: every value the problem and its plugins used, defaults included.
   std::string resolved_yaml() const;
   const ConfigDocument& config() const { return *doc_; }
+  /// `plant_variation:`: the transition keys a perturbed plant varies (empty: none declared).
+  const std::vector<PlantVariation>& plant_variation() const { return plant_variation_; }
+  /// The same file loaded again with `overrides` (replacing any override of the same key): a
+  /// perturbed plant, a tuned variant. Nothing is written into this problem; safe from one thread
+  /// at a time (building may load the file's plugin libraries into the registry).
+  std::shared_ptr<const Problem> with_overrides(const std::vector<Override>& overrides) const;
   /// What reports of this problem show (the `report:` section, or defaults).
   const ReportSpec& report() const { return report_; }
 
@@ -177,6 +188,11 @@ class Problem {
   std::string solver_type_;  ///< empty: no solver section
   std::vector<SearchDim> solver_search_;
   void check_search_keys() const;
+  void read_plant_variation_section(const ConfigNode& root);
+  std::vector<PlantVariation> plant_variation_;
+  std::uint64_t test_seed_ = 1001;
+  std::optional<ConfigNode> root_;     ///< the document's root, for with_overrides
+  std::string solver_type_requested_;  ///< load()'s solver_type, for with_overrides
   std::shared_ptr<ConfigDocument> doc_;
   Registry* registry_ = nullptr;
 };

@@ -28,6 +28,10 @@ struct TuneOptions {
   int threads = 0;                    ///< threads for the rollouts of one evaluation (0: all cores)
   long train_scenarios = 0;           ///< use the first N training scenarios (0: all)
   std::vector<std::string> fixed;     ///< parameters held at their starting values
+  /// A grid search instead of NLopt: these points (parameter name -> value; parameters a point
+  /// leaves out keep their starting values), each evaluated once after the defaults, in order.
+  /// For a few discrete settings an optimiser would only revisit (an MPC's horizon and blocking).
+  std::vector<std::vector<std::pair<std::string, double>>> grid;
   /// Called after every evaluation (from the tuning thread).
   std::function<void(long evals, long max_evals, double best)> progress;
   StopCondition stop;  ///< Ctrl-C and/or a deadline (with one, results depend on speed): return the best so far

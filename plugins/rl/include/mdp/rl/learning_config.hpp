@@ -58,9 +58,15 @@ struct LearningConfig {
   Schedule epsilon_schedule;     ///< an epsilon map (epsilon_old_keys false)
   long eval_every = 0;           ///< 0: episodes / 50
   std::string traces = "replacing";
+  /// Domain randomisation (`plant_variation: {level: 0.2, plants: 32}`): each training episode
+  /// runs on one of `plants` perturbed plants of the problem's plant_variation at this width
+  /// (0 plants: the nominal model only).
+  double plant_level = 0;
+  long plant_count = 0;
 
   /// Reads features, tiles, alpha, alpha_per_tiling, gamma, lambda, traces, the epsilon schedule,
-  /// episodes, eval_every, divergence_bound and initial_weight; unknown keys are the caller's finish()'s.
+  /// episodes, eval_every, divergence_bound, initial_weight and plant_variation; unknown keys are the caller's
+  /// finish()'s.
   static LearningConfig read(const Problem& p, const ConfigNode& node, const LearningKeys& keys = {});
   /// Old keys: episodes [0, switch) use epsilon, the rest epsilon_after. Else the schedule's first switch
   /// (step) or the end of its decay.

@@ -66,6 +66,9 @@ class TdLearner {
   const TdSettings& settings() const { return s_; }
   /// The step size per weight from the next episode on (schedules set it before each episode).
   void set_alpha(double alpha);
+  /// The plant the next episodes run on (domain randomisation): a perturbed load of the problem
+  /// (same spaces, sensors and horizon; plant_variation.hpp). It must outlive those episodes.
+  void set_plant(const Problem& plant) { p_ = &plant; }
   const std::vector<FeatureSpec>& features() const { return features_.specs(); }
   TdAlgorithm algorithm() const { return algo_; }
   const LearnerStats& stats() const { return stats_; }
@@ -109,7 +112,7 @@ class TdLearner {
   }
   void encode_features(Episode& ep);
 
-  const Problem& p_;
+  const Problem* p_;  ///< the plant episodes run on (the problem, or a perturbed load of it)
   TdSettings s_;
   TdAlgorithm algo_;
   double beta_;
