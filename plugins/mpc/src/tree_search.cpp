@@ -14,6 +14,7 @@ void TreeSearch::reserve(int max_decisions) {
   value_.resize(n + 1);
   discount_at_.resize(n + 1);
   future_bound_.resize(n + 1);
+  start_.resize(n + 1);
   sequence_.resize(n);
   best_.resize(n);
 }
@@ -31,22 +32,22 @@ double TreeSearch::search(const Episode& root, const PlanSpec& spec, std::span<c
 
   // Discount at each decision, multiplied step by step exactly as step_block() does.
   discount_at_[0] = 1.0;
-  int total = tail_;
+  start_[0] = 0;
   for (std::size_t d = 0; d < decisions_; ++d) {
     double g = discount_at_[d];
     for (int j = 0; j < blocks_[d]; ++j) g *= gamma_;
     discount_at_[d + 1] = g;
-    total += blocks_[d];
+    start_[d + 1] = start_[d] + blocks_[d];
   }
+  total_ = start_[decisions_] + tail_;
   if (bounded_) {
     // A terminated episode earns 0 per remaining step, so the per-step bound is at least 0.
-    const double u = std::max(*spec.step_reward_bound, 0.0);
-    int start = 0;
+    step_bound_ = std::max(*spec.step_reward_bound, 0.0);
     for (std::size_t d = 0; d <= decisions_; ++d) {
-      const int left = total - start;
-      future_bound_[d] =
-          gamma_ == 1.0 ? u * left : u * discount_at_[d] * (1.0 - std::pow(gamma_, left)) / (1.0 - gamma_);
-      if (d < decisions_) start += blocks_[d];
+      const int left = total_ - start_[d];
+      future_bound_[d] = gamma_ == 1.0
+                             ? step_bound_ * left
+                             : step_bound_ * discount_at_[d] * (1.0 - std::pow(gamma_, left)) / (1.0 - gamma_);
     }
   }
   episodes_[0] = root;
@@ -70,7 +71,7 @@ void TreeSearch::descend(int depth) {
     // The hint first, then every other action in index order.
     const std::size_t a = i == 0 ? first : (hinted && i <= first ? i - 1 : i);
     sequence_[d] = a;
-    value_[d + 1] = value_[d] + step_block(depth, a);
+    if (!step_block(depth, a)) continue;
     if (d + 1 < decisions_ && prunable(depth + 1)) continue;
     descend(depth + 1);
   }
@@ -84,7 +85,11 @@ void TreeSearch::leaf(int depth) {
     Episode& e = episodes_[d];
     const std::size_t a = sequence_[decisions_ - 1];
     double g = discount_at_[d];
-    for (int j = 0; j < tail_ && !e.terminated; ++j, g *= gamma_) v += g * problem_->step(e, a).reward;
+    for (int j = 0; j < tail_ && !e.terminated; ++j) {
+      v += g * problem_->step(e, a).reward;
+      g *= gamma_;
+      if (hopeless(v, start_[d] + j + 1, g)) return;
+    }
   }
   if (!better(v)) return;
   std::copy(sequence_.begin(), sequence_.begin() + static_cast<std::ptrdiff_t>(decisions_), best_.begin());
@@ -92,14 +97,26 @@ void TreeSearch::leaf(int depth) {
   have_best_ = true;
 }
 
-double TreeSearch::step_block(int depth, std::size_t a) {
+bool TreeSearch::step_block(int depth, std::size_t a) {
   const auto d = static_cast<std::size_t>(depth);
   Episode& next = episodes_[d + 1];
   next = episodes_[d];
-  double r = 0.0, g = discount_at_[d];
-  for (int j = 0; j < blocks_[d] && !next.terminated; ++j, g *= gamma_) r += g * problem_->step(next, a).reward;
   ++blocks_stepped_;
-  return r;
+  double v = value_[d], g = discount_at_[d];
+  for (int j = 0; j < blocks_[d] && !next.terminated; ++j) {
+    v += g * problem_->step(next, a).reward;
+    g *= gamma_;
+    if (hopeless(v, start_[d] + j + 1, g)) return false;
+  }
+  value_[d + 1] = v;
+  return true;
+}
+
+bool TreeSearch::hopeless(double value, int done, double g) const {
+  if (!bounded_ || !have_best_) return false;
+  // g * steps left bounds the discount's sum over them (gamma <= 1), so this never cuts a winner.
+  const double slack = 1e-9 * (1.0 + std::abs(best_value_));
+  return value + step_bound_ * g * (total_ - done) < best_value_ - slack;
 }
 
 bool TreeSearch::prunable(int depth) const {

@@ -17,8 +17,8 @@ struct MpcOptions {
     exact,       ///< depth-first search over every held-action sequence (branch-and-bound with a bound)
     relaxation,  ///< NLopt over continuous per-block action values, rounded to the listed values
   };
-  int horizon = 20;         ///< look-ahead in steps (clipped to the steps left in the episode)
-  int block = 10;           ///< steps each decision's action is held (move blocking)
+  int horizon = 30;         ///< look-ahead in steps (clipped to the steps left in the episode)
+  int block = 15;           ///< steps each decision's action is held (move blocking)
   bool discounted = false;  ///< false: the undiscounted return (the KPI); true: problem.discount()
   int terminal_hold = 0;    ///< `terminal: {hold: N}`: the leaf's last action held N more steps
   /// `step_reward_bound`: an upper bound on one step's reward; enables branch-and-bound.

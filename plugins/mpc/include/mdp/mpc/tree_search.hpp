@@ -40,9 +40,13 @@ class TreeSearch {
  private:
   void descend(int depth);
   void leaf(int depth);
-  /// Steps episode `depth + 1` from `depth` holding `a` for the block; returns the block's reward.
-  double step_block(int depth, std::size_t a);
+  /// Steps episode `depth + 1` from `depth` holding `a` for the block; returns false when the
+  /// subtree was cut off part-way (it cannot beat the best), else sets value_[depth + 1].
+  bool step_block(int depth, std::size_t a);
   bool prunable(int depth) const;
+  /// Whether `value`, collected over the first `done` steps (discount `g` at the next one), can
+  /// no longer beat the best: the remaining steps earn at most step_bound_ each (discounted by g).
+  bool hopeless(double value, int done, double g) const;
   bool better(double value) const;
 
   const Problem* problem_;
@@ -50,6 +54,7 @@ class TreeSearch {
   std::vector<double> value_;         ///< [d]: discounted reward collected before decision d
   std::vector<double> discount_at_;   ///< [d]: gamma^(steps before decision d)
   std::vector<double> future_bound_;  ///< [d]: bound on the reward from decision d on
+  std::vector<int> start_;            ///< [d]: steps before decision d
   std::vector<std::size_t> sequence_, best_;
   std::span<const int> blocks_;
   std::span<const std::size_t> hint_;
@@ -57,6 +62,8 @@ class TreeSearch {
   int tail_ = 0;
   double gamma_ = 1.0;
   bool bounded_ = false;
+  double step_bound_ = 0.0;  ///< max(step_reward_bound, 0)
+  int total_ = 0;            ///< steps planned, the tail included
   double best_value_ = 0.0;
   bool have_best_ = false;
   long blocks_stepped_ = 0;
