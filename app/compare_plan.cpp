@@ -208,9 +208,12 @@ void plan_learner_tuning(ComparePlan& plan) {
   plan.parity = o.parity;
 }
 
-/// --mpc-grid's "H:B" pairs as tuning points (default: a small grid around short look-aheads).
+/// --mpc-grid's "H:B" pairs as tuning points. The default keeps one or two decisions per look-ahead:
+/// an exact search visits (actions)^(H/B) sequences, 3,600 for the cabin's 60 actions at two.
 std::vector<std::vector<std::pair<std::string, double>>> mpc_grid(const CompareOptions& o) {
-  const std::vector<std::string> fallback{"10:5", "20:5", "20:10", "30:10", "40:10", "60:20"};
+  const std::vector<std::string> fallback =
+      o.quick ? std::vector<std::string>{"10:5", "10:10", "20:10"}
+              : std::vector<std::string>{"10:5", "20:10", "30:15", "40:20", "15:15", "30:30"};
   std::vector<std::vector<std::pair<std::string, double>>> out;
   for (const auto& pair : o.mpc_grid.empty() ? fallback : o.mpc_grid) {
     const auto colon = pair.find(':');
@@ -225,6 +228,24 @@ std::vector<std::vector<std::pair<std::string, double>>> mpc_grid(const CompareO
     out.push_back({{"horizon", static_cast<double>(h)}, {"block", static_cast<double>(b)}});
   }
   return out;
+}
+
+/// --quick with MPC rows: a shorter look-ahead (10 steps in blocks of 5, about a third of the default's
+/// compute per decision) unless --set gives one, so the quick run stays quick.
+void quick_mpc_sets(Context& ctx, ComparePlan& plan) {
+  const auto& o = plan.options;
+  if (!o.quick || (!o.mpc && o.mismatch.empty())) return;
+  bool changed = false;
+  for (const auto& n : plan.problem->controller_names()) {
+    if (plan.problem->controller_type(n) != "mpc") continue;
+    for (const auto* kv : {"horizon=10", "block=5"}) {
+      const auto key = fmt::format("controllers.{}.{}", n, std::string(kv).substr(0, std::string(kv).find('=')));
+      if (has_set(plan.sets, key)) continue;
+      put_set(plan.sets, fmt::format("controllers.{}.{}", n, kv));
+      changed = true;
+    }
+  }
+  if (changed) plan.problem = load_checked(ctx, o.problem_file, plan.sets);
 }
 
 /// The nominal model, then one perturbed plant per test scenario at each --mismatch level.
@@ -245,6 +266,13 @@ void plan_randomised_learner(Context& ctx, ComparePlan& plan) {
   const auto& o = plan.options;
   if (o.mismatch.empty() || plan.problem->solver_type().empty()) return;
   if (plan.problem->solver_type() == "dynamic-programming") return;
+  if (plan.problem->config().consumed.count("solver.plant_variation.level")) {
+    fmt::print(stderr,
+               "compare: {}'s learner already trains on perturbed plants (solver.plant_variation): rl is "
+               "the randomised row\n",
+               o.problem_file);
+    return;
+  }
   auto sets = plan.sets;
   const double level = *std::max_element(o.mismatch.begin(), o.mismatch.end());
   if (!has_set(sets, "solver.plant_variation"))
@@ -321,6 +349,7 @@ ComparePlan make_plan(Context& ctx, const CompareOptions& o) {
     put_set(plan.sets, "solver.episodes=3000");  // small budgets: at most 3000 episodes (the file's when fewer)
     plan.problem = load_checked(ctx, o.problem_file, plan.sets);
   }
+  quick_mpc_sets(ctx, plan);
   const auto& P = *plan.problem;
   write_atomic(o.out / "resolved.yaml", P.resolved_yaml());
   plan.threads = o.threads > 0 ? o.threads : hardware_threads();

@@ -70,7 +70,7 @@ nlohmann::json results_json(const ComparePlan& plan, const RunOutputs& run, cons
     if (!res.info[i].source.empty()) c["source"] = res.info[i].source;
     if (score.defined) c["normalised_score"] = score.of(res.rows[i]);
   }
-  if (run.oracle) j["optimal_grid_estimate"] = run.oracle->grid_estimate;
+  if (run.oracle && !plan.plant_level) j["optimal_grid_estimate"] = run.oracle->grid_estimate;
   j["worst_step_reward"] = score.worst;
   j["rank_by"] = plan.problem->report().rank_by;
   j["rl_improvement"] = improvement(plan, res).second;
@@ -121,7 +121,15 @@ std::string table_md(const ComparePlan& plan, const RunOutputs& run, const Compa
   md += "\nRelative improvement of RL over the best controller of each family, `(R_rl − R_b)/|R_b|`";
   if (spec.rank_by != "mean_reward") md += fmt::format(" (R: {})", spec.rank_by);
   md += ":\n\n" + improvement(plan, res).first;
-  if (run.oracle) {
+  if (run.oracle && plan.plant_level) {
+    md += fmt::format(
+        "\nEvery row ran on perturbed plants (±{:g} %, one per test scenario); `optimal` is the dynamic-programming "
+        "oracle re-solved on each scenario's plant.",
+        100 * *plan.plant_level);
+    if (score.defined)
+      md += fmt::format(" Normalised score: (R − R_worst)/(R_optimal − R_worst), R_worst = {:.4f}.", score.worst);
+    md += "\n";
+  } else if (run.oracle) {
     md += fmt::format(
         "\n`optimal` is the dynamic-programming oracle's rollout (a lower bound on the optimum); its grid "
         "estimates {:.4f}.",

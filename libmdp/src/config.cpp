@@ -241,8 +241,15 @@ Override parse_override(std::string_view assignment) {
 ConfigNode::ConfigNode(YAML::Node node, std::string path, std::shared_ptr<ConfigDocument> doc)
     : node_(std::move(node)),
       path_(std::move(path)),
+      segments_(path_.empty() ? std::vector<std::string>{} : split_path(path_)),
       doc_(std::move(doc)),
       asked_(std::make_shared<std::set<std::string>>()) {}
+
+std::vector<std::string> ConfigNode::segments_with(std::string_view key) const {
+  auto segs = segments_;
+  segs.emplace_back(key);
+  return segs;
+}
 
 ConfigNode ConfigNode::load_string(const std::string& text, const std::string& display_name,
                                    std::vector<Override> overrides, std::filesystem::path base_dir) {
@@ -325,6 +332,7 @@ ConfigNode ConfigNode::detached() const {
   for (auto& o : copy->overrides) o.used = false;
   copy->list_paths = doc_->list_paths;
   ConfigNode c(node_, path_, std::move(copy));
+  c.segments_ = segments_;
   c.anchor_ = anchor_;
   c.origin_ = nullptr;
   if (origin_)  // point at the copy's override, not the shared document's
@@ -422,7 +430,9 @@ void ConfigNode::mark_used(std::string_view key) const {
 
 void ConfigNode::record(std::string_view key, const YAML::Node& value) const {
   mark_used(key);
-  const auto segs = split_path(key_path(key));
+  // By segment, not by splitting the dotted path: a map keyed by paths (`solver.tune`,
+  // `plant_variation`) keeps `tiles.0.tilings` as one key, so the resolved file reads back.
+  const auto segs = segments_with(key);
   YAML::Node cur = doc_->resolved;
   std::string prefix;
   bool in_list = false;  // cur is the sequence of a list read by list()
@@ -638,6 +648,7 @@ ConfigNode ConfigNode::child(std::string_view key) const {
   if (!l.node.IsMap()) fail_at(l, key, fmt::format("expected a map of keys, got {}", scalar_text(l.node)));
   mark_used(key);
   ConfigNode c(l.node, key_path(key), doc_);
+  c.segments_ = segments_with(key);
   c.origin_ = l.override_;
   c.anchor_ = l.node.Mark();
   return c;
@@ -648,6 +659,7 @@ ConfigNode ConfigNode::optional_child(std::string_view key) const {
   if (!l.found) {
     // Absent: an empty view, so defaults apply and are recorded; errors point at the parent.
     ConfigNode c(YAML::Node(YAML::NodeType::Map), key_path(key), doc_);
+    c.segments_ = segments_with(key);
     c.origin_ = origin_;
     const YAML::Mark m = node_.Mark();
     c.anchor_ = m.is_null() ? anchor_ : m;
@@ -671,6 +683,8 @@ std::vector<ConfigNode> ConfigNode::list(std::string_view key, bool allow_empty)
       fail_at(Lookup{item, l.override_, true}, element,
               fmt::format("expected a map of keys, got {}", scalar_text(item)));
     ConfigNode c(item, key_path(element), doc_);
+    c.segments_ = segments_with(key);
+    c.segments_.push_back(std::to_string(i));
     c.origin_ = l.override_;
     c.anchor_ = item.Mark();
     out.push_back(std::move(c));

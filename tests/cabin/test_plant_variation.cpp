@@ -58,6 +58,20 @@ TEST(PlantVariation, PaperDeclaresTheCabinKeysWithTheirNominalValues) {
   EXPECT_EQ(s->plant_variation()[4].nominal, 200);
 }
 
+TEST(PlantVariation, TheResolvedFileReadsBackWithItsPathKeyedSections) {
+  // plant_variation and solver.tune are maps keyed by paths (`nodes.1.capacity`): the resolved
+  // file keeps each as one key, so it loads again and resolves to itself.
+  auto l = cabin_test::load(paper());
+  const auto resolved = l->resolved_yaml();
+  EXPECT_NE(resolved.find("nodes.1.capacity: uniform"), std::string::npos) << resolved;
+  auto again = load_variant(resolved, "resolved.yaml");
+  ASSERT_EQ(again->plant_variation().size(), l->plant_variation().size());
+  for (std::size_t k = 0; k < l->plant_variation().size(); ++k)
+    EXPECT_EQ(again->plant_variation()[k].key, l->plant_variation()[k].key);
+  EXPECT_EQ(again->solver_search_space().size(), l->solver_search_space().size());
+  EXPECT_EQ(again->resolved_yaml(), resolved);
+}
+
 TEST(PlantVariation, ZeroWidthIsTheNominalModelBitForBit) {
   auto l = cabin_test::load(paper());
   const auto plants = perturbed_test_plants(*l, 0.0);

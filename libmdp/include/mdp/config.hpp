@@ -152,8 +152,11 @@ class ConfigNode {
   /// "FILE:LINE:COL" of a node of this view (or "--set path=value" when it came from an override).
   std::string position_of(const YAML::Node& n, const Override* o) const;
 
+  std::vector<std::string> segments_with(std::string_view key) const;
+
   YAML::Node node_;
   std::string path_;
+  std::vector<std::string> segments_;  ///< path_'s keys (a key may itself contain dots)
   std::shared_ptr<ConfigDocument> doc_;
   std::shared_ptr<std::set<std::string>> asked_;  ///< keys asked of this map (for finish())
   YAML::Mark anchor_ = YAML::Mark::null_mark();   ///< where an absent optional section would be
