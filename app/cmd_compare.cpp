@@ -63,7 +63,7 @@ void add_compare_command(CLI::App& app, Context& ctx) {
       ->delimiter(',');
   cmd->add_option("--mpc-grid", o->mpc_grid,
                   "the horizon:block pairs mpc@tuned tries on the training scenarios (default "
-                  "10:5,20:10,30:15,40:20,15:15,30:30; --quick 10:5,10:10,20:10)")
+                  "20:10,30:15,40:20,60:30,30:30; --quick 20:20,30:30,40:40)")
       ->delimiter(',');
   cmd->add_option("--set", o->sets, "override a configuration value: key.path=value (repeatable)");
   cmd->callback([&ctx, o] {

@@ -211,9 +211,9 @@ void plan_learner_tuning(ComparePlan& plan) {
 /// --mpc-grid's "H:B" pairs as tuning points. The default keeps one or two decisions per look-ahead:
 /// an exact search visits (actions)^(H/B) sequences, 3,600 for the cabin's 60 actions at two.
 std::vector<std::vector<std::pair<std::string, double>>> mpc_grid(const CompareOptions& o) {
-  const std::vector<std::string> fallback =
-      o.quick ? std::vector<std::string>{"10:5", "10:10", "20:10"}
-              : std::vector<std::string>{"10:5", "20:10", "30:15", "40:20", "15:15", "30:30"};
+  const std::vector<std::string> fallback = o.quick
+                                                ? std::vector<std::string>{"20:20", "30:30", "40:40"}
+                                                : std::vector<std::string>{"20:10", "30:15", "40:20", "60:30", "30:30"};
   std::vector<std::vector<std::pair<std::string, double>>> out;
   for (const auto& pair : o.mpc_grid.empty() ? fallback : o.mpc_grid) {
     const auto colon = pair.find(':');
@@ -230,20 +230,20 @@ std::vector<std::vector<std::pair<std::string, double>>> mpc_grid(const CompareO
   return out;
 }
 
-/// --quick with MPC rows: a shorter look-ahead (10 steps in blocks of 5, about a third of the default's
-/// compute per decision) unless --set gives one, so the quick run stays quick.
+/// --quick with MPC rows: one held action per plan (block = horizon, about a tenth of the default's
+/// compute per decision) unless --set gives the block, so the quick run stays quick.
 void quick_mpc_sets(Context& ctx, ComparePlan& plan) {
   const auto& o = plan.options;
   if (!o.quick || (!o.mpc && o.mismatch.empty())) return;
   bool changed = false;
   for (const auto& n : plan.problem->controller_names()) {
-    if (plan.problem->controller_type(n) != "mpc") continue;
-    for (const auto* kv : {"horizon=10", "block=5"}) {
-      const auto key = fmt::format("controllers.{}.{}", n, std::string(kv).substr(0, std::string(kv).find('=')));
-      if (has_set(plan.sets, key)) continue;
-      put_set(plan.sets, fmt::format("controllers.{}.{}", n, kv));
-      changed = true;
-    }
+    const auto key = fmt::format("controllers.{}.block", n);
+    if (plan.problem->controller_type(n) != "mpc" || has_set(plan.sets, key)) continue;
+    const auto horizon = plan.problem->make_named_controller(n)->parameters();
+    const auto h = horizon.find("horizon");
+    if (!h) continue;
+    put_set(plan.sets, fmt::format("{}={}", key, std::min(50.0, horizon.value(*h))));
+    changed = true;
   }
   if (changed) plan.problem = load_checked(ctx, o.problem_file, plan.sets);
 }
@@ -278,7 +278,9 @@ void plan_randomised_learner(Context& ctx, ComparePlan& plan) {
   if (!has_set(sets, "solver.plant_variation"))
     put_set(sets, fmt::format("solver.plant_variation={{level: {}, plants: 32}}", level));
   auto p = load_checked(ctx, o.problem_file, sets);
-  plan.learners.push_back(make_learner("rl@randomised", std::move(p), o.out / "rl-randomised", o.seeds));
+  // (its folder names the level: another --mismatch list trains anew rather than reuse another level's)
+  const auto dir = o.out / fmt::format("rl-randomised-{}", level);
+  plan.learners.push_back(make_learner("rl@randomised", std::move(p), dir, o.seeds));
 }
 
 /// The named controllers that are rows (an `mpc` one only with --mpc), and their tunings.

@@ -22,10 +22,12 @@ namespace {
 
 using nlohmann::json;
 
-/// The problem file's own controller names (read with yaml-cpp, not through libmdp).
+/// The problem file's own controller names (read with yaml-cpp, not through libmdp), without its
+/// model-predictive one: compare makes that a row only with --mpc or --mismatch.
 std::vector<std::string> controller_names() {
   std::vector<std::string> n;
-  for (const auto& kv : YAML::LoadFile(cabin_file().string())["controllers"]) n.push_back(kv.first.as<std::string>());
+  for (const auto& kv : YAML::LoadFile(cabin_file().string())["controllers"])
+    if (kv.second["type"].as<std::string>() != "mpc") n.push_back(kv.first.as<std::string>());
   return n;
 }
 
@@ -275,7 +277,7 @@ TEST(Compare, QuickRunWritesEveryOutputWellFormed) {
     const auto y = YAML::LoadFile((out / "resolved.yaml").string());
     EXPECT_EQ(y["solver"]["episodes"].as<int>(), B.episodes);
     EXPECT_EQ(y["scenarios"]["test"]["count"].as<int>(), B.test_scenarios);
-    EXPECT_EQ(y["controllers"].size(), names.size());
+    EXPECT_EQ(y["controllers"].size(), names.size() + 1);  // (every declared controller, the mpc one too)
   }
 
   // --- tuned parameter files, training folders ------------------------------------------------

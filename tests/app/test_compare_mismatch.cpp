@@ -65,8 +65,7 @@ TEST(CompareMismatch, ZeroWidthIsNominalAndEachLevelIsReported) {
   EXPECT_EQ(j["plant"]["mismatch"], 0.3);
   EXPECT_EQ(j["plant"]["variation"].size(), 6u);
   EXPECT_FALSE(j.contains("optimal_grid_estimate")) << "the nominal grid's estimate is not this level's";
-  EXPECT_NE(slurp(out / "mismatch" / "0.3" / "table.md").find("re-solved on each scenario's plant"),
-            std::string::npos);
+  EXPECT_NE(slurp(out / "mismatch" / "0.3" / "table.md").find("re-solved on each scenario's plant"), std::string::npos);
 
   // The summary over levels: one column per level, the followed rows, the plot's data.
   const auto m = parse_json(out / "mismatch.json");
@@ -93,7 +92,7 @@ TEST(CompareMismatch, ZeroWidthIsNominalAndEachLevelIsReported) {
   EXPECT_NE(slurp(out / "tuned" / "mpc.yaml").find("a grid of 2 points, 3 evaluations"), std::string::npos)
       << slurp(out / "tuned" / "mpc.yaml");
   // rl@randomised trained on the largest level's plants.
-  EXPECT_NE(slurp(out / "rl-randomised" / "seed1" / "resolved.yaml").find("level: 0.3"), std::string::npos);
+  EXPECT_NE(slurp(out / "rl-randomised-0.3" / "seed1" / "resolved.yaml").find("level: 0.3"), std::string::npos);
 }
 
 TEST(CompareMismatch, WithoutFlagsNoMpcRowsAndBadOptionsAreRefused) {
