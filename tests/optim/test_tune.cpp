@@ -57,6 +57,41 @@ TEST_F(TuneTest, ImprovesTheTrainingObjective) {
   }
 }
 
+TEST_F(TuneTest, AGridEvaluatesEveryPointAndKeepsTheBest) {
+  // An MPC's (horizon, block) pairs: each point evaluated once after the defaults, the best kept;
+  // recomputed here point by point. (A short look-ahead keeps the test quick.)
+  auto o = small();
+  o.train_scenarios = 2;
+  o.grid = {{{"horizon", 2}, {"block", 1}}, {{"horizon", 3}, {"block", 3}}, {{"horizon", 4}, {"block", 2}}};
+  const auto r = optim::tune_controller(*problem, "mpc", o);
+  EXPECT_EQ(r.evals, 4);
+  EXPECT_EQ(r.status, SolveStatus::converged);
+  const std::vector<std::vector<double>> train(problem->train_scenarios().begin(),
+                                               problem->train_scenarios().begin() + 2);
+  double best = -1e300;
+  std::vector<double> best_values;
+  for (const auto& point : o.grid) {
+    auto c = problem->make_named_controller("mpc");
+    auto values = c->parameters().values();
+    for (const auto& [k, v] : point) values[*c->parameters().find(k)] = v;
+    c->set_parameters(values);
+    const double f = evaluate(*problem, *c, "mpc", train, 1).at("mean_reward").mean;
+    if (f > best) {
+      best = f;
+      best_values = c->parameters().values();
+    }
+  }
+  EXPECT_DOUBLE_EQ(r.train_after, std::max(best, r.train_before));
+  if (best > r.train_before) EXPECT_EQ(r.best.values(), best_values);
+  write_tuned_file(tmp("grid.yaml"), r, o);
+  EXPECT_NE(read_file(tmp("grid.yaml")).find("tuned by a grid of 3 points, 4 evaluations"), std::string::npos);
+  // A point naming no parameter, or a value out of its range, is refused.
+  o.grid = {{{"horizn", 2}}};
+  EXPECT_THROW(optim::tune_controller(*problem, "mpc", o), Error);
+  o.grid = {{{"horizon", 1000}}};
+  EXPECT_THROW(optim::tune_controller(*problem, "mpc", o), Error);
+}
+
 TEST_F(TuneTest, DefaultsFirstAndNeverWorse) {
   auto o = small(1);
   const auto r = optim::tune_controller(*problem, "fuzzy-air", o);
