@@ -95,7 +95,8 @@ void summary_plot(const ComparePlan& plan, const std::vector<std::string>& rows,
   }
   write_atomic(plots / "mismatch.dat", dat);
   std::string body = fmt::format(
-      "set title {}\nset xlabel 'plant mismatch (± %)'\nset ylabel {}\nset key outside right\nset grid\n"
+      "set title {} noenhanced\nset xlabel 'plant mismatch (± %)'\nset ylabel {} noenhanced\nset key outside right\n"
+      "set grid\n"
       "set xtics ({})\nplot ",
       gp_quote(plan.problem->name() + ": each family's score on perturbed plants"), gp_quote(figure), [&] {
         std::string t;
@@ -103,8 +104,8 @@ void summary_plot(const ComparePlan& plan, const std::vector<std::string>& rows,
         return t;
       }());
   for (std::size_t k = 0; k < rows.size(); ++k)
-    body += fmt::format("{}'mismatch.dat' using 1:{}:{}:{} with yerrorlines lw 2 title {}", k ? ", " : "", 2 + 3 * k,
-                        3 + 3 * k, 4 + 3 * k, gp_quote(rows[k]));
+    body += fmt::format("{}'mismatch.dat' using 1:{}:{}:{} with yerrorlines lw 2 dt {} title {} noenhanced",
+                        k ? ", " : "", 2 + 3 * k, 3 + 3 * k, 4 + 3 * k, 1 + k / 8, gp_quote(rows[k]));  // (8 colours)
   render_plot(plots, "mismatch", body + "\n", 1100, 640);
 }
 
