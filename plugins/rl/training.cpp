@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <memory>
+#include <mutex>
 
 #include <fmt/format.h>
 
@@ -101,6 +102,16 @@ std::string curve_header(const Problem& p) {
   return h + "\n";
 }
 
+/// The training plants of solver.plant_variation (none without it). Trainings run side by side
+/// (compare's pool) and Problem::with_overrides is one build at a time, so the builds take turns.
+std::vector<std::shared_ptr<const Problem>> randomised_plants(const Problem& p, const LearningConfig& cfg,
+                                                              std::uint64_t seed) {
+  if (cfg.plant_count <= 0) return {};
+  static std::mutex one_build_at_a_time;
+  std::lock_guard lock(one_build_at_a_time);
+  return perturbed_plants(p, cfg.plant_level, static_cast<std::size_t>(cfg.plant_count), seed);
+}
+
 constexpr const char* timing_header = "episode,env_steps,cpu_seconds,wall_seconds\n";
 
 }  // namespace
@@ -185,10 +196,7 @@ SolveResult train_learner(const Problem& p, const SolveOptions& o, const SolveHo
   SolveResult result;
   // Domain randomisation: the plants are drawn from the run's seed; an episode's plant from its
   // index alone, so a resumed run meets the same plants.
-  const auto plants =
-      cfg.plant_count > 0
-          ? perturbed_plants(p, cfg.plant_level, static_cast<std::size_t>(cfg.plant_count), derive_seed(base, 4))
-          : std::vector<std::shared_ptr<const Problem>>{};
+  const auto plants = randomised_plants(p, cfg, derive_seed(base, 4));
   while (done < total) {
     if (hooks.stop()) {
       save_checkpoint();

@@ -33,7 +33,8 @@ std::string small_run(const std::filesystem::path& out) {
   return fmt::format(
       "compare {} --out {} --quick --seeds 1 --threads 2 --no-alpha --tune-evals 3 --parity 0 "
       "--set solver.episodes={} --set scenarios.test.count={} --set scenarios.train.count=10 "
-      "--set controllers.mpc.horizon=2 --set controllers.mpc.block=1 --mpc-grid 2:1,2:2",
+      "--set controllers.mpc.horizon=2 --set controllers.mpc.block=1 --set controllers.mpc.terminal.hold=5 "
+      "--mpc-grid 2:1,2:2",
       quote(cabin_file()), quote(out), sanitized() ? 60 : 300, scenarios);
 }
 

@@ -82,7 +82,9 @@ TEST_F(TuneTest, AGridEvaluatesEveryPointAndKeepsTheBest) {
     }
   }
   EXPECT_DOUBLE_EQ(r.train_after, std::max(best, r.train_before));
-  if (best > r.train_before) EXPECT_EQ(r.best.values(), best_values);
+  if (best > r.train_before) {
+    EXPECT_EQ(r.best.values(), best_values);
+  }
   write_tuned_file(tmp("grid.yaml"), r, o);
   EXPECT_NE(read_file(tmp("grid.yaml")).find("tuned by a grid of 3 points, 4 evaluations"), std::string::npos);
   // A point naming no parameter, or a value out of its range, is refused.
