@@ -182,6 +182,18 @@ void grid_search(Run& r, const ParameterSet& params, const std::string& name) {
   r.stopped = SolveStatus::converged;  // (every point seen)
 }
 
+/// The result of a finished run: the best point seen, applied, and the costs.
+TuneResult finish(Run& r, TuneResult& out) {
+  r.proto->set_parameters(r.best_values);
+  out.best = r.proto->parameters();
+  out.train_after = r.best;
+  out.evals = r.evals;
+  out.env_steps = r.env_steps;
+  out.seconds = r.seconds();
+  out.status = *r.stopped;
+  return out;
+}
+
 }  // namespace
 
 std::vector<std::string> algorithm_names() {
@@ -248,14 +260,7 @@ TuneResult tune_controller(const Problem& problem, const Controller& prototype, 
 
   if (!options.grid.empty()) {
     grid_search(r, params, name);
-    r.proto->set_parameters(r.best_values);
-    out.best = r.proto->parameters();
-    out.train_after = r.best;
-    out.evals = r.evals;
-    out.env_steps = r.env_steps;
-    out.seconds = r.seconds();
-    out.status = *r.stopped;
-    return out;
+    return finish(r, out);
   }
   const long rest = options.max_evals - 1;
   const long g_budget = !use_global  ? 0
@@ -268,15 +273,7 @@ TuneResult tune_controller(const Problem& problem, const Controller& prototype, 
   r.stage(g, g_budget, false);
   if (use_local) r.stage(l, options.max_evals - r.evals, true);
   if (!r.stopped) r.stopped = r.evals >= options.max_evals ? SolveStatus::evaluation_budget : SolveStatus::converged;
-
-  r.proto->set_parameters(r.best_values);
-  out.best = r.proto->parameters();
-  out.train_after = r.best;
-  out.evals = r.evals;
-  out.env_steps = r.env_steps;
-  out.seconds = r.seconds();
-  out.status = *r.stopped;
-  return out;
+  return finish(r, out);
 }
 
 void write_tuned_file(const std::filesystem::path& file, const TuneResult& r, const TuneOptions& o) {
