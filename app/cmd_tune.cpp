@@ -94,8 +94,8 @@ void tune_solver(Context& ctx, const ProblemOptions& po, const SolverTuneOpts& s
 }
 
 /// --grid NAME=V1,V2,... (repeatable): every combination, the first NAME varying slowest.
-std::vector<std::vector<std::pair<std::string, double>>> grid_points(const std::vector<std::string>& axes) {
-  std::vector<std::vector<std::pair<std::string, double>>> points;
+std::vector<optim::GridPoint> grid_points(const std::vector<std::string>& axes) {
+  std::vector<optim::GridPoint> points;
   if (axes.empty()) return points;
   points.emplace_back();
   for (const auto& axis : axes) {
@@ -114,7 +114,7 @@ std::vector<std::vector<std::pair<std::string, double>>> grid_points(const std::
       values.push_back(x);
     }
     if (values.empty()) throw Error(fmt::format("--grid {}: no values", axis));
-    std::vector<std::vector<std::pair<std::string, double>>> next;
+    std::vector<optim::GridPoint> next;
     for (const auto& p : points)
       for (double v : values) {
         next.push_back(p);

@@ -210,11 +210,11 @@ void plan_learner_tuning(ComparePlan& plan) {
 
 /// --mpc-grid's "H:B" pairs as tuning points. The default keeps one or two decisions per look-ahead:
 /// an exact search visits (actions)^(H/B) sequences, 3,600 for the cabin's 60 actions at two.
-std::vector<std::vector<std::pair<std::string, double>>> mpc_grid(const CompareOptions& o) {
+std::vector<optim::GridPoint> mpc_grid(const CompareOptions& o) {
   const std::vector<std::string> fallback = o.quick
                                                 ? std::vector<std::string>{"20:20", "30:30", "40:40"}
                                                 : std::vector<std::string>{"20:10", "30:15", "40:20", "60:30", "30:30"};
-  std::vector<std::vector<std::pair<std::string, double>>> out;
+  std::vector<optim::GridPoint> out;
   for (const auto& pair : o.mpc_grid.empty() ? fallback : o.mpc_grid) {
     const auto colon = pair.find(':');
     std::size_t used_h = 0, used_b = 0;
@@ -239,10 +239,10 @@ void quick_mpc_sets(Context& ctx, ComparePlan& plan) {
   for (const auto& n : plan.problem->controller_names()) {
     const auto key = fmt::format("controllers.{}.block", n);
     if (plan.problem->controller_type(n) != "mpc" || has_set(plan.sets, key)) continue;
-    const auto horizon = plan.problem->make_named_controller(n)->parameters();
-    const auto h = horizon.find("horizon");
+    const auto params = plan.problem->make_named_controller(n)->parameters();
+    const auto h = params.find("horizon");
     if (!h) continue;
-    put_set(plan.sets, fmt::format("{}={}", key, std::min(50.0, horizon.value(*h))));
+    put_set(plan.sets, fmt::format("{}={}", key, std::min(50.0, params.value(*h))));
     changed = true;
   }
   if (changed) plan.problem = load_checked(ctx, o.problem_file, plan.sets);
@@ -290,7 +290,7 @@ void plan_controllers(ComparePlan& plan) {
   for (const auto& n : P.controller_names())
     if (plan.mpc || P.controller_type(n) != "mpc") plan.controllers.push_back(n);
   if (!o.tune) return;
-  const auto grid = plan.mpc ? mpc_grid(o) : std::vector<std::vector<std::pair<std::string, double>>>{};
+  const auto grid = plan.mpc ? mpc_grid(o) : std::vector<optim::GridPoint>{};
   for (const auto& n : plan.controllers)
     if (!P.make_named_controller(n)->parameters().empty()) {  // (nothing to tune otherwise)
       plan.tunings.push_back({n, o.out / "tuned" / (n + ".yaml"), o.out / "tuned" / (n + ".cost.json"), {}});

@@ -18,6 +18,7 @@
 #include "mdp/dp/oracle.hpp"
 #include "mdp/evaluate.hpp"
 #include "mdp/optim/learner_tune.hpp"
+#include "mdp/optim/tune.hpp"
 #include "mdp/plugin.hpp"
 #include "mdp/stats.hpp"
 
@@ -58,7 +59,7 @@ struct TuneEntry {
   std::filesystem::path cost_file;  ///< what the tuning cost (beside, so the parameters stay timing-free)
   /// Not empty: a grid search over these points (an mpc controller's horizon and block), on 20
   /// training scenarios; such a tuning takes no part in budget parity.
-  std::vector<std::vector<std::pair<std::string, double>>> grid;
+  std::vector<optim::GridPoint> grid;
 };
 
 /// The search over the problem's `solver.tune` space before `rl@tuned` trains (`mdp tune --solver`

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include <fmt/format.h>
 
@@ -271,14 +272,14 @@ std::optional<double> resolved_number(const ConfigDocument& doc, const std::stri
   while (start <= path.size()) {
     const auto dot = path.find('.', start);
     const auto seg = path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
-    YAML::Node next;
+    YAML::Node next;  // (read through const nodes: a lookup never adds to the recorded tree)
     if (cur.IsSequence()) {
       if (seg.empty() || seg.find_first_not_of("0123456789") != std::string::npos) return std::nullopt;
       const auto i = std::stoul(seg);
       if (i >= cur.size()) return std::nullopt;
-      next = cur[i];
+      next = std::as_const(cur)[i];
     } else if (cur.IsMap()) {
-      next = cur[seg];
+      next = std::as_const(cur)[seg];
     }
     if (!next.IsDefined()) return std::nullopt;
     cur.reset(next);

@@ -197,6 +197,7 @@ SolveResult train_learner(const Problem& p, const SolveOptions& o, const SolveHo
   // Domain randomisation: the plants are drawn from the run's seed; an episode's plant from its
   // index alone, so a resumed run meets the same plants.
   const auto plants = randomised_plants(p, cfg, derive_seed(base, 4));
+  const std::uint64_t plant_pick = derive_seed(base, 5);
   while (done < total) {
     if (hooks.stop()) {
       save_checkpoint();
@@ -208,7 +209,7 @@ SolveResult train_learner(const Problem& p, const SolveOptions& o, const SolveHo
     if (cfg.alpha.kind != Schedule::Kind::constant) learner.set_alpha(cfg.alpha_at(done));
     p.sample_start(starts, x0);
     if (!plants.empty())
-      learner.set_plant(*plants[derive_seed(derive_seed(base, 5), static_cast<std::uint64_t>(done)) % plants.size()]);
+      learner.set_plant(*plants[derive_seed(plant_pick, static_cast<std::uint64_t>(done)) % plants.size()]);
     ret_sum += learner.run_episode(ep, x0, eps, explore);
     ++ret_count;
     ++done;

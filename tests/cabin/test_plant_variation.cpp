@@ -7,6 +7,7 @@
 #include <cmath>
 #include <regex>
 
+#include "../common/error_of.hpp"
 #include "cabin_fixture.hpp"
 #include "mdp/controller_spec.hpp"
 #include "mdp/evaluate.hpp"
@@ -14,6 +15,7 @@
 
 using namespace mdp;
 using cabin_test::example;
+using mdp::test::error_of;
 
 namespace {
 
@@ -29,17 +31,6 @@ cabin_test::Loaded load_variant(const std::string& text, const std::string& name
 
 /// The value plant `q`'s transition read for key k (its own plant_variation record).
 double value_of(const Problem& q, std::size_t k) { return q.plant_variation()[k].nominal; }
-
-template <class F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "expected an mdp::Error";
-  return {};
-}
 
 TEST(PlantVariation, PaperDeclaresTheCabinKeysWithTheirNominalValues) {
   auto l = cabin_test::load(paper());

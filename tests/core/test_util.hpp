@@ -11,6 +11,7 @@
 
 #include <gtest/gtest.h>
 
+#include "../common/error_of.hpp"
 #include "../common/temp_dir.hpp"
 #include "mdp/error.hpp"
 #include "mdp/io.hpp"
@@ -30,18 +31,6 @@ inline std::string edit(const std::string& text, const std::string& from, const 
   std::string out = text;
   out.replace(pos, from.size(), to);
   return out;
-}
-
-/// The message of the mdp::Error `f` throws (a test failure when it throws none).
-template <class F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "expected an mdp::Error";
-  return {};
 }
 
 struct RunResult {

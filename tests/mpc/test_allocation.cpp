@@ -2,28 +2,8 @@
 // set_parameters and in a clone.
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
-
+#include "../common/counting_new.hpp"
 #include "mpc_fixture.hpp"
-
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-void* operator new(std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-// Our operator new above allocates with malloc, so free is the matching release; GCC cannot see
-// through the replacement and warns (-Wmismatched-new-delete) when it inlines a delete.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-#pragma GCC diagnostic pop
 
 namespace mdp::mpc {
 namespace {
@@ -32,12 +12,12 @@ long allocations_over_episode(const Problem& p, Controller& c, int steps) {
   Episode ep = p.make_episode(1);
   p.reset(ep, p.train_scenarios()[0]);
   c.reset();
-  const long before = g_allocations.load();
+  const long before = mdp::test::allocation_count();
   for (int t = 0; t < steps; ++t) {
     const auto a = c.act(p.observe(ep));
     p.step(ep, a);
   }
-  return g_allocations.load() - before;
+  return mdp::test::allocation_count() - before;
 }
 
 TEST(MpcHotPath, ActAllocatesNothing) {

@@ -1,31 +1,10 @@
 // No allocation per learning step: a counting global operator new around whole training episodes.
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
-
+#include "../common/counting_new.hpp"
 #include "common.hpp"
 #include "mdp/io.hpp"
 #include "mdp/rl/td_learner.hpp"
-
-namespace {
-std::atomic<bool> counting{false};
-std::atomic<long> allocations{0};
-}  // namespace
-
-void* operator new(std::size_t n) {
-  if (counting.load(std::memory_order_relaxed)) allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-// Our operator new above allocates with malloc, so free is the matching release; GCC cannot see
-// through the replacement and warns (-Wmismatched-new-delete) when it inlines a delete.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-#pragma GCC diagnostic pop
 
 namespace mdp::rl {
 namespace {
@@ -38,14 +17,12 @@ long allocations_in_episodes(const Problem& p, Learner& l, double epsilon) {
   std::vector<double> x0(p.state_space().size());
   p.sample_start(starts, x0);
   l.run_episode(ep, x0, epsilon, rng);  // warm-up
-  allocations = 0;
-  counting = true;
+  const long before = mdp::test::allocation_count();
   for (int k = 0; k < 5; ++k) {
     p.sample_start(starts, x0);
     l.run_episode(ep, x0, epsilon, rng);
   }
-  counting = false;
-  return allocations.load();
+  return mdp::test::allocation_count() - before;
 }
 
 long allocations_in_episodes(const Problem& p, TdAlgorithm a, double epsilon) {

@@ -18,6 +18,9 @@
 
 namespace mdp::optim {
 
+/// One point of a grid search: parameter name -> value (the parameters it leaves out keep theirs).
+using GridPoint = std::vector<std::pair<std::string, double>>;
+
 struct TuneOptions {
   std::string global = "GN_CRS2_LM";  ///< NLopt derivative-free global algorithm (GN_*), or "none"
   std::string local = "LN_SBPLX";     ///< NLopt derivative-free local algorithm (LN_*), or "none"
@@ -31,7 +34,7 @@ struct TuneOptions {
   /// A grid search instead of NLopt: these points (parameter name -> value; parameters a point
   /// leaves out keep their starting values), each evaluated once after the defaults, in order.
   /// For a few discrete settings an optimiser would only revisit (an MPC's horizon and blocking).
-  std::vector<std::vector<std::pair<std::string, double>>> grid;
+  std::vector<GridPoint> grid;
   /// Called after every evaluation (from the tuning thread).
   std::function<void(long evals, long max_evals, double best)> progress;
   StopCondition stop;  ///< Ctrl-C and/or a deadline (with one, results depend on speed): return the best so far
