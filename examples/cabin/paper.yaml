@@ -105,7 +105,7 @@ controllers:
   # `mdp compare` makes it a row (and tunes its horizon and blocking) only with --mpc or --mismatch.
   # An exact search over two 15-step held actions, each plan's last action held 100 steps more as its
   # tail; branch and bound with the reward's bound (every step's reward is at most 0 here).
-  mpc: {type: mpc, horizon: 30, block: 15, terminal: {hold: 100}, step_reward_bound: 0}
+  mpc: {type: mpc, horizon: 30, block: 15, terminal: {hold: 100}, step_reward_bound: 0, reachable_bound: true}
 
 # The paper's learner (sections "Tile coding" and "Meta parameters"): Sarsa(lambda), replacing
 # traces, gamma 0.99, lambda 0.98, alpha 0.01 applied to every weight (alpha_per_tiling: false,

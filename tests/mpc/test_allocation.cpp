@@ -23,7 +23,7 @@ long allocations_over_episode(const Problem& p, Controller& c, int steps) {
 TEST(MpcHotPath, ActAllocatesNothing) {
   testing::Fixture f;
   auto p = f.cabin({"controllers.m.horizon=6", "controllers.m.block=3", "controllers.m.step_reward_bound=0",
-                    "controllers.m.terminal.hold=4"});
+                    "controllers.m.terminal.hold=4", "controllers.m.reachable_bound=true"});
   auto c = p->make_named_controller("m");
   EXPECT_EQ(allocations_over_episode(*p, *c, 20), 0);
   c->set_parameters(std::vector<double>{8, 4});

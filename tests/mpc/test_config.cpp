@@ -50,6 +50,9 @@ TEST(MpcConfig, BadValues) {
   expect_error("type: mpc, terminal: {hold: -1}", "controllers.mpc.terminal.hold", "");
   expect_error("type: mpc, relaxation: {algorithm: sbplx}", "controllers.mpc.relaxation", "only used with method");
   expect_error("type: mpc, step_reward_bound: [1]", "controllers.mpc.step_reward_bound", "");
+  expect_error("type: mpc, reachable_bound: 3", "controllers.mpc.reachable_bound", "");
+  // The tiny integrator cannot bound itself over boxes of states.
+  expect_error("type: mpc, reachable_bound: true", "controllers.mpc.reachable_bound", "cannot bound themselves");
 }
 
 TEST(MpcConfig, DefaultsAndParameters) {

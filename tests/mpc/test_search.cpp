@@ -14,6 +14,7 @@ struct Plan {
   std::size_t action;
   double value;
   long blocks;
+  long steps;
 };
 
 Plan plan_at(const Problem& p, MpcController& c, std::span<const double> x0, int t = 0) {
@@ -21,7 +22,7 @@ Plan plan_at(const Problem& p, MpcController& c, std::span<const double> x0, int
   p.reset(ep, x0);
   ep.t = t;
   const auto a = c.act(p.observe(ep));
-  return {a, c.last_value(), c.last_blocks_stepped()};
+  return {a, c.last_value(), c.last_blocks_stepped(), c.last_steps_taken()};
 }
 
 std::vector<std::string> cabin_mpc(const std::string& extra) {
@@ -57,6 +58,76 @@ TEST(MpcBranchAndBound, SameActionAsExhaustiveOnTheCabin) {
     all_blocks += pe.blocks;
   }
   EXPECT_LT(pruned_blocks, all_blocks);  // the bound really prunes
+}
+
+// The model's reachable-set bound (Problem::reward_bounds) is a valid bound, so it only skips work:
+// the paper's own setting (H 30, B 15, tail 100) plans exactly what exhaustive search plans.
+TEST(MpcBranchAndBound, ReachableBoundPlansWhatExhaustiveSearchPlans) {
+  Fixture f;
+  const std::vector<std::string> paper{"controllers.m.horizon=30", "controllers.m.block=15",
+                                       "controllers.m.terminal.hold=100"};
+  auto with = [&](std::vector<std::string> extra) {
+    extra.insert(extra.end(), paper.begin(), paper.end());
+    return f.cabin(extra);
+  };
+  auto exhaustive = with({}), declared = with({"controllers.m.step_reward_bound=0"}),
+       reachable = with({"controllers.m.reachable_bound=true"}),
+       both = with({"controllers.m.step_reward_bound=0", "controllers.m.reachable_bound=true"});
+  auto e = controller(*exhaustive, "m"), d = controller(*declared, "m"), r = controller(*reachable, "m"),
+       b = controller(*both, "m");
+  const auto& S = exhaustive->train_scenarios();
+  std::vector<std::vector<double>> states(S.begin(), S.begin() + 4);
+  for (auto x : {std::vector<double>{45, 45, 20}, {3, 8, 0}, {24, 24, 24}, {49, 40, 40}}) states.push_back(x);
+  long declared_steps = 0, both_steps = 0;
+  for (std::size_t i = 0; i < states.size(); ++i) {
+    SCOPED_TRACE(fmt::format("state {}", i));
+    const auto pe = plan_at(*exhaustive, *e, states[i]), pd = plan_at(*declared, *d, states[i]),
+               pr = plan_at(*reachable, *r, states[i]), pb = plan_at(*both, *b, states[i]);
+    for (const auto& other : {pd, pr, pb}) {
+      EXPECT_EQ(pe.action, other.action);
+      EXPECT_EQ(pe.value, other.value);
+    }
+    EXPECT_EQ(std::vector<std::size_t>(e->last_plan().begin(), e->last_plan().end()),
+              std::vector<std::size_t>(b->last_plan().begin(), b->last_plan().end()));
+    EXPECT_LE(pb.steps, pd.steps);
+    declared_steps += pd.steps;
+    both_steps += pb.steps;
+  }
+  EXPECT_LT(both_steps, declared_steps);  // it prunes more than the declared bound alone
+}
+
+// The fused planning step gives Problem::step's numbers, so plans and their values are the same.
+TEST(MpcSearch, FusedStepPlansWhatProblemStepPlans) {
+  Fixture f;
+  const std::vector<std::string> paper{"controllers.m.horizon=30", "controllers.m.block=15",
+                                       "controllers.m.terminal.hold=100", "controllers.m.step_reward_bound=0",
+                                       "controllers.m.reachable_bound=true"};
+  auto plain_sets = paper;
+  plain_sets.push_back("controllers.m.fused_step=false");
+  auto fused = f.cabin(paper), plain = f.cabin(plain_sets);
+  auto a = controller(*fused, "m"), b = controller(*plain, "m");
+  const auto& S = fused->test_scenarios();
+  for (std::size_t i = 0; i < 6; ++i) {
+    const auto pa = plan_at(*fused, *a, S[i]), pb = plan_at(*plain, *b, S[i]);
+    EXPECT_EQ(pa.action, pb.action);
+    EXPECT_EQ(pa.value, pb.value);
+    EXPECT_EQ(pa.steps, pb.steps);  // the same search, step for step
+  }
+}
+
+TEST(MpcBranchAndBound, ReachableBoundWithTheDiscountedObjective) {
+  Fixture f;
+  auto exhaustive = f.cabin(cabin_mpc("controllers.m.discounted=true"));
+  auto reachable = f.cabin({"controllers.m.horizon=6", "controllers.m.block=3", "controllers.m.discounted=true",
+                            "controllers.m.reachable_bound=true", "controllers.m.terminal.hold=20"});
+  auto exhaustive_tail = f.cabin({"controllers.m.horizon=6", "controllers.m.block=3", "controllers.m.discounted=true",
+                                  "controllers.m.terminal.hold=20"});
+  auto e = controller(*exhaustive_tail, "m"), r = controller(*reachable, "m");
+  for (const auto& x0 : {std::vector<double>{10, 12, 5}, {40, 38, 35}, {23.5, 24, 20}}) {
+    const auto pe = plan_at(*exhaustive_tail, *e, x0), pr = plan_at(*reachable, *r, x0);
+    EXPECT_EQ(pe.action, pr.action);
+    EXPECT_EQ(pe.value, pr.value);
+  }
 }
 
 TEST(MpcBranchAndBound, SameActionAsExhaustiveOnTheIntegrator) {

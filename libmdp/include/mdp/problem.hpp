@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "mdp/config.hpp"
+#include "mdp/planning_step.hpp"
 #include "mdp/plant_variation.hpp"
 #include "mdp/plugin.hpp"
 #include "mdp/registry.hpp"
@@ -153,6 +154,19 @@ class Problem {
   Observation observe(Episode& ep) const;
   /// The value of metric `m`'s signal after the last step.
   double signal(const Episode& ep, const MetricSpec& m) const;
+
+  // --- bounds for planners ------------------------------------------------------------------
+  /// Whether reward_bounds() works here: the transition and the reward bound themselves over
+  /// boxes of states (mdp/box_bounds.hpp).
+  bool bounds_rewards() const;
+  /// Upper bounds on the rewards of the next bounds.size() steps from the legal, unabsorbed state
+  /// x, whatever actions are taken: bounds[k] bounds the (k+1)-th step's reward, the out-of-bounds
+  /// penalty included, and counts 0 for steps after a possible termination. `work` holds at least
+  /// 4 x state dimensions. Returns false (nothing written) unless bounds_rewards(). Allocation-free.
+  bool reward_bounds(std::span<const double> x, std::span<double> bounds, std::span<double> work) const;
+  /// The fused step of this problem's transition and reward (mdp/planning_step.hpp), when its
+  /// transition offers one; nullptr otherwise. The problem must outlive it.
+  std::unique_ptr<PlanningStep> planning_step() const;
 
  private:
   Problem() = default;

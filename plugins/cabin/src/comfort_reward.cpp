@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <fmt/format.h>
 
@@ -62,6 +63,7 @@ ComfortEnergyReward::ComfortEnergyReward(const BuildContext& ctx, const ConfigNo
     zones_.push_back(zone);
   }
 
+  if (zones_.size() > kMaxZones) n.fail("zones", fmt::format("at most {} zones are supported", kMaxZones));
   std::vector<std::string> fan_default;
   for (const auto& z : zones_) {
     const auto& nm = ctx.actions.dim(z.flow).name;
@@ -110,36 +112,67 @@ ComfortEnergyReward::ComfortEnergyReward(const BuildContext& ctx, const ConfigNo
     for (const auto& z : zones_) info_names_.push_back("T_e_" + z.name);
   }
   for (const char* s : {"energy", "hvac_power", "comfort", "discomfort_K"}) info_names_.push_back(s);
+  for (auto& z : zones_) {
+    z.flows = ctx.actions.dim(z.flow).values;
+    for (double f : z.flows) z.terms.push_back(et_.flow_term(f));
+  }
+  prepare_boxes(ctx.actions);
+}
+
+models::EquivalentTemperatureModel::FlowTerm ComfortEnergyReward::zone_term(const Zone& zone,
+                                                                            double flow) const noexcept {
+  for (std::size_t i = 0; i < zone.flows.size(); ++i)
+    if (zone.flows[i] == flow) return zone.terms[i];
+  return et_.flow_term(flow);  // a value between the listed ones (the MPC's relaxation)
+}
+
+void ComfortEnergyReward::prepare_boxes(const ActionSet& actions) {
+  const std::size_t width = zones_.size() + 1;
+  for (std::size_t a = 0; a < actions.size(); ++a) {
+    const auto v = actions.values(a);
+    std::vector<double> row;
+    for (const auto& z : zones_) row.push_back(v[z.flow]);
+    double fan = 0.0;
+    for (auto d : fan_dims_) fan += v[d];
+    row.push_back(fan);
+    bool seen = false;
+    for (std::size_t c = 0; c + width <= box_actions_.size() && !seen; c += width)
+      seen = std::equal(row.begin(), row.end(), box_actions_.begin() + static_cast<std::ptrdiff_t>(c));
+    if (!seen) box_actions_.insert(box_actions_.end(), row.begin(), row.end());
+  }
+}
+
+bool ComfortEnergyReward::comfort_possible(const Zone& zone, double flow, std::span<const double> lo,
+                                           std::span<const double> hi) const {
+  const double corners[4] = {et_(lo[zone.air], lo[zone.radiant], flow), et_(lo[zone.air], hi[zone.radiant], flow),
+                             et_(hi[zone.air], lo[zone.radiant], flow), et_(hi[zone.air], hi[zone.radiant], flow)};
+  const auto [low, high] = std::minmax_element(corners, corners + 4);
+  const double margin = 1e-9;  // far above the rounding of T_e itself
+  return *high >= lo_ - margin && *low <= hi_ + margin;
+}
+
+double ComfortEnergyReward::max_over_box(std::span<const double> lo, std::span<const double> hi) const {
+  const std::size_t nz = zones_.size(), width = nz + 1;
+  double best = -std::numeric_limits<double>::infinity();
+  for (std::size_t c = 0; c < box_actions_.size(); c += width) {
+    double comfort = 0.0;
+    for (std::size_t z = 0; z < nz; ++z)
+      comfort += comfort_possible(zones_[z], box_actions_[c + z], lo, hi) ? 1.0 : 0.0;
+    comfort *= 1.0 / static_cast<double>(nz);
+    // |Q_h| >= 0, so the energy is at least the fan's.
+    best = std::max(best, -penalty_ * (1.0 - comfort) - fan_w_ * box_actions_[c + nz] / weight_);
+  }
+  return best;
 }
 
 double ComfortEnergyReward::evaluate(std::span<const double>, std::span<const double> action,
                                      std::span<const double> x_next, std::span<const double> step_info,
                                      std::span<double> terms, std::span<double> info) const {
-  const std::size_t nz = zones_.size();
-  double comfort = 0.0, discomfort = 0.0;
-  for (std::size_t z = 0; z < nz; ++z) {
-    const Zone& zone = zones_[z];
-    const double te = et_(x_next[zone.air], x_next[zone.radiant], action[zone.flow]);
-    info[z] = te;
-    const bool ok = te >= lo_ && te <= hi_;
-    comfort += ok ? 1.0 : 0.0;
-    discomfort += ok ? 0.0 : (te < lo_ ? lo_ - te : te - hi_);
-  }
-  const double inv = 1.0 / static_cast<double>(nz);
-  comfort *= inv;
-  discomfort *= inv;
-  double hvac = 0.0;
-  for (auto i : hvac_info_) hvac += std::fabs(step_info[i]);
+  models::EquivalentTemperatureModel::FlowTerm flow_terms[kMaxZones];
+  for (std::size_t z = 0; z < zones_.size(); ++z) flow_terms[z] = zone_term(zones_[z], action[zones_[z].flow]);
   double fan = 0.0;
   for (auto d : fan_dims_) fan += action[d];
-  const double energy = hvac + fan_w_ * fan;
-  terms[0] = -penalty_ * (1.0 - comfort);
-  terms[1] = -energy / weight_;
-  info[nz] = energy;
-  info[nz + 1] = hvac;
-  info[nz + 2] = comfort;
-  info[nz + 3] = discomfort;
-  return terms[0] + terms[1];
+  return score(flow_terms, fan, x_next, step_info, terms, info);
 }
 
 }  // namespace mdp::cabin

@@ -22,22 +22,6 @@ models::ZohStepper make_stepper(const BoundNetwork& b, const ActionSet& actions,
   return models::ZohStepper(models::ThermalNetwork(b.spec), dt, flows);
 }
 
-/// out = M [x; tb; vent; 1] for compile-time sizes (the paper's and the two-zone cabin).
-template <std::size_t N, std::size_t NB, std::size_t NP>
-inline void zoh_kernel(const double* M, const double* x, const double* tb, const double* vent, double* out) noexcept {
-  constexpr std::size_t S = N + NB + NP + 1;
-  double r[N];
-  for (std::size_t i = 0; i < N; ++i) {
-    const double* row = M + i * S;
-    double acc = row[S - 1];
-    for (std::size_t j = 0; j < NB; ++j) acc += row[N + j] * tb[j];
-    for (std::size_t p = 0; p < NP; ++p) acc += row[N + NB + p] * vent[p];
-    for (std::size_t j = 0; j < N; ++j) acc += row[j] * x[j];
-    r[i] = acc;
-  }
-  for (std::size_t i = 0; i < N; ++i) out[i] = r[i];
-}
-
 }  // namespace
 
 ThermalNetworkTransition::ThermalNetworkTransition(const BuildContext& ctx, const ConfigNode& node)
@@ -95,6 +79,57 @@ ThermalNetworkTransition::ThermalNetworkTransition(const BuildContext& ctx, cons
     auto v = ctx.actions.values(a);
     action_table_.insert(action_table_.end(), v.begin(), v.end());
   }
+  prepare_boxes(ctx.actions);
+}
+
+void ThermalNetworkTransition::prepare_boxes(const ActionSet& actions) {
+  // The next state depends on the action through the flows and vent temperatures only.
+  for (std::size_t a = 0; a < actions.size(); ++a) {
+    const Drive d = drive(actions.values(a));
+    const bool seen = std::any_of(box_drives_.begin(), box_drives_.end(), [&](const Drive& o) {
+      return o.key == d.key && std::equal(o.vent, o.vent + np_, d.vent);
+    });
+    if (!seen) box_drives_.push_back(d);
+  }
+  // The step is affine in the state for a given action; probing it column by column tells
+  // whether it is monotone (an RC network's is: expm of a Metzler matrix is nonnegative, and so is
+  // RK4's polynomial at small substeps). Rounding of the probe is far below the tolerance.
+  std::vector<double> base(state_dims_.size()), probe(state_dims_.size()), y0(state_dims_.size()),
+      y1(state_dims_.size()), info(info_names_.size());
+  for (std::size_t i = 0; i < base.size(); ++i) base[i] = 0.5 * (state_dims_[i].min + state_dims_[i].max);
+  box_monotone_ = state_dims_.size() <= kMaxStates;  // successor_box's stack buffers
+  for (const auto& d : box_drives_) {
+    advance(d, base, y0, info);
+    for (std::size_t j = 0; j < base.size() && box_monotone_; ++j) {
+      probe = base;
+      probe[j] += 1.0;
+      advance(d, probe, y1, info);
+      for (std::size_t i = 0; i < n_; ++i) {
+        const std::size_t out = bound_.dynamic_state[i];
+        if (y1[out] - y0[out] < -1e-9) box_monotone_ = false;
+      }
+    }
+  }
+}
+
+void ThermalNetworkTransition::successor_box(std::span<const double> lo, std::span<const double> hi,
+                                             std::span<double> next_lo, std::span<double> next_hi) const {
+  double info[kMaxPorts + 1];
+  const std::span<double> info_span(info, info_names_.size());
+  // Monotone: the successors of the box under one action lie between those of its two corners.
+  advance(box_drives_[0], lo, next_lo, info_span);
+  advance(box_drives_[0], hi, next_hi, info_span);
+  double l[kMaxStates], h[kMaxStates];
+  const std::span<double> ls(l, lo.size()), hs(h, hi.size());
+  for (std::size_t k = 1; k < box_drives_.size(); ++k) {
+    advance(box_drives_[k], lo, ls, info_span);
+    advance(box_drives_[k], hi, hs, info_span);
+    for (std::size_t i = 0; i < n_; ++i) {
+      const std::size_t out = bound_.dynamic_state[i];
+      next_lo[out] = std::min(next_lo[out], l[out]);
+      next_hi[out] = std::max(next_hi[out], h[out]);
+    }
+  }
 }
 
 std::size_t ThermalNetworkTransition::flow_key(std::span<const double> action) const noexcept {
@@ -110,63 +145,20 @@ std::size_t ThermalNetworkTransition::flow_key(std::span<const double> action) c
   return key;
 }
 
-void ThermalNetworkTransition::step(std::span<const double> x, std::span<const double> action, std::span<double> x_next,
-                                    std::span<double> info, Rng&) const {
-  const double* xs = x.data();
-  const std::size_t key = flow_key(action);
-  const double* flow = key_port_flow_.data() + key * np_;
-  double tb[kMaxBoundary], vent[kMaxPorts], ar[kMaxPorts];
-  for (std::size_t j = 0; j < nb_; ++j) tb[j] = bound_.boundary[j].at(xs);
-  // Heat-pump power at the start of the step (mixing-chamber balance, paper eq. hb_x).
-  double q_total = 0.0;
+ThermalNetworkTransition::Drive ThermalNetworkTransition::drive(std::span<const double> action) const noexcept {
+  Drive d;
+  d.key = flow_key(action);
   for (std::size_t p = 0; p < np_; ++p) {
     const PortBinding& pb = bound_.ports[p];
-    vent[p] = action[pb.vent_dim];
-    ar[p] = pb.recirc_dim == npos ? pb.fixed_recirculation : action[pb.recirc_dim];
-    const double I = air_c_ * flow[p];
-    const double t_ret = pb.return_air.at(xs);
-    const double q = I * (vent[p] - t_ret) - (1.0 - ar[p]) * I * (pb.fresh_air.at(xs) - t_ret);
-    q_total += q;
-    if (np_ > 1) info[1 + p] = q;
+    d.vent[p] = action[pb.vent_dim];
+    d.recirculation[p] = pb.recirc_dim == npos ? pb.fixed_recirculation : action[pb.recirc_dim];
   }
-  info[0] = q_total;
+  return d;
+}
 
-  if (x_next.data() != xs) std::copy(x.begin(), x.end(), x_next.begin());
-  double xd[kMaxDynamic], xn[kMaxDynamic];
-  const double* x0 = xs;
-  if (!identity_state_) {
-    for (std::size_t i = 0; i < n_; ++i) xd[i] = xs[bound_.dynamic_state[i]];
-    x0 = xd;
-  }
-  if (integrator_ == Integrator::exact) {
-    const std::size_t k = key_flow_[key];
-    if (kernel_ == 1)
-      zoh_kernel<2, 1, 1>(stepper_.step_coefficients(k), x0, tb, vent, xn);
-    else if (kernel_ == 2)
-      zoh_kernel<3, 1, 2>(stepper_.step_coefficients(k), x0, tb, vent, xn);
-    else
-      stepper_.step(k, x0, tb, vent, xn);
-  } else {
-    // RK4 on the graph-evaluated derivative: independent of the ZOH assembly.
-    models::PortInput pin[kMaxPorts];
-    for (std::size_t p = 0; p < np_; ++p) pin[p] = {flow[p], vent[p], ar[p]};
-    const models::Inputs u{std::span<const double>(tb, nb_), std::span<const models::PortInput>(pin, np_)};
-    const auto& net = stepper_.network();
-    double k1[kMaxDynamic], k2[kMaxDynamic], k3[kMaxDynamic], k4[kMaxDynamic], tmp[kMaxDynamic];
-    std::copy(x0, x0 + n_, xn);
-    const double h = dt_ / substeps_;
-    for (int s = 0; s < substeps_; ++s) {
-      net.derivative(xn, u, k1);
-      for (std::size_t i = 0; i < n_; ++i) tmp[i] = xn[i] + 0.5 * h * k1[i];
-      net.derivative(tmp, u, k2);
-      for (std::size_t i = 0; i < n_; ++i) tmp[i] = xn[i] + 0.5 * h * k2[i];
-      net.derivative(tmp, u, k3);
-      for (std::size_t i = 0; i < n_; ++i) tmp[i] = xn[i] + h * k3[i];
-      net.derivative(tmp, u, k4);
-      for (std::size_t i = 0; i < n_; ++i) xn[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
-    }
-  }
-  for (std::size_t i = 0; i < n_; ++i) x_next[bound_.dynamic_state[i]] = xn[i];
+void ThermalNetworkTransition::step(std::span<const double> x, std::span<const double> action, std::span<double> x_next,
+                                    std::span<double> info, Rng&) const {
+  advance(drive(action), x, x_next, info);
 }
 
 std::optional<double> ThermalNetworkTransition::max_abs_info(std::string_view info, std::size_t action) const {

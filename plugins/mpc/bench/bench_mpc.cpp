@@ -71,7 +71,7 @@ int main(int argc, char** argv) {
     const long n = std::min<long>(args.scenarios, static_cast<long>(scen.size()));
     const int steps = args.steps > 0 ? static_cast<int>(std::min<long>(args.steps, p->horizon())) : p->horizon();
     double act_seconds = 0.0, worst = 0.0, reward = 0.0;
-    long decisions = 0, blocks = 0;
+    long decisions = 0, blocks = 0, model_steps = 0;
     for (long s = 0; s < n; ++s) {
       p->reset(ep, scen[static_cast<std::size_t>(s)]);
       c.reset();
@@ -84,6 +84,7 @@ int main(int argc, char** argv) {
         worst = std::max(worst, dt);
         ++decisions;
         if (mpc) blocks += mpc->last_blocks_stepped();
+        if (mpc) model_steps += mpc->last_steps_taken();
         reward += p->step(ep, a).reward;
       }
     }
@@ -92,7 +93,9 @@ int main(int argc, char** argv) {
     fmt::print("controller {}{}: {} decisions over {} scenarios x {} steps\n", named.name, setting, decisions, n,
                steps);
     fmt::print("  CPU per decision: mean {:.4f} ms, worst {:.4f} ms\n", 1e3 * act_seconds / decisions, 1e3 * worst);
-    if (mpc) fmt::print("  blocks stepped per decision: {:.1f}\n", static_cast<double>(blocks) / decisions);
+    if (mpc)
+      fmt::print("  blocks stepped per decision: {:.1f}, model steps per decision: {:.0f}\n",
+                 static_cast<double>(blocks) / decisions, static_cast<double>(model_steps) / decisions);
     fmt::print("  mean reward per step: {:.6f}\n", reward / decisions);
     return 0;
   } catch (const std::exception& e) {

@@ -7,10 +7,15 @@ namespace mdp::mpc {
 MpcController::MpcController(const Problem& problem, const MpcOptions& options)
     : problem_(&problem),
       options_(options),
-      search_(problem, decision_count(options.horizon, options.block)),
+      search_(problem, decision_count(options.horizon, options.block), kMaxHorizon + options.terminal_hold,
+              options.fused_step),
       relaxation_(problem, options.algorithm, options.max_evaluations, decision_count(options.horizon, options.block)),
       root_(problem.make_episode(problem.solver_seed())),
       last_(problem.initial_action_index()) {
+  if (options_.reachable_bound) {
+    step_bounds_.resize(static_cast<std::size_t>(kMaxHorizon + options_.terminal_hold));
+    bound_work_.resize(4 * problem.state_space().dims().size());
+  }
   params_.add({"horizon", static_cast<double>(options.horizon), 1, kMaxHorizon, true, "look-ahead in control steps"});
   params_.add({"block", static_cast<double>(options.block), 1, kMaxBlock, true, "steps each planned action is held"});
   apply_parameters();
@@ -26,7 +31,7 @@ void MpcController::apply_parameters() {
   options_.horizon = static_cast<int>(params_.value(0));
   options_.block = std::min(static_cast<int>(params_.value(1)), options_.horizon);
   const int decisions = decision_count(options_.horizon, options_.block);
-  search_.reserve(decisions);
+  search_.reserve(decisions, kMaxHorizon + options_.terminal_hold);
   relaxation_.reserve(decisions);
   const auto n = static_cast<std::size_t>(decisions);
   blocks_.resize(n);
@@ -57,8 +62,16 @@ std::size_t MpcController::act(const Observation& obs) {
   if (root_.terminated) return last_;
   root_.rng.reseed(p.solver_seed());  // the same plan for the same state, whatever came before
   const std::size_t n = split(steps);
-  const PlanSpec spec{std::span<const int>(blocks_.data(), n), std::min(options_.terminal_hold, left - steps),
-                      options_.discounted ? p.discount() : 1.0, options_.step_reward_bound};
+  const int tail = std::min(options_.terminal_hold, left - steps);
+  PlanSpec spec{std::span<const int>(blocks_.data(), n),
+                tail,
+                options_.discounted ? p.discount() : 1.0,
+                options_.step_reward_bound,
+                {}};
+  if (options_.reachable_bound) {
+    const std::span<double> bounds(step_bounds_.data(), static_cast<std::size_t>(steps + tail));
+    if (p.reward_bounds(obs.state, bounds, bound_work_)) spec.step_bounds = bounds;
+  }
   std::copy_n(plan_.begin(), plan_size_, hint_.begin());
   const std::span<const std::size_t> hint(hint_.data(), plan_size_);
   std::span<const std::size_t> best;

@@ -7,7 +7,7 @@
 
 namespace mdp::mpc {
 
-MpcOptions read_options(const Problem& /*problem*/, const ConfigNode& node) {
+MpcOptions read_options(const Problem& problem, const ConfigNode& node) {
   MpcOptions o;
   o.horizon = static_cast<int>(node.integer("horizon", o.horizon, Range{1, kMaxHorizon}));
   o.block = static_cast<int>(node.integer("block", std::min(o.block, o.horizon), Range{1, kMaxBlock}));
@@ -18,6 +18,12 @@ MpcOptions read_options(const Problem& /*problem*/, const ConfigNode& node) {
   o.terminal_hold = static_cast<int>(terminal.integer("hold", 0, Range{0, 1e6}));
   terminal.finish();
   if (node.has("step_reward_bound")) o.step_reward_bound = node.number("step_reward_bound");
+  o.reachable_bound = node.boolean("reachable_bound", false);
+  o.fused_step = node.boolean("fused_step", true);
+  if (o.reachable_bound && !problem.bounds_rewards())
+    node.fail("reachable_bound",
+              "this problem's transition and reward cannot bound themselves over boxes of states (the thermal "
+              "network and the comfort-energy reward can)");
   const auto method = node.choice("method", {"exact", "relaxation"}, std::string("exact"));
   o.method = method == "relaxation" ? MpcOptions::Method::relaxation : MpcOptions::Method::exact;
   if (o.method == MpcOptions::Method::relaxation) {

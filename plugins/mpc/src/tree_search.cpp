@@ -2,18 +2,22 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace mdp::mpc {
 
-TreeSearch::TreeSearch(const Problem& problem, int max_decisions) : problem_(&problem) { reserve(max_decisions); }
+TreeSearch::TreeSearch(const Problem& problem, int max_decisions, int max_steps, bool fused)
+    : problem_(&problem), fast_(fused ? problem.planning_step() : nullptr), penalty_(problem.out_of_bounds_penalty()) {
+  reserve(max_decisions, max_steps);
+}
 
-void TreeSearch::reserve(int max_decisions) {
+void TreeSearch::reserve(int max_decisions, int max_steps) {
   const auto n = static_cast<std::size_t>(std::max(1, max_decisions));
   // Every Episode comes from make_episode, so copy-assigning one to another never allocates.
   while (episodes_.size() < n + 1) episodes_.push_back(problem_->make_episode(problem_->solver_seed()));
   value_.resize(n + 1);
   discount_at_.resize(n + 1);
-  future_bound_.resize(n + 1);
+  reward_to_go_.resize(static_cast<std::size_t>(std::max(1, max_steps)) + 1);
   start_.resize(n + 1);
   sequence_.resize(n);
   best_.resize(n);
@@ -25,9 +29,9 @@ double TreeSearch::search(const Episode& root, const PlanSpec& spec, std::span<c
   hint_ = hint;
   tail_ = spec.tail;
   gamma_ = spec.gamma;
-  bounded_ = spec.step_reward_bound.has_value();
   have_best_ = false;
   blocks_stepped_ = 0;
+  steps_taken_ = 0;
   if (decisions_ == 0 || decisions_ > sequence_.size()) return 0.0;
 
   // Discount at each decision, multiplied step by step exactly as step_block() does.
@@ -40,20 +44,30 @@ double TreeSearch::search(const Episode& root, const PlanSpec& spec, std::span<c
     start_[d + 1] = start_[d] + blocks_[d];
   }
   total_ = start_[decisions_] + tail_;
-  if (bounded_) {
-    // A terminated episode earns 0 per remaining step, so the per-step bound is at least 0.
-    step_bound_ = std::max(*spec.step_reward_bound, 0.0);
-    for (std::size_t d = 0; d <= decisions_; ++d) {
-      const int left = total_ - start_[d];
-      future_bound_[d] = gamma_ == 1.0
-                             ? step_bound_ * left
-                             : step_bound_ * discount_at_[d] * (1.0 - std::pow(gamma_, left)) / (1.0 - gamma_);
-    }
-  }
+  prepare_bounds(spec);
   episodes_[0] = root;
   value_[0] = 0.0;
   descend(0);
   return best_value_;
+}
+
+// reward_to_go_[k]: the discounted sum of the per-step bounds from step k on (0 past the end).
+void TreeSearch::prepare_bounds(const PlanSpec& spec) {
+  const auto total = static_cast<std::size_t>(total_);
+  bounded_ = (spec.step_reward_bound.has_value() || !spec.step_bounds.empty()) && total < reward_to_go_.size() &&
+             (spec.step_bounds.empty() || spec.step_bounds.size() >= total);
+  if (!bounded_) return;
+  // A terminated episode earns 0 per remaining step, so a declared bound counts as at least 0.
+  const double declared =
+      spec.step_reward_bound ? std::max(*spec.step_reward_bound, 0.0) : std::numeric_limits<double>::infinity();
+  double g = 1.0;
+  for (std::size_t k = 0; k < total; ++k) {
+    const double u = spec.step_bounds.empty() ? declared : std::min(declared, spec.step_bounds[k]);
+    reward_to_go_[k] = g * u;  // the discount of step k, multiplied as step_block() does
+    g *= gamma_;
+  }
+  reward_to_go_[total] = 0.0;
+  for (std::size_t k = total; k-- > 0;) reward_to_go_[k] += reward_to_go_[k + 1];
 }
 
 void TreeSearch::descend(int depth) {
@@ -86,9 +100,9 @@ void TreeSearch::leaf(int depth) {
     const std::size_t a = sequence_[decisions_ - 1];
     double g = discount_at_[d];
     for (int j = 0; j < tail_ && !e.terminated; ++j) {
-      v += g * problem_->step(e, a).reward;
+      v += g * advance(e, a);
       g *= gamma_;
-      if (hopeless(v, start_[d] + j + 1, g)) return;
+      if (hopeless(v, start_[d] + j + 1)) return;
     }
   }
   if (!better(v)) return;
@@ -104,26 +118,36 @@ bool TreeSearch::step_block(int depth, std::size_t a) {
   ++blocks_stepped_;
   double v = value_[d], g = discount_at_[d];
   for (int j = 0; j < blocks_[d] && !next.terminated; ++j) {
-    v += g * problem_->step(next, a).reward;
+    v += g * advance(next, a);
     g *= gamma_;
-    if (hopeless(v, start_[d] + j + 1, g)) return false;
+    if (hopeless(v, start_[d] + j + 1)) return false;
   }
   value_[d + 1] = v;
   return true;
 }
 
-bool TreeSearch::hopeless(double value, int done, double g) const {
+double TreeSearch::advance(Episode& e, std::size_t a) {
+  ++steps_taken_;
+  if (!fast_) return problem_->step(e, a).reward;
+  if (e.absorbed) return penalty_;  // as Problem::step: the state stays, the penalty is paid
+  bool absorbed = false;
+  const double r = fast_->step(e.x, a, absorbed);
+  e.absorbed = absorbed;
+  return r;
+}
+
+bool TreeSearch::hopeless(double value, int done) const {
   if (!bounded_ || !have_best_) return false;
-  // g * steps left bounds the discount's sum over them (gamma <= 1), so this never cuts a winner.
   const double slack = 1e-9 * (1.0 + std::abs(best_value_));
-  return value + step_bound_ * g * (total_ - done) < best_value_ - slack;
+  return value + reward_to_go_[static_cast<std::size_t>(done)] < best_value_ - slack;
 }
 
 bool TreeSearch::prunable(int depth) const {
   if (!bounded_ || !have_best_) return false;
   // Strictly worse only (with a rounding margin), so a tied sequence with lower indices survives.
   const double slack = 1e-9 * (1.0 + std::abs(best_value_));
-  return value_[static_cast<std::size_t>(depth)] + future_bound_[static_cast<std::size_t>(depth)] < best_value_ - slack;
+  const auto d = static_cast<std::size_t>(depth);
+  return value_[d] + reward_to_go_[static_cast<std::size_t>(start_[d])] < best_value_ - slack;
 }
 
 bool TreeSearch::better(double value) const {

@@ -25,12 +25,25 @@ struct EquivalentTemperatureModel {
   double threshold = 0.1;          ///< m/s; at or below it the still-air branch applies
   double skin_temperature = 36.5;  ///< degC, the 36.5 in Madsen's formula
 
+  /// What T_e takes from the vent flow: the branch, and the air-speed coefficient
+  /// (0.24 - 0.75 sqrt(v_air)) / (1 + I_cl). Fixed per flow, so a caller may keep it per action.
+  struct FlowTerm {
+    bool still_air = true;
+    double coefficient = 0.0;
+  };
+  [[nodiscard]] FlowTerm flow_term(double vent_flow_lps) const noexcept {
+    const double v = vent_flow_lps * flow_to_air_speed;
+    if (v <= threshold) return {true, 0.0};
+    return {false, (0.24 - 0.75 * std::sqrt(v)) / (1.0 + clothing_clo)};
+  }
+  /// T_e in degC from a flow's term (the same arithmetic as operator()).
+  [[nodiscard]] double operator()(double t_air, double t_radiant, FlowTerm flow) const noexcept {
+    if (flow.still_air) return 0.5 * (t_air + t_radiant);
+    return 0.55 * t_air + 0.45 * t_radiant + flow.coefficient * (skin_temperature - t_air);
+  }
   /// T_e in degC. Hot path: inline, no checks.
   [[nodiscard]] double operator()(double t_air, double t_radiant, double vent_flow_lps) const noexcept {
-    const double v = vent_flow_lps * flow_to_air_speed;
-    if (v <= threshold) return 0.5 * (t_air + t_radiant);
-    return 0.55 * t_air + 0.45 * t_radiant +
-           (0.24 - 0.75 * std::sqrt(v)) / (1.0 + clothing_clo) * (skin_temperature - t_air);
+    return (*this)(t_air, t_radiant, flow_term(vent_flow_lps));
   }
 
   /// Occupant air speed (m/s) for a vent flow (l/s).

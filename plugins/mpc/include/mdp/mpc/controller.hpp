@@ -33,6 +33,8 @@ class MpcController final : public Controller {
   double last_value() const { return last_value_; }
   /// Blocks stepped by the last act() (exact method), for benchmarks.
   long last_blocks_stepped() const { return search_.blocks_stepped(); }
+  /// Model steps taken by the last act() (exact method), for benchmarks.
+  long last_steps_taken() const { return search_.steps_taken(); }
 
  private:
   void apply_parameters();
@@ -47,6 +49,7 @@ class MpcController final : public Controller {
   Episode root_;
   std::vector<int> blocks_;
   std::vector<std::size_t> plan_, hint_;
+  std::vector<double> step_bounds_, bound_work_;  ///< reachable_bound: per planned step; scratch
   std::size_t plan_size_ = 0;
   std::size_t last_ = 0;
   double last_value_ = 0.0;

@@ -23,6 +23,12 @@ struct MpcOptions {
   int terminal_hold = 0;    ///< `terminal: {hold: N}`: the leaf's last action held N more steps
   /// `step_reward_bound`: an upper bound on one step's reward; enables branch-and-bound.
   std::optional<double> step_reward_bound;
+  /// `reachable_bound: true`: also bound each step's reward over the box of states the model can
+  /// reach by then (Problem::reward_bounds), whatever is done; needs a problem that bounds itself.
+  bool reachable_bound = false;
+  /// `fused_step: false`: step plans through Problem::step even where the problem offers its
+  /// fused planning step (the same numbers, slower; for cross-checking a plugin's fused step).
+  bool fused_step = true;
   Method method = Method::exact;
   std::string algorithm = "sbplx";  ///< relaxation: NLopt derivative-free algorithm
   int max_evaluations = 300;        ///< relaxation: objective evaluations per decision

@@ -4,6 +4,7 @@
 // each block is stepped once per prefix (one Episode per depth); with an upper bound on one step's
 // reward, subtrees that cannot beat the best sequence found are pruned (branch-and-bound).
 #include <cstddef>
+#include <memory>
 #include <optional>
 #include <span>
 #include <vector>
@@ -18,14 +19,19 @@ struct PlanSpec {
   int tail = 0;                 ///< steps the leaf's last action is held after the blocks
   double gamma = 1.0;           ///< per-step discount (1: the undiscounted sum)
   std::optional<double> step_reward_bound;
+  /// Optional: an upper bound on each planned step's reward (blocks then tail; at least that many
+  /// entries), e.g. Problem::reward_bounds. With step_reward_bound, the smaller of the two counts.
+  std::span<const double> step_bounds;
 };
 
 class TreeSearch {
  public:
-  /// Buffers for up to `max_decisions` decisions; the Problem must outlive the search.
-  TreeSearch(const Problem& problem, int max_decisions);
+  /// Buffers for up to `max_decisions` decisions and `max_steps` planned steps (tail included);
+  /// the Problem must outlive the search. `fused`: step through the problem's fused planning step
+  /// where it has one (Problem::planning_step), else through Problem::step.
+  TreeSearch(const Problem& problem, int max_decisions, int max_steps, bool fused = true);
   /// Resizes the buffers (not on the hot path: call from set_parameters).
-  void reserve(int max_decisions);
+  void reserve(int max_decisions, int max_steps);
 
   /// Optimises from `root` (an episode already at the start state). Returns the best sequence's
   /// value; best() holds the sequence (ties: lexicographically lowest action indices). `hint`, a
@@ -36,6 +42,8 @@ class TreeSearch {
   std::span<const std::size_t> best() const { return {best_.data(), decisions_}; }
   /// Blocks stepped in the last search (each costs its length in model steps), for benchmarks.
   long blocks_stepped() const { return blocks_stepped_; }
+  /// Model steps taken in the last search (blocks and tails, cut-offs included), for benchmarks.
+  long steps_taken() const { return steps_taken_; }
 
  private:
   void descend(int depth);
@@ -44,17 +52,23 @@ class TreeSearch {
   /// subtree was cut off part-way (it cannot beat the best), else sets value_[depth + 1].
   bool step_block(int depth, std::size_t a);
   bool prunable(int depth) const;
-  /// Whether `value`, collected over the first `done` steps (discount `g` at the next one), can
-  /// no longer beat the best: the remaining steps earn at most step_bound_ each (discounted by g).
-  bool hopeless(double value, int done, double g) const;
+  /// Whether `value`, collected over the first `done` steps, can no longer beat the best: the
+  /// remaining steps earn at most reward_to_go_[done].
+  bool hopeless(double value, int done) const;
+  void prepare_bounds(const PlanSpec& spec);
+  /// One model step of node `e`: the problem's fused planning step where it has one (the same
+  /// state and reward as Problem::step, bit for bit), Problem::step otherwise.
+  double advance(Episode& e, std::size_t a);
   bool better(double value) const;
 
   const Problem* problem_;
-  std::vector<Episode> episodes_;     ///< [d]: the state at the start of decision d
-  std::vector<double> value_;         ///< [d]: discounted reward collected before decision d
-  std::vector<double> discount_at_;   ///< [d]: gamma^(steps before decision d)
-  std::vector<double> future_bound_;  ///< [d]: bound on the reward from decision d on
-  std::vector<int> start_;            ///< [d]: steps before decision d
+  std::shared_ptr<const PlanningStep> fast_;  ///< immutable, so clones share it
+  double penalty_ = 0.0;                      ///< an absorbed step's reward
+  std::vector<Episode> episodes_;             ///< [d]: the state at the start of decision d
+  std::vector<double> value_;                 ///< [d]: discounted reward collected before decision d
+  std::vector<double> discount_at_;           ///< [d]: gamma^(steps before decision d)
+  std::vector<double> reward_to_go_;          ///< [k]: bound on the discounted reward of steps k, k+1, ...
+  std::vector<int> start_;                    ///< [d]: steps before decision d
   std::vector<std::size_t> sequence_, best_;
   std::span<const int> blocks_;
   std::span<const std::size_t> hint_;
@@ -62,11 +76,11 @@ class TreeSearch {
   int tail_ = 0;
   double gamma_ = 1.0;
   bool bounded_ = false;
-  double step_bound_ = 0.0;  ///< max(step_reward_bound, 0)
-  int total_ = 0;            ///< steps planned, the tail included
+  int total_ = 0;  ///< steps planned, the tail included
   double best_value_ = 0.0;
   bool have_best_ = false;
   long blocks_stepped_ = 0;
+  long steps_taken_ = 0;
 };
 
 }  // namespace mdp::mpc
