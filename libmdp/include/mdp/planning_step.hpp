@@ -15,6 +15,35 @@ class Reward;
 
 /// Steps a state exactly as Problem::step does: the same next state and reward, bit for bit, for a
 /// deterministic model without terminal states (the source guarantees both; tests check the bits).
+/// A held action's rollout (PlanningStep::hold): in, the reward so far and the next step's
+/// discount; out, both after the steps taken, and why it stopped.
+struct HoldRun {
+  double value = 0.0;
+  double discount = 1.0;
+  int steps = 0;          ///< steps taken
+  bool absorbed = false;  ///< the last step left the legal region
+  bool cut = false;       ///< stopped by the floor
+};
+
+/// The loop of PlanningStep::hold around any step function, so every implementation holds alike.
+template <class Step>
+void hold_steps(Step&& step, std::span<double> x, std::size_t a, int n, double gamma, std::span<const double> to_go,
+                double floor, HoldRun& run) {
+  for (int k = 1; k <= n; ++k) {
+    bool absorbed = false;
+    const double r = step(x, a, absorbed);
+    run.value += run.discount * r;
+    run.discount *= gamma;
+    ++run.steps;
+    run.absorbed = absorbed;
+    if (!to_go.empty() && run.value + to_go[static_cast<std::size_t>(k)] < floor) {
+      run.cut = true;
+      return;
+    }
+    if (absorbed) return;
+  }
+}
+
 class PlanningStep {
  public:
   virtual ~PlanningStep() = default;
@@ -23,6 +52,16 @@ class PlanningStep {
   /// (x is then the state that left, as in Problem::step). Throws NumericError on a non-finite
   /// state or reward. Allocation-free.
   virtual double step(std::span<double> x, std::size_t a, bool& absorbed) const = 0;
+  /// Holds action a on x for up to n steps (a planner's block or tail): each step adds
+  /// run.discount × its reward to run.value, then run.discount *= gamma. After step k it stops when
+  /// run.value + to_go[k] < floor (to_go empty: never; else at least n + 1 entries), and after an
+  /// absorbing step. The same numbers as n calls of step(); an implementation overrides it to
+  /// keep the loop free of per-step virtual calls. Allocation-free.
+  virtual void hold(std::span<double> x, std::size_t a, int n, double gamma, std::span<const double> to_go,
+                    double floor, HoldRun& run) const {
+    hold_steps([this](std::span<double> s, std::size_t b, bool& abs) { return step(s, b, abs); }, x, a, n, gamma, to_go,
+               floor, run);
+  }
 };
 
 /// The problem's out-of-bounds rule, as Problem::step applies it.

@@ -39,7 +39,16 @@ class CabinPlanningStep final : public PlanningStep {
     }
   }
 
-  double step(std::span<double> x, std::size_t a, bool& absorbed) const override {
+  double step(std::span<double> x, std::size_t a, bool& absorbed) const override { return advance(x, a, absorbed); }
+
+  void hold(std::span<double> x, std::size_t a, int n, double gamma, std::span<const double> to_go, double floor,
+            HoldRun& run) const override {
+    hold_steps([this](std::span<double> s, std::size_t b, bool& abs) { return advance(s, b, abs); }, x, a, n, gamma,
+               to_go, floor, run);
+  }
+
+ private:
+  double advance(std::span<double> x, std::size_t a, bool& absorbed) const {
     double info[ThermalNetworkTransition::kMaxPorts + 1], terms[2];
     double reward_info[ComfortEnergyReward::kMaxZones + 4];
     transition_.advance(drives_[a], x, x, std::span<double>(info, info_count_));
@@ -60,7 +69,6 @@ class CabinPlanningStep final : public PlanningStep {
     return r;
   }
 
- private:
   [[noreturn]] static void non_finite(const char* what, double v) {
     throw NumericError(fmt::format("planning step: {} became {} — non-finite values are never used", what, v));
   }

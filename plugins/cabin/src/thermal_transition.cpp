@@ -161,6 +161,28 @@ void ThermalNetworkTransition::step(std::span<const double> x, std::span<const d
   advance(drive(action), x, x_next, info);
 }
 
+void ThermalNetworkTransition::integrate_rk4(const double* flow, const double* vent, const double* ar, const double* tb,
+                                             const double* x0, double* xn) const noexcept {
+  // RK4 on the graph-evaluated derivative: independent of the ZOH assembly.
+  models::PortInput pin[kMaxPorts];
+  for (std::size_t p = 0; p < np_; ++p) pin[p] = {flow[p], vent[p], ar[p]};
+  const models::Inputs u{std::span<const double>(tb, nb_), std::span<const models::PortInput>(pin, np_)};
+  const auto& net = stepper_.network();
+  double k1[kMaxDynamic], k2[kMaxDynamic], k3[kMaxDynamic], k4[kMaxDynamic], tmp[kMaxDynamic];
+  std::copy(x0, x0 + n_, xn);
+  const double h = dt_ / substeps_;
+  for (int s = 0; s < substeps_; ++s) {
+    net.derivative(xn, u, k1);
+    for (std::size_t i = 0; i < n_; ++i) tmp[i] = xn[i] + 0.5 * h * k1[i];
+    net.derivative(tmp, u, k2);
+    for (std::size_t i = 0; i < n_; ++i) tmp[i] = xn[i] + 0.5 * h * k2[i];
+    net.derivative(tmp, u, k3);
+    for (std::size_t i = 0; i < n_; ++i) tmp[i] = xn[i] + h * k3[i];
+    net.derivative(tmp, u, k4);
+    for (std::size_t i = 0; i < n_; ++i) xn[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+  }
+}
+
 std::optional<double> ThermalNetworkTransition::max_abs_info(std::string_view info, std::size_t action) const {
   std::size_t only = npos;  // npos: the total over ports
   if (info != "Q_h") {

@@ -96,14 +96,8 @@ void TreeSearch::leaf(int depth) {
   double v = value_[d];
   if (d == decisions_ && tail_ > 0 && !episodes_[d].terminated) {
     if (prunable(depth)) return;
-    Episode& e = episodes_[d];
-    const std::size_t a = sequence_[decisions_ - 1];
     double g = discount_at_[d];
-    for (int j = 0; j < tail_ && !e.terminated; ++j) {
-      v += g * advance(e, a);
-      g *= gamma_;
-      if (hopeless(v, start_[d] + j + 1)) return;
-    }
+    if (!hold(episodes_[d], sequence_[decisions_ - 1], tail_, start_[d], v, g)) return;
   }
   if (!better(v)) return;
   std::copy(sequence_.begin(), sequence_.begin() + static_cast<std::ptrdiff_t>(decisions_), best_.begin());
@@ -117,37 +111,54 @@ bool TreeSearch::step_block(int depth, std::size_t a) {
   next = episodes_[d];
   ++blocks_stepped_;
   double v = value_[d], g = discount_at_[d];
-  for (int j = 0; j < blocks_[d] && !next.terminated; ++j) {
-    v += g * advance(next, a);
-    g *= gamma_;
-    if (hopeless(v, start_[d] + j + 1)) return false;
-  }
+  if (!hold(next, a, blocks_[d], start_[d], v, g)) return false;
   value_[d + 1] = v;
+  return true;
+}
+
+bool TreeSearch::hold(Episode& e, std::size_t a, int n, int done, double& v, double& g) {
+  int j = 0;
+  if (fast_ && !e.absorbed) {
+    HoldRun run{v, g};
+    const bool cuts = bounded_ && have_best_;
+    const std::span<const double> to_go =
+        cuts ? std::span<const double>(reward_to_go_.data() + done, static_cast<std::size_t>(n) + 1)
+             : std::span<const double>();
+    fast_->hold(e.x, a, n, gamma_, to_go, cuts ? best_value_ - slack() : 0.0, run);
+    steps_taken_ += run.steps;
+    v = run.value;
+    g = run.discount;
+    if (run.cut) return false;
+    e.absorbed = run.absorbed;
+    j = run.steps;
+  }
+  // Problem::step, or the penalty steps after an absorption.
+  for (; j < n && !e.terminated; ++j) {
+    v += g * advance(e, a);
+    g *= gamma_;
+    if (hopeless(v, done + j + 1)) return false;
+  }
   return true;
 }
 
 double TreeSearch::advance(Episode& e, std::size_t a) {
   ++steps_taken_;
-  if (!fast_) return problem_->step(e, a).reward;
-  if (e.absorbed) return penalty_;  // as Problem::step: the state stays, the penalty is paid
-  bool absorbed = false;
-  const double r = fast_->step(e.x, a, absorbed);
-  e.absorbed = absorbed;
-  return r;
+  if (e.absorbed && fast_) return penalty_;  // as Problem::step: the state stays, the penalty is paid
+  return problem_->step(e, a).reward;
 }
+
+double TreeSearch::slack() const { return 1e-9 * (1.0 + std::abs(best_value_)); }
 
 bool TreeSearch::hopeless(double value, int done) const {
   if (!bounded_ || !have_best_) return false;
-  const double slack = 1e-9 * (1.0 + std::abs(best_value_));
-  return value + reward_to_go_[static_cast<std::size_t>(done)] < best_value_ - slack;
+  return value + reward_to_go_[static_cast<std::size_t>(done)] < best_value_ - slack();
 }
 
 bool TreeSearch::prunable(int depth) const {
   if (!bounded_ || !have_best_) return false;
   // Strictly worse only (with a rounding margin), so a tied sequence with lower indices survives.
-  const double slack = 1e-9 * (1.0 + std::abs(best_value_));
   const auto d = static_cast<std::size_t>(depth);
-  return value_[d] + reward_to_go_[static_cast<std::size_t>(start_[d])] < best_value_ - slack;
+  return value_[d] + reward_to_go_[static_cast<std::size_t>(start_[d])] < best_value_ - slack();
 }
 
 bool TreeSearch::better(double value) const {

@@ -27,9 +27,9 @@ struct EquivalentTemperatureModel {
 
   /// What T_e takes from the vent flow: the branch, and the air-speed coefficient
   /// (0.24 - 0.75 sqrt(v_air)) / (1 + I_cl). Fixed per flow, so a caller may keep it per action.
-  struct FlowTerm {
-    bool still_air = true;
-    double coefficient = 0.0;
+  struct FlowTerm {  // no initialisers: the hot path keeps uninitialised arrays of them
+    bool still_air;
+    double coefficient;
   };
   [[nodiscard]] FlowTerm flow_term(double vent_flow_lps) const noexcept {
     const double v = vent_flow_lps * flow_to_air_speed;

@@ -36,14 +36,17 @@ class ThermalNetworkTransition final : public Transition,
             Rng& rng) const override;
   /// step() in two halves, so a planner resolves an action once (CabinPlanningStep): what the
   /// step takes from the action values, and the step itself (x_next may be x).
-  struct Drive {
-    std::size_t key = 0;  ///< flow key (flow_key)
-    double vent[kMaxPorts]{};
-    double recirculation[kMaxPorts]{};
+  struct Drive {      // no initialisers: step() builds one per call; only the ports' entries are set
+    std::size_t key;  ///< flow key (flow_key)
+    double vent[kMaxPorts];
+    double recirculation[kMaxPorts];
   };
   Drive drive(std::span<const double> action) const noexcept;
   void advance(const Drive& drive, std::span<const double> x, std::span<double> x_next,
                std::span<double> info) const noexcept;
+  /// The RK4 branch of advance(), out of line so the exact step stays small enough to inline.
+  void integrate_rk4(const double* flow, const double* vent, const double* ar, const double* tb, const double* x0,
+                     double* xn) const noexcept;
   /// The fused step with a comfort-energy reward (exact integrator only); nullptr otherwise.
   std::unique_ptr<PlanningStep> planning_step(const Reward& reward, const ActionSet& actions,
                                               const OutOfBoundsRule& rule) const override;
@@ -148,24 +151,7 @@ inline void ThermalNetworkTransition::advance(const Drive& d, std::span<const do
     else
       stepper_.step(k, x0, tb, vent, xn);
   } else {
-    // RK4 on the graph-evaluated derivative: independent of the ZOH assembly.
-    models::PortInput pin[kMaxPorts];
-    for (std::size_t p = 0; p < np_; ++p) pin[p] = {flow[p], vent[p], ar[p]};
-    const models::Inputs u{std::span<const double>(tb, nb_), std::span<const models::PortInput>(pin, np_)};
-    const auto& net = stepper_.network();
-    double k1[kMaxDynamic], k2[kMaxDynamic], k3[kMaxDynamic], k4[kMaxDynamic], tmp[kMaxDynamic];
-    std::copy(x0, x0 + n_, xn);
-    const double h = dt_ / substeps_;
-    for (int s = 0; s < substeps_; ++s) {
-      net.derivative(xn, u, k1);
-      for (std::size_t i = 0; i < n_; ++i) tmp[i] = xn[i] + 0.5 * h * k1[i];
-      net.derivative(tmp, u, k2);
-      for (std::size_t i = 0; i < n_; ++i) tmp[i] = xn[i] + 0.5 * h * k2[i];
-      net.derivative(tmp, u, k3);
-      for (std::size_t i = 0; i < n_; ++i) tmp[i] = xn[i] + h * k3[i];
-      net.derivative(tmp, u, k4);
-      for (std::size_t i = 0; i < n_; ++i) xn[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
-    }
+    integrate_rk4(flow, vent, ar, tb, x0, xn);
   }
   for (std::size_t i = 0; i < n_; ++i) x_next[bound_.dynamic_state[i]] = xn[i];
 }

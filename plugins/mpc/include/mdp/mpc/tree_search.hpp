@@ -55,9 +55,14 @@ class TreeSearch {
   /// Whether `value`, collected over the first `done` steps, can no longer beat the best: the
   /// remaining steps earn at most reward_to_go_[done].
   bool hopeless(double value, int done) const;
+  /// The rounding margin of a cut: 1e-9 × (1 + |best|).
+  double slack() const;
   void prepare_bounds(const PlanSpec& spec);
-  /// One model step of node `e`: the problem's fused planning step where it has one (the same
-  /// state and reward as Problem::step, bit for bit), Problem::step otherwise.
+  /// Holds `a` on node `e` for n steps after `done` planned ones, adding the discounted rewards to
+  /// v (g: the next step's discount); false when cut (it cannot beat the best). Through the
+  /// problem's fused planning step where it has one (the same numbers as Problem::step).
+  bool hold(Episode& e, std::size_t a, int n, int done, double& v, double& g);
+  /// One model step of node `e` through Problem::step (or the penalty of an absorbed node).
   double advance(Episode& e, std::size_t a);
   bool better(double value) const;
 
