@@ -132,9 +132,7 @@ void ComfortEnergyReward::prepare_boxes(const ActionSet& actions) {
     const auto v = actions.values(a);
     std::vector<double> row;
     for (const auto& z : zones_) row.push_back(v[z.flow]);
-    double fan = 0.0;
-    for (auto d : fan_dims_) fan += v[d];
-    row.push_back(fan);
+    row.push_back(fan_flow(v));
     bool seen = false;
     for (std::size_t c = 0; c + width <= box_actions_.size() && !seen; c += width)
       seen = std::equal(row.begin(), row.end(), box_actions_.begin() + static_cast<std::ptrdiff_t>(c));
@@ -170,9 +168,13 @@ double ComfortEnergyReward::evaluate(std::span<const double>, std::span<const do
                                      std::span<double> terms, std::span<double> info) const {
   models::EquivalentTemperatureModel::FlowTerm flow_terms[kMaxZones];
   for (std::size_t z = 0; z < zones_.size(); ++z) flow_terms[z] = zone_term(zones_[z], action[zones_[z].flow]);
+  return score(flow_terms, fan_flow(action), x_next, step_info, terms, info);
+}
+
+double ComfortEnergyReward::fan_flow(std::span<const double> action) const noexcept {
   double fan = 0.0;
   for (auto d : fan_dims_) fan += action[d];
-  return score(flow_terms, fan, x_next, step_info, terms, info);
+  return fan;
 }
 
 }  // namespace mdp::cabin

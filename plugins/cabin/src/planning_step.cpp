@@ -33,9 +33,7 @@ class CabinPlanningStep final : public PlanningStep {
       const auto v = actions.values(a);
       drives_.push_back(transition.drive(v));
       for (const auto& z : reward.zones()) flow_terms_.push_back(reward.zone_term(z, v[z.flow]));
-      double fan = 0.0;  // summed as evaluate() sums it
-      for (auto d : reward.fan_dims()) fan += v[d];
-      fans_.push_back(fan);
+      fans_.push_back(reward.fan_flow(v));
     }
   }
 

@@ -37,10 +37,9 @@ class ComfortEnergyReward final : public Reward, public BoxReward {
   double score(const models::EquivalentTemperatureModel::FlowTerm* flow_terms, double fan,
                std::span<const double> x_next, std::span<const double> step_info, std::span<double> terms,
                std::span<double> info) const noexcept;
+  /// The fan flows' sum (l/s) of an action, what the fan power is charged on.
+  double fan_flow(std::span<const double> action) const noexcept;
   const std::vector<Zone>& zones() const { return zones_; }
-  const std::vector<std::size_t>& fan_dims() const { return fan_dims_; }
-  std::size_t term_count() const { return 2; }
-  std::size_t info_count() const { return info_names_.size(); }
   double max_energy() const { return e_max_; }  ///< E_max (W) behind worst()
   /// Over a box of end-of-step states: no discomfort penalty only where some action's T_e range
   /// over the box (T_e is affine in air and radiant temperature for a given flow, so its range

@@ -2,7 +2,6 @@
 // The `thermal-network` transition: an RC network declared in YAML, stepped exactly (ZOH,
 // discretisation cached per distinct flow vector) or by RK4 substeps (cross-check).
 #include <algorithm>
-#include <array>
 #include <cstddef>
 #include <memory>
 #include <optional>
