@@ -37,9 +37,13 @@ void add_compare_command(CLI::App& app, Context& ctx) {
                   "trains at all of them)")
       ->transform(whole_number(1));
   cmd->add_option("--parity", o->parity,
-                  "re-tune this many best tuned controllers with the learner tuning's CPU budget (rows NAME@parity; "
+                  "re-tune this many best tuned controllers with the learner tuning's budget (rows NAME@parity; "
                   "default 3, 0: none)")
       ->transform(whole_number(0, 100));
+  cmd->add_option("--parity-budget", o->parity_budget,
+                  "what the parity budget counts: steps (the learner tuning's environment steps; default, "
+                  "reproducible) or cpu (its CPU seconds; differs between runs and machines)")
+      ->check(CLI::IsMember({"steps", "cpu"}));
   cmd->add_flag("!--no-tune", o->tune, "skip tuning the hand-coded controllers and the learner (rl@tuned)");
   cmd->add_flag("!--no-alpha", o->alpha, "skip the learning-rate sensitivity runs");
   cmd->add_flag("!--no-optimal", o->optimal, "skip the dynamic-programming oracle row");

@@ -26,8 +26,12 @@ struct CompareOptions {
   /// --tune-episodes: the last rung's episodes of the learner's search (0: a quarter of
   /// solver.episodes; --quick: all of them). rl@tuned then trains at the full solver.episodes.
   long tune_episodes = 0;
-  /// --parity: re-tune this many of the best tuned controllers with the learner tuning's CPU budget.
+  /// --parity: re-tune this many of the best tuned controllers with the learner tuning's budget.
   int parity = 3;
+  /// --parity-budget: what that budget counts. `steps` (default): the learner tuning's environment
+  /// steps, at each controller's own steps per evaluation, so a rerun gives the same rows; `cpu`:
+  /// its CPU seconds at each controller's CPU per evaluation (measured: not reproducible).
+  std::string parity_budget = "steps";
   /// --solvers: the solver benchmark. Learning solver types (trained like `rl`, same seeds, rows
   /// NAME and NAME-seed<k>), `nlopt-tune` (the tuned baselines) and `dynamic-programming` (the
   /// oracle). Empty: no benchmark (the `rl` rows only).

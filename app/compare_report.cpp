@@ -307,8 +307,8 @@ std::vector<BenchEntry> bench_entries(const ComparePlan& plan, const RunOutputs&
 struct TuningCost {
   std::string row, kind, method;
   RunCost cost;
-  double trainings = -1;                                                 ///< learner: trainings run
-  double budget_cpu_seconds = std::numeric_limits<double>::quiet_NaN();  ///< parity: the budget
+  double trainings = -1;                ///< learner: trainings run
+  const ParityEntry* parity = nullptr;  ///< parity: its budget
 };
 
 double trainings_of(const std::filesystem::path& cost_file) {
@@ -332,12 +332,12 @@ std::vector<TuningCost> tuning_costs(const ComparePlan& plan, const RunOutputs& 
     out.push_back({t.controller + "@tuned", "controller", fmt::format("NLopt, {} evaluations", plan.tune_evals),
                    read_cost(t.cost_file)});
   for (const auto& p : run.parity) {
+    const bool steps = p.unit == "env_steps";
     TuningCost c{p.tune.controller + "@parity", "parity",
-                 fmt::format("NLopt, {} evaluations (the learner tuning's CPU at this controller's CPU per "
-                             "evaluation)",
-                             p.evals),
+                 fmt::format("NLopt, {} evaluations (the learner tuning's {} at this controller's {} per evaluation)",
+                             p.evals, steps ? "environment steps" : "CPU seconds", steps ? "steps" : "CPU"),
                  read_cost(p.tune.cost_file)};
-    c.budget_cpu_seconds = p.budget_cpu_seconds;
+    c.parity = &p;
     out.push_back(std::move(c));
   }
   return out;
@@ -350,7 +350,13 @@ nlohmann::json tuning_costs_json(const std::vector<TuningCost>& costs) {
     e["kind"] = c.kind;
     e["method"] = c.method;
     if (c.trainings >= 0) e["trainings"] = static_cast<long long>(c.trainings);
-    if (std::isfinite(c.budget_cpu_seconds)) e["budget_cpu_seconds"] = c.budget_cpu_seconds;
+    if (c.parity) {  // (a `*_seconds` budget moves under timing_seconds with every time figure)
+      e["budget_unit"] = c.parity->unit;
+      e["budget_" + c.parity->unit] = c.parity->unit == "env_steps" ? nlohmann::json(std::llround(c.parity->budget))
+                                                                    : nlohmann::json(c.parity->budget);
+      e["budget_per_evaluation_" + c.parity->unit] = c.parity->per_evaluation;
+      e["budget_evaluations"] = c.parity->evals;
+    }
     j[c.row] = e;
   }
   return j;
@@ -359,8 +365,9 @@ nlohmann::json tuning_costs_json(const std::vector<TuningCost>& costs) {
 std::string tuning_costs_md(const std::vector<TuningCost>& costs) {
   std::string md =
       "\n## Tuning costs\n\nEvery tuned row's search, side by side (on the training scenarios only; CPU seconds of "
-      "the tuning threads). `@parity` rows re-tune the best tuned controllers with `rl@tuned`'s tuning CPU as their "
-      "budget.\n\n| row | kind | method | CPU (s) | wall (s) | env steps |\n|---|---|---|---|---|---|\n";
+      "the tuning threads). `@parity` rows re-tune the best tuned controllers with `rl@tuned`'s tuning budget "
+      "(environment steps, or CPU seconds with --parity-budget cpu).\n\n| row | kind | method | CPU (s) | wall (s) | "
+      "env steps |\n|---|---|---|---|---|---|\n";
   for (const auto& c : costs)
     md += fmt::format("| {} | {} | {} | {} | {} | {} |\n", c.row, c.kind, c.method,
                       std::isfinite(c.cost.cpu_seconds) ? fmt::format("{:.1f}", c.cost.cpu_seconds) : "—",

@@ -138,11 +138,14 @@ Job learner_tuning(Context& ctx, const ComparePlan& plan, std::shared_ptr<const 
 }
 
 /// The `parity` best tuned controllers by their tuning objective (the training scenarios they were
-/// tuned on, never the test set), each with the evaluations the learner tuning's CPU budget buys at
-/// its own tuning's CPU per evaluation (never fewer than it had).
+/// tuned on, never the test set), each with the evaluations the learner tuning's budget buys at its
+/// own tuning's cost per evaluation (never fewer than it had). Counted in environment steps, both
+/// costs are counts, so every rerun plans the same evaluations; in CPU seconds they are measured.
 std::vector<ParityEntry> plan_parity(const ComparePlan& plan) {
   const auto& P = *plan.problem;
-  const double budget = read_cost(plan.learner_tuning->cost_file).cpu_seconds;
+  const bool cpu = plan.options.parity_budget == "cpu";
+  const auto of = [cpu](const RunCost& c) { return cpu ? c.cpu_seconds : c.env_steps; };
+  const double budget = of(read_cost(plan.learner_tuning->cost_file));
   const auto& train = P.train_scenarios();
   const std::size_t n = plan.options.quick ? std::min<std::size_t>(50, train.size()) : train.size();
   const std::vector<std::vector<double>> scenarios(train.begin(), train.begin() + static_cast<long>(n));
@@ -152,13 +155,15 @@ std::vector<ParityEntry> plan_parity(const ComparePlan& plan) {
     auto c = make_controller(P, t.controller + "@" + t.file.string());
     ParityEntry e;
     e.train_objective = evaluate(P, *c.controller, t.controller, scenarios, plan.threads).at(P.report().rank_by).mean;
-    e.budget_cpu_seconds = budget;
+    e.unit = cpu ? "cpu_seconds" : "env_steps";
+    e.budget = budget;
     const auto dir = plan.options.out / "parity";
     e.tune = {t.controller, dir / (t.controller + ".yaml"), dir / (t.controller + ".cost.json"), {}};
     const auto cost = read_cost(t.cost_file);
-    const double per_eval = cost.cpu_seconds / cost.evaluations;
+    e.per_evaluation = of(cost) / cost.evaluations;
     e.evals = plan.tune_evals;
-    if (std::isfinite(budget) && per_eval > 0) e.evals = std::max(e.evals, std::lround(budget / per_eval));
+    if (std::isfinite(budget) && e.per_evaluation > 0)
+      e.evals = std::max(e.evals, std::lround(budget / e.per_evaluation));
     ranked.push_back(std::move(e));
   }
   std::stable_sort(ranked.begin(), ranked.end(),

@@ -102,7 +102,7 @@ struct ComparePlan {
   std::vector<std::string> controllers;         ///< the problem's named controllers, in file order
   std::vector<TuneEntry> tunings;               ///< those with parameters, when tuning
   std::optional<LearnerTuning> learner_tuning;  ///< when tuning and the solver declares solver.tune
-  int parity = 0;                       ///< re-tune this many best tuned controllers at the learner tuning's CPU budget
+  int parity = 0;                       ///< re-tune this many best tuned controllers at the learner tuning's budget
   std::optional<dp::DpOptions> oracle;  ///< the DP oracle's grid, when it runs
   std::vector<ImportEntry> imports;
   std::vector<PlantEntry> plants{PlantEntry{}};  ///< [0] the nominal model, then each --mismatch level
@@ -126,13 +126,16 @@ struct OracleRun {
   double grid_estimate = 0;  ///< the grid's estimate of the mean reward
 };
 
-/// A re-tuning of a tuned controller at budget parity: as many evaluations as the learner's
-/// tuning CPU seconds buy at the controller's own measured CPU per evaluation.
+/// A re-tuning of a tuned controller at budget parity: as many evaluations as the learner's tuning
+/// budget buys at the controller's own cost per evaluation, counted in environment steps (default:
+/// the same on every run) or in measured CPU seconds (--parity-budget cpu).
 struct ParityEntry {
-  TuneEntry tune;                 ///< its files (NAME@FILE spec; row NAME@parity)
-  long evals = 0;                 ///< the evaluation budget
-  double budget_cpu_seconds = 0;  ///< the learner tuning's CPU seconds
-  double train_objective = 0;     ///< the first tuning's training-scenario mean reward (why chosen)
+  TuneEntry tune;              ///< its files (NAME@FILE spec; row NAME@parity)
+  long evals = 0;              ///< the evaluation budget
+  std::string unit;            ///< `env_steps` or `cpu_seconds`: what the budget counts
+  double budget = 0;           ///< the learner tuning's env steps or CPU seconds
+  double per_evaluation = 0;   ///< the controller's first tuning's cost per evaluation, same unit
+  double train_objective = 0;  ///< the first tuning's training-scenario objective (why chosen)
 };
 
 struct RunOutputs {

@@ -33,7 +33,7 @@ std::string tuned_args(const std::filesystem::path& out, const std::string& extr
 TEST(CompareTuned, TunedLearnerRowsParityCostsAndPairedDifferences) {
   TempDir tmp("tuned");
   const auto out = tmp / "out";
-  const auto r = run_mdp(tuned_args(out));
+  const auto r = run_mdp(tuned_args(out, "--parity-budget cpu"));  // (the steps budget: test_compare_determinism)
   ASSERT_EQ(r.status, 0) << r.output;
   const auto j = json::parse(slurp(out / "results.json"));
   std::map<std::string, json> rows;
@@ -94,7 +94,9 @@ TEST(CompareTuned, TunedLearnerRowsParityCostsAndPairedDifferences) {
     ASSERT_EQ(row.substr(row.size() - 7), "@parity");
     EXPECT_TRUE(rows.count(row)) << "a parity tuning without its row";
     EXPECT_EQ(rows[row]["kind"], "parity");
+    EXPECT_EQ(c["budget_unit"], "cpu_seconds");
     EXPECT_DOUBLE_EQ(times[row]["budget_cpu_seconds"].get<double>(), learner_cpu);
+    EXPECT_LE(c["evaluations"].get<long>(), c["budget_evaluations"].get<long>()) << "(NLopt may converge first)";
     EXPECT_GE(c["evaluations"].get<long>(), 1);
     EXPECT_TRUE(std::filesystem::exists(out / "parity" / (row.substr(0, row.size() - 7) + ".yaml")));
   }
