@@ -19,7 +19,10 @@ DEB_PACKAGES := cmake make g++ pkg-config libeigen3-dev libnlopt-cxx-dev libboos
   libyaml-cpp-dev libgtest-dev libgmock-dev libbenchmark-dev libfuzzylite-dev libcli11-dev libfmt-dev \
   nlohmann-json3-dev gnuplot-nox libopenmpi-dev openmpi-bin clang libclang-rt-14-dev clang-format libmuparser-dev \
   pybind11-dev python3-pybind11 python3-dev python3-numpy python3-pytest python3-torch python3-pandas \
-  python3-matplotlib python3-cloudpickle
+  python3-matplotlib python3-cloudpickle chromium chromium-driver python3-selenium python3-pil
+# Commands wanted whichever package provides them: npm fetches the Chart.js that report.html carries
+# (cmake/MdpChartJs.cmake; without it the pages are written without their charts).
+DEB_COMMANDS := npm
 
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
@@ -27,7 +30,8 @@ SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
 deps:
 	@missing=$$(for p in $(DEB_PACKAGES); do \
-	  dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q 'install ok installed' || echo $$p; done); \
+	  dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q 'install ok installed' || echo $$p; done; \
+	  for c in $(DEB_COMMANDS); do command -v $$c >/dev/null || echo $$c; done); \
 	if [ -n "$$missing" ]; then \
 	  echo "Installing Debian packages:" $$missing; \
 	  $(SUDO) env DEBIAN_FRONTEND=noninteractive apt-get update -qq && \

@@ -14,6 +14,7 @@
 #include "mdp/config.hpp"
 #include "mdp/problem.hpp"
 #include "mdp/registry.hpp"
+#include "run_record.hpp"
 
 namespace mdp::app {
 
@@ -21,6 +22,7 @@ struct Context {
   Registry registry;
   std::mutex load_mutex;          ///< problem loading may load plugin libraries into the registry
   std::atomic<bool> stop{false};  ///< set on SIGINT: long runs checkpoint and return
+  RunStart start;                 ///< the command line and clocks at start (run.json)
 };
 
 /// Installs a SIGINT/SIGTERM handler that sets ctx.stop (a second Ctrl-C exits at once).
@@ -61,5 +63,6 @@ void add_tune_command(CLI::App& app, Context& ctx);      // cmd_tune.cpp
 void add_compare_command(CLI::App& app, Context& ctx);   // cmd_compare.cpp
 void add_sweep_command(CLI::App& app, Context& ctx);     // cmd_sweep.cpp
 void add_bench_command(CLI::App& app, Context& ctx);     // cmd_bench.cpp
+void add_report_command(CLI::App& app, Context& ctx);    // cmd_report.cpp
 
 }  // namespace mdp::app

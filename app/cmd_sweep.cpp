@@ -4,6 +4,7 @@
 #include "app.hpp"
 #include "mdp/io.hpp"
 #include "mpi_runner.hpp"
+#include "report_html.hpp"
 #include "sweep.hpp"
 
 namespace mdp::app {
@@ -52,9 +53,12 @@ void add_sweep_command(CLI::App& app, Context& ctx) {
     }
     auto results = run_sweep(ctx, o->spec);
     if (mpi::rank() != 0) return;  // rank 0 gathered the results and wrote the outputs
+    write_run_record(o->spec.out / "run.json", ctx.start,
+                     nlohmann::json::parse(read_file(o->spec.out / "timing.json")));
+    write_report(o->spec.out);
     fmt::print("{}", read_file(o->spec.out / "table.md"));
-    fmt::print("wrote {}/sweep.json, sweep.csv, table.md, timing.json ({} jobs)\n", o->spec.out.string(),
-               results.size());
+    fmt::print("wrote {}/report.html, sweep.json, sweep.csv, table.md, timing.json, run.json ({} jobs)\n",
+               o->spec.out.string(), results.size());
   });
 }
 

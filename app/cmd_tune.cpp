@@ -14,11 +14,13 @@
 #include "app.hpp"
 #include "mdp/controller_spec.hpp"
 #include "mdp/evaluate.hpp"
+#include "mdp/io.hpp"
 #include "mdp/optim/learner_tune.hpp"
 #include "mdp/optim/tune.hpp"
 #include "mdp/progress.hpp"
 #include "mpi_runner.hpp"
 #include "report.hpp"
+#include "report_html.hpp"
 
 namespace mdp::app {
 namespace {
@@ -63,6 +65,24 @@ optim::TrialRunner mpi_trials(bool quiet) {
   };
 }
 
+nlohmann::json read_cost_json(const std::filesystem::path& file) {
+  const auto j = nlohmann::json::parse(read_file(file), nullptr, false);
+  return j.is_discarded() ? nlohmann::json::object() : j;
+}
+
+/// Beside a controller's FILE.yaml, for its page: FILE.parameters.json (the declared parameters)
+/// and FILE.run.json (the command, version and the tuning's time).
+void write_tune_report_inputs(const Context& ctx, const std::filesystem::path& out, const std::string& controller,
+                              const optim::TuneResult& r) {
+  auto list = nlohmann::json::array();
+  for (const auto& p : r.defaults)
+    list.push_back({{"name", p.name}, {"value", p.value}, {"min", p.min}, {"max", p.max}});
+  write_atomic(std::filesystem::path(out).replace_extension(".parameters.json"),
+               nlohmann::json{{controller, list}}.dump(2) + "\n");
+  write_run_record(std::filesystem::path(out).replace_extension(".run.json"), ctx.start,
+                   {{"tuning_wall_seconds", r.seconds}});
+}
+
 void tune_solver(Context& ctx, const ProblemOptions& po, const SolverTuneOpts& so, const std::string& out, bool quiet) {
   auto p = load_problem(ctx, po, so.type);
   check_overrides(*p);
@@ -90,7 +110,8 @@ void tune_solver(Context& ctx, const ProblemOptions& po, const SolverTuneOpts& s
              r.env_steps, r.cpu_seconds, r.wall_seconds, to_string(r.status));
   fmt::print("best: setting {} (training-scenario {} {:.6g}):", r.best, r.score_figure, r.best_score);
   for (const auto& [k, v] : r.settings[r.best]) fmt::print(" {}={}", k, v);
-  fmt::print("\nwrote {} and {}\n", out, cost.string());
+  write_run_record(std::filesystem::path(out).replace_extension(".run.json"), ctx.start, read_cost_json(cost));
+  fmt::print("\nwrote {}, {} and {}\n", out, cost.string(), write_report(out).string());
 }
 
 /// --grid NAME=V1,V2,... (repeatable): every combination, the first NAME varying slowest.
@@ -215,13 +236,14 @@ void add_tune_command(CLI::App& app, Context& ctx) {
     const auto r = optim::tune_controller(*p, *c, o->controller, opts);
     bar.finish(std::string(to_string(r.status)));
     optim::write_tuned_file(o->out, r, opts);
+    write_tune_report_inputs(ctx, o->out, o->controller, r);
     fmt::print("{}: {} evaluations in {:.1f} s (stopped by {}), {} training scenarios\n", o->controller, r.evals,
                r.seconds, to_string(r.status), r.train_scenarios);
     fmt::print("training mean reward {:.6g} -> {:.6g}\n", r.train_before, r.train_after);
     for (std::size_t i = 0; i < r.best.size(); ++i)
       fmt::print("  {:<18} {:>10.4g} -> {:<10.4g} [{}, {}]\n", r.best[i].name, r.defaults[i].value, r.best[i].value,
                  r.best[i].min, r.best[i].max);
-    fmt::print("wrote {}\n", o->out);
+    fmt::print("wrote {} and {}\n", o->out, write_report(o->out).string());
     if (o->test) {
       std::vector<EvalSummary> rows;
       rows.push_back(evaluate(*p, *c, o->controller, p->test_scenarios(), o->tune.threads));

@@ -7,6 +7,7 @@
 
 #include "compare_stages.hpp"
 #include "mdp/io.hpp"
+#include "report_inputs.hpp"
 
 namespace mdp::app {
 
@@ -24,13 +25,14 @@ void run_compare(Context& ctx, const CompareOptions& options) {
   write_mismatch(plan, run, results, st);
   if (options.alpha) run_alpha_study(ctx, plan);
   if (options.front) run_front(ctx, plan, nominal);
+  write_compare_report(ctx, plan);  // run.json and report.html, from the folder's files
 
   fmt::print("{}", md);
   const bool solvers_md = std::filesystem::exists(options.out / "solvers.md") && (!plan.bench.empty() || options.tune);
   if (solvers_md) fmt::print("\n{}", read_file(options.out / "solvers.md"));
   if (plan.plants.size() > 1) fmt::print("\n{}", read_file(options.out / "mismatch.md"));
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  fmt::print("\nwrote {}: results.json, scenarios.csv, table.md, {}resolved.yaml, plots/ ({:.0f} s)\n",
+  fmt::print("\nwrote {}: report.html, results.json, scenarios.csv, table.md, {}resolved.yaml, plots/ ({:.0f} s)\n",
              options.out.string(), solvers_md ? "solvers.md, " : "", seconds);
 }
 

@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
     return code;
   };
   mdp::app::Context ctx;
+  ctx.start = mdp::app::run_start(std::vector<std::string>(argv, argv + argc));
   CLI::App app{"mdp: model-based optimisation of control problems posed as continuous-state MDPs"};
   app.require_subcommand(1);
   try {
@@ -24,7 +25,7 @@ int main(int argc, char** argv) {
     using namespace mdp::app;
     for (auto add :
          {&add_validate_command, &add_list_command, &add_simulate_command, &add_evaluate_command, &add_train_command,
-          &add_tune_command, &add_compare_command, &add_sweep_command, &add_bench_command})
+          &add_tune_command, &add_compare_command, &add_sweep_command, &add_bench_command, &add_report_command})
       add(app, ctx);
     // Only sweep and tune (--solver) know how to share their work between ranks; anything else
     // would run N times over the same files. (`mdp compare` under MPI: docs/mpi.md.)

@@ -1,0 +1,40 @@
+# Chart.js for report.html (issue 30): fetched from the npm registry at configure time (`npm pack`,
+# checked against a pinned SHA-256), then compiled into `mdp` with its licence, so every page carries
+# its own copy and opens offline. Offline, point MDP_CHARTJS_TGZ at a saved chart.js-VERSION.tgz;
+# without either, the pages are written without charts and say so (every table stays).
+set(MDP_CHARTJS_VERSION 4.6.3)
+set(MDP_CHARTJS_SHA256 669713ee97fa3712f2d7442a69e2c5f63216bbd246e45ad7009c71f0364e6db9)
+set(MDP_CHARTJS_TGZ "" CACHE FILEPATH "chart.js-${MDP_CHARTJS_VERSION}.tgz (npm pack chart.js@${MDP_CHARTJS_VERSION}); empty: fetch it with npm")
+
+function(mdp_fetch_chartjs js_out licence_out)
+  set(dir ${CMAKE_BINARY_DIR}/_deps/chartjs)
+  set(tgz ${dir}/chart.js-${MDP_CHARTJS_VERSION}.tgz)
+  if(MDP_CHARTJS_TGZ)
+    set(tgz ${MDP_CHARTJS_TGZ})
+  elseif(NOT EXISTS ${tgz})
+    find_program(MDP_NPM npm)
+    if(MDP_NPM)
+      file(MAKE_DIRECTORY ${dir})
+      execute_process(COMMAND ${MDP_NPM} pack chart.js@${MDP_CHARTJS_VERSION} --silent
+                      WORKING_DIRECTORY ${dir} TIMEOUT 180 RESULT_VARIABLE rc OUTPUT_QUIET ERROR_QUIET)
+    endif()
+  endif()
+  set(js "")
+  set(licence "")
+  if(EXISTS ${tgz})
+    file(SHA256 ${tgz} sum)
+    if(sum STREQUAL MDP_CHARTJS_SHA256)
+      file(ARCHIVE_EXTRACT INPUT ${tgz} DESTINATION ${dir}/x PATTERNS package/dist/chart.umd.min.js package/LICENSE.md)
+      set(js ${dir}/x/package/dist/chart.umd.min.js)
+      set(licence ${dir}/x/package/LICENSE.md)
+      message(STATUS "report.html: Chart.js ${MDP_CHARTJS_VERSION} vendored from ${tgz}")
+    else()
+      message(WARNING "report.html: ${tgz} has SHA-256 ${sum}, not chart.js ${MDP_CHARTJS_VERSION}'s; pages without charts")
+    endif()
+  else()
+    message(WARNING "report.html: no chart.js ${MDP_CHARTJS_VERSION} (npm pack failed or npm missing; set MDP_CHARTJS_TGZ): "
+                    "pages are written without their charts, tables and gnuplot's images only")
+  endif()
+  set(${js_out} ${js} PARENT_SCOPE)
+  set(${licence_out} ${licence} PARENT_SCOPE)
+endfunction()
