@@ -74,7 +74,7 @@ std::vector<std::filesystem::path> plot_files(const std::filesystem::path& plots
 
 }  // namespace
 
-std::string plot_figures(const std::filesystem::path& dir) {
+std::string plot_figures(const std::filesystem::path& dir, const std::vector<std::string>& shown) {
   std::vector<std::filesystem::path> files = plot_files(dir / "plots");
   std::vector<std::filesystem::path> subdirs;
   for (const auto& e : std::filesystem::directory_iterator(dir))
@@ -86,6 +86,7 @@ std::string plot_figures(const std::filesystem::path& dir) {
   std::string out = "<div class=\"plots\">\n";
   for (const auto& f : files) {
     const auto rel = std::filesystem::relative(f, dir).generic_string();
+    if (std::find(shown.begin(), shown.end(), rel) != shown.end()) continue;
     const auto mime = f.extension() == ".svg" ? "image/svg+xml" : "image/png";
     out += fmt::format("<figure><img alt=\"{0}\" src=\"{1}\"><figcaption>{0}</figcaption></figure>\n", escape(rel),
                        data_uri(mime, read_file(f)));

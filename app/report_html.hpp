@@ -24,8 +24,9 @@ std::string escape(std::string_view s);
 /// A file's bytes as a data: URI (no file is referenced, so the page opens alone).
 std::string data_uri(std::string_view mime, std::string_view bytes);
 /// Every gnuplot SVG under `dir`/plots and `dir`/*/plots (PNG where there is no SVG), in path
-/// order, as <figure>s with the file's path as caption.
-std::string plot_figures(const std::filesystem::path& dir);
+/// order, as <figure>s with the file's path as caption; but those in `shown` (paths relative to
+/// `dir`, e.g. "plots/profiles.svg", already on the page).
+std::string plot_figures(const std::filesystem::path& dir, const std::vector<std::string>& shown = {});
 /// A <pre> of a text file (e.g. resolved.yaml) under a heading, or a note that it is missing.
 std::string file_block(const std::filesystem::path& dir, const std::string& file, const std::string& title);
 /// A run.json's command line, commit and timings as a section (a note for runs written before it).

@@ -218,7 +218,7 @@ std::string compare_page(const std::filesystem::path& dir) {
                    {"configuration", "configuration"}};
   page.body = "<h2 id=\"results\">Results</h2>\n" + results_table(res) + statistics_section(dir, res);
   page.body += per_scenario_section(dir, res, page.data);
-  page.body += "<h2 id=\"plots\">Plots</h2>\n" + html::plot_figures(dir);
+  page.body += "<h2 id=\"plots\">Plots</h2>\n" + html::plot_figures(dir, {"plots/profiles.svg", "plots/profiles.png"});
   page.body += tuning_section(dir, res);
   page.body += "<h2 id=\"run\">Run</h2>\n" + html::run_section(dir / "run.json");
   for (const auto* f : {"table.md", "solvers.md", "mismatch.md"})

@@ -182,5 +182,6 @@
   perScenario();
   sweepChart();
   tuneChart();
+  document.body.dataset.readyMs = String(performance.now());  // (for tests/report/report_pages.py measure)
   document.body.dataset.ready = 'true';
 })();

@@ -4,6 +4,9 @@
   report_pages.py run MDP OUT -- ARGS...   the fixture: a fresh OUT, then `MDP ARGS --out OUT`
   report_pages.py static MDP DIR           the page's structure; `mdp report DIR` rebuilds it byte for byte
   report_pages.py browser DIR [PAGE...]    headless Chromium loads DIR/report.html from file:// and uses it
+  report_pages.py measure PAGE [N]         a benchmark, not a test: the page's size and, over N loads in
+                                           one Chromium, the time from navigation to its script's end and
+                                           to the load event (docs/report.md)
 
 The browser check needs Debian's chromium, chromium-driver and python3-selenium; without them it
 exits 77 (skipped) with one line naming them, unless MDP_REQUIRE_BROWSER=1 (CI), when that fails.
@@ -202,6 +205,22 @@ def check_other(b, page):
     print(page + ": loaded, no console error")
 
 
+def measure(page, n):
+    b = browser_or_skip()
+    try:
+        ready, load = [], []
+        for _ in range(n):
+            b.get("file://" + os.path.abspath(page))
+            ready.append(float(b.execute_script("return document.body.dataset.readyMs")))
+            load.append(b.execute_script("const t = performance.getEntriesByType('navigation')[0]; return t.loadEventEnd;"))
+        errors = console_errors(b)
+    finally:
+        b.quit()
+    print("{}: {:.2f} MB; script done after {:.0f} ms (median of {}; max {:.0f}), load event {:.0f} ms (max {:.0f}); "
+          "{} console errors".format(page, os.path.getsize(page) / 1e6, sorted(ready)[n // 2], n, max(ready),
+                                     sorted(load)[n // 2], max(load), len(errors)))
+
+
 def main():
     if os.environ.get("MDP_SANITIZED") == "1":
         print("SKIPPED: report pages are checked in the Release tree only")
@@ -219,6 +238,8 @@ def main():
                 check_other(b, p)
         finally:
             b.quit()
+    elif cmd == "measure":
+        measure(sys.argv[2], int(sys.argv[3]) if len(sys.argv) > 3 else 5)
     else:
         fail("unknown command " + cmd)
 
