@@ -29,6 +29,10 @@ std::vector<std::string> split_csv_line(const std::string& line) {
   return out;
 }
 
+/// A per-scenario value for the page: 7 significant digits, beyond what it shows (the file's
+/// shortest round-trip forms often carry 17, which would double the page's weight).
+double for_page(const std::string& cell) { return std::stod(fmt::format("{:.7g}", std::stod(cell))); }
+
 /// scenarios.csv as {figure: [[value per scenario] per results row]} (null where a row is missing).
 json scenario_values(const std::filesystem::path& file, const json& rows, std::vector<std::string>& figures) {
   std::istringstream in(read_file(file));
@@ -43,7 +47,7 @@ json scenario_values(const std::filesystem::path& file, const json& rows, std::v
     const auto cells = split_csv_line(line);
     const auto it = cells.size() == head.size() ? index.find(cells[0]) : index.end();
     if (it == index.end()) continue;
-    for (std::size_t f = 0; f < figures.size(); ++f) v[f][it->second].push_back(std::stod(cells[f + 2]));
+    for (std::size_t f = 0; f < figures.size(); ++f) v[f][it->second].push_back(for_page(cells[f + 2]));
   }
   json out = json::object();
   for (std::size_t f = 0; f < figures.size(); ++f) out[figures[f]] = v[f];

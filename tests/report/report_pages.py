@@ -7,6 +7,7 @@
   report_pages.py measure PAGE [N]         a benchmark, not a test: the page's size and, over N loads in
                                            one Chromium, the time from navigation to its script's end and
                                            to the load event (docs/report.md)
+  report_pages.py screenshot PAGE PNG [ID] the page (scrolled to element ID) as the README shows it
 
 The browser check needs Debian's chromium, chromium-driver and python3-selenium; without them it
 exits 77 (skipped) with one line naming them, unless MDP_REQUIRE_BROWSER=1 (CI), when that fails.
@@ -205,20 +206,64 @@ def check_other(b, page):
     print(page + ": loaded, no console error")
 
 
+def browser_cpu_seconds(root):
+    """CPU seconds (user + system) of process `root` and every process under it (chromedriver, Chromium)."""
+    children, total = {}, 0.0
+    for p in os.listdir("/proc"):
+        try:
+            with open("/proc/{}/stat".format(p)) as f:
+                fields = f.read().rsplit(")", 1)[1].split()
+            children.setdefault(int(fields[1]), []).append(int(p))
+        except (OSError, ValueError, IndexError):
+            pass
+    todo, tick = [root], os.sysconf("SC_CLK_TCK")
+    while todo:
+        pid = todo.pop()
+        try:
+            with open("/proc/{}/stat".format(pid)) as f:
+                fields = f.read().rsplit(")", 1)[1].split()
+            total += (int(fields[11]) + int(fields[12])) / tick
+        except (OSError, ValueError, IndexError):
+            pass
+        todo += children.get(pid, [])
+    return total
+
+
 def measure(page, n):
     b = browser_or_skip()
     try:
-        ready, load = [], []
+        ready, load, cpu = [], [], []
+        b.get("about:blank")
         for _ in range(n):
+            c0 = browser_cpu_seconds(b.service.process.pid)
             b.get("file://" + os.path.abspath(page))
+            cpu.append(1000 * (browser_cpu_seconds(b.service.process.pid) - c0))
             ready.append(float(b.execute_script("return document.body.dataset.readyMs")))
             load.append(b.execute_script("const t = performance.getEntriesByType('navigation')[0]; return t.loadEventEnd;"))
         errors = console_errors(b)
     finally:
         b.quit()
-    print("{}: {:.2f} MB; script done after {:.0f} ms (median of {}; max {:.0f}), load event {:.0f} ms (max {:.0f}); "
-          "{} console errors".format(page, os.path.getsize(page) / 1e6, sorted(ready)[n // 2], n, max(ready),
-                                     sorted(load)[n // 2], max(load), len(errors)))
+    print("{}: {:.2f} MB; script done after {:.0f} ms (median of {} loads; {:.0f} to {:.0f}), load event {:.0f} ms "
+          "({:.0f} to {:.0f}); the browser's CPU per load {:.0f} ms ({:.0f} to {:.0f}); {} console errors; load average "
+          "{:.1f}".format(page, os.path.getsize(page) / 1e6, sorted(ready)[n // 2], n, min(ready), max(ready),
+                          sorted(load)[n // 2], min(load), max(load), sorted(cpu)[n // 2], min(cpu), max(cpu),
+                          len(errors), os.getloadavg()[0]))
+
+
+def screenshot(page, png, anchor):
+    from PIL import Image
+    b = browser_or_skip()
+    try:
+        b.set_window_size(1280, 820)
+        b.get("file://" + os.path.abspath(page))
+        if anchor:
+            b.execute_script("document.getElementById(arguments[0]).scrollIntoView()", anchor)
+        shot = b.get_screenshot_as_png()
+    finally:
+        b.quit()
+    not_blank(shot)
+    Image.open(io.BytesIO(shot)).convert("RGB").quantize(colors=128).save(png, optimize=True)
+    print("wrote {} ({} bytes)".format(png, os.path.getsize(png)))
 
 
 def main():
@@ -238,6 +283,8 @@ def main():
                 check_other(b, p)
         finally:
             b.quit()
+    elif cmd == "screenshot":
+        screenshot(sys.argv[2], sys.argv[3], sys.argv[4] if len(sys.argv) > 4 else None)
     elif cmd == "measure":
         measure(sys.argv[2], int(sys.argv[3]) if len(sys.argv) > 3 else 5)
     else:
