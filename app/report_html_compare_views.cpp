@@ -163,7 +163,9 @@ std::string comments_of(const std::filesystem::path& file) {
 std::string parameter_table(const std::filesystem::path& file, const json& declared) {
   const auto y = YAML::LoadFile(file.string());
   std::string out =
-      "<table><thead><tr><th>parameter</th><th>declared</th><th>tuned</th><th>range</th></tr></thead><tbody>\n";
+      "<table "
+      "class=\"params\"><thead><tr><th>parameter</th><th>declared</th><th>tuned</th><th>range</th></tr></"
+      "thead><tbody>\n";
   if (y["parameters"]) {
     for (const auto& kv : y["parameters"]) {
       const auto name = kv.first.as<std::string>();

@@ -86,7 +86,9 @@ std::string chosen_table(const YAML::Node& chosen,
                          const std::map<std::string, std::pair<std::string, std::string>>& declared,
                          const std::string& prefix) {
   std::string out =
-      "<table><thead><tr><th>parameter</th><th>declared</th><th>chosen</th><th>range</th></tr></thead><tbody>\n";
+      "<table "
+      "class=\"params\"><thead><tr><th>parameter</th><th>declared</th><th>chosen</th><th>range</th></tr></"
+      "thead><tbody>\n";
   for (const auto& kv : chosen) {
     const auto name = kv.first.as<std::string>();
     const auto it = declared.find(name);

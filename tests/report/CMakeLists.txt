@@ -32,6 +32,8 @@ report_fixture(sweep sweep sweep ${src}/mountaincar/mountaincar.yaml --grid solv
                --set solver.episodes=30 --set scenarios.test.count=3 --threads 2)
 report_fixture(tune tune.yaml tune ${src}/cabin/paper.yaml --controller bang-bang-avg --max-evals 4 --train-scenarios 3 --no-test
                --quiet)
+report_fixture(tune_solver tune-solver.yaml tune ${src}/cabin/paper.yaml --solver sarsa-lambda --first-rung 3 --rungs 2
+               --episodes 60 --train-scenarios 3 --quiet)
 
 foreach(name cabin mc)
   add_test(NAME report.${name}_static COMMAND ${py} ${script} static $<TARGET_FILE:mdp> ${w}/${name})
@@ -41,6 +43,7 @@ endforeach()
 add_test(NAME report.cabin_browser COMMAND ${py} ${script} browser ${w}/cabin)
 set_tests_properties(report.cabin_browser PROPERTIES FIXTURES_REQUIRED report_cabin SKIP_RETURN_CODE 77 TIMEOUT 120
                                                      LABELS report)
-add_test(NAME report.mc_browser COMMAND ${py} ${script} browser ${w}/mc ${w}/sweep/report.html ${w}/tune.html)
-set_tests_properties(report.mc_browser PROPERTIES FIXTURES_REQUIRED "report_mc;report_sweep;report_tune"
+add_test(NAME report.mc_browser COMMAND ${py} ${script} browser ${w}/mc ${w}/sweep/report.html ${w}/tune.html
+                                         ${w}/tune-solver.html)
+set_tests_properties(report.mc_browser PROPERTIES FIXTURES_REQUIRED "report_mc;report_sweep;report_tune;report_tune_solver"
                                                   SKIP_RETURN_CODE 77 TIMEOUT 120 LABELS report)

@@ -104,7 +104,21 @@ def static(mdp, d):
         with open(os.path.join(copy, "report.html"), "rb") as f:
             if f.read() != first:
                 fail("mdp report of a copy of {} wrote other bytes than compare".format(d))
-    print("{}: {} rows, {} tables, {} bytes, rebuilt byte for byte".format(d, len(names), parser.tables, len(first)))
+        # A folder that is no run's, and a broken results.json: a message naming it, no page.
+        os.remove(os.path.join(copy, "report.html"))
+        for what, damage in (("results.json", "{\"controllers\": [1"), ("", None)):
+            if damage is None:
+                shutil.rmtree(copy)
+                os.mkdir(copy)
+            else:
+                with open(os.path.join(copy, what), "w") as f:
+                    f.write(damage)
+            r = subprocess.run([mdp, "report", copy], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+            named = os.path.join(copy, what) if what else copy
+            if r.returncode == 0 or named not in r.stdout or os.path.exists(os.path.join(copy, "report.html")):
+                fail("mdp report of a folder with {}: exit {}, {!r}".format(what or "nothing", r.returncode, r.stdout))
+    print("{}: {} rows, {} tables, {} bytes, rebuilt byte for byte; bad folders refused".format(
+        d, len(names), parser.tables, len(first)))
 
 
 def browser_or_skip():
