@@ -203,6 +203,10 @@ def check_compare(b, d):
     errors = console_errors(b)
     if errors:
         fail("console errors after use: {}".format(errors))
+    remote = b.execute_script("return Array.from(document.querySelectorAll('[src],[href]')).map("
+                              "e => e.getAttribute('src') || e.getAttribute('href')).filter(u => /^\\s*(https?:)?\\/\\//i.test(u));")
+    if remote:
+        fail("src/href to the network in the live page: {}".format(remote[:5]))
     b.execute_script("window.scrollTo(0, 0)")
     colours, share = not_blank(b.get_screenshot_as_png())
     print("{}: {} rows, sorted both ways, {} differences, screenshot {} colours ({:.0%} the commonest)".format(
