@@ -54,13 +54,23 @@ BenchRun transition_loop(const BenchConfig& c, bool random) {
   const Problem& p = c.problem;
   const Transition& T = p.transition();
   const auto& A = p.actions();
-  std::vector<double> x = p.test_scenarios().front(), xn(x.size()), info(p.info_names().size());
+  // The first test scenario's start state; its signal draws (if any) give the signals, sampled per step.
+  const auto& scenario = p.test_scenarios().front();
+  const std::size_t n = p.state_space().size();
+  std::vector<double> x(scenario.begin(), scenario.begin() + static_cast<std::ptrdiff_t>(n)), xn(n),
+      info(p.info_names().size()), signals(p.signals().size());
+  const std::span<const double> draws(scenario.data() + n, scenario.size() - n);
   Rng rng(c.seed), step_rng(c.seed + 1);
   const auto fixed = A.values(c.action);
   const Timer t0;
   for (long s = 0; s < c.steps; ++s) {
     const auto a = random ? A.values(static_cast<std::size_t>(rng.below(A.size()))) : fixed;
-    T.step(x, a, xn, info, step_rng);
+    if (signals.empty()) {
+      T.step(x, a, xn, info, step_rng);
+    } else {
+      p.signals().sample(draws, p.dt() * static_cast<double>(s % p.horizon()), signals);
+      T.step_with_signals(x, a, signals, xn, info, step_rng);
+    }
     x.swap(xn);
   }
   return {c.steps, cpu_seconds() - t0.cpu, std::chrono::duration<double>(Clock::now() - t0.wall).count(),
@@ -97,7 +107,7 @@ BenchRun sarsa_loop(const BenchConfig& c) {
   rl::TdLearner learner(p, cfg.coder(p), cfg.settings, rl::TdAlgorithm::sarsa, cfg.features);
   Rng starts(c.seed), explore(c.seed + 1);
   Episode ep = p.make_episode(c.seed + 2);
-  std::vector<double> x0(p.state_space().size());
+  std::vector<double> x0(p.scenario_size());
   double sum = 0.0;
   const Timer t0;
   while (learner.stats().steps < c.steps) {

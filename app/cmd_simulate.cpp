@@ -76,6 +76,7 @@ void add_simulate_command(CLI::App& app, Context& ctx) {
     std::string out;
     out += "step,time_s";
     for (const auto& n : p->state_space().names()) out += "," + n;
+    for (const auto& n : p->signals().names()) out += "," + n;  // sampled at the step's start, held
     for (const auto& n : p->actions().names()) out += "," + n;
     out += ",reward";
     for (const auto& n : p->term_names()) out += ",r_" + n;
@@ -85,6 +86,7 @@ void add_simulate_command(CLI::App& app, Context& ctx) {
     StepObserver row = [&](const Episode& ep, const StepOutcome& r) {
       out += fmt::format("{},{}", ep.t - 1, (ep.t - 1) * p->dt());
       for (double v : ep.prev) out += fmt::format(",{}", v);
+      for (double v : ep.step_signals) out += fmt::format(",{}", v);
       for (double v : ep.action) out += fmt::format(",{}", v);
       out += fmt::format(",{}", r.reward);
       for (double v : ep.terms) out += fmt::format(",{}", v);

@@ -10,6 +10,7 @@ endif()
 add_library(mdp_models STATIC
   src/thermal_network.cpp
   src/equivalent_temperature.cpp
+  src/ev_cabin.cpp
 )
 add_library(libmdp::models ALIAS mdp_models)
 set_target_properties(mdp_models PROPERTIES

@@ -1,4 +1,5 @@
 // The core's own plugins: the generic pieces any problem may use.
+#include <algorithm>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -130,6 +131,30 @@ class MeanSensor final : public Sensor {
   std::vector<double> w_;
 };
 
+/// Reads one exogenous signal (its value now, which the next step holds): how controllers and the
+/// learners' tilings see a drive cycle's speed.
+class SignalSensor final : public Sensor {
+ public:
+  SignalSensor(const BuildContext& ctx, const ConfigNode& node) {
+    const auto v = node.string("signal");
+    const auto it = std::find(ctx.signals.begin(), ctx.signals.end(), v);
+    if (it == ctx.signals.end())
+      node.fail("signal", fmt::format("'{}' is not a signal of the problem's 'signals' section{}", v,
+                                      did_you_mean(v, ctx.signals)));
+    idx_ = static_cast<std::size_t>(it - ctx.signals.begin());
+  }
+  double read(std::span<const double>, std::span<const double>) const override {
+    throw Error("the signal sensor reads an exogenous signal: read it through Problem::observe");
+  }
+  double read_with_signals(std::span<const double>, std::span<const double>,
+                           std::span<const double> signals) const override {
+    return signals[idx_];
+  }
+
+ private:
+  std::size_t idx_ = 0;
+};
+
 }  // namespace
 
 void register_core_plugins(Registry& r) {
@@ -139,6 +164,8 @@ void register_core_plugins(Registry& r) {
                [](const BuildContext& c, const ConfigNode& n) { return std::make_unique<StateSensor>(c, n); });
   r.add_sensor("mean", "weighted mean of state variables",
                [](const BuildContext& c, const ConfigNode& n) { return std::make_unique<MeanSensor>(c, n); });
+  r.add_sensor("signal", "one exogenous signal (signals: section)",
+               [](const BuildContext& c, const ConfigNode& n) { return std::make_unique<SignalSensor>(c, n); });
   r.add_controller("constant", "one fixed action: action: {dim: value, ...}",
                    [](const Problem& p, const ConfigNode& n) {
                      auto a = n.child("action");

@@ -134,10 +134,15 @@ std::shared_ptr<const Problem> Problem::build(ConfigNode root, Registry& registr
   if (!ia_idx) root.fail("initial_action", "is not in the action set");
   p->initial_action_index_ = *ia_idx;
 
-  BuildContext mctx{p->state_, p->actions_, p->dt_, {}, nullptr};
+  if (root.has("signals")) p->signals_ = SignalSet::read(root.child("signals"));
+  for (const auto& name : p->signals_.names())
+    if (p->state_.find(name) || p->actions_.find_dim(name))
+      root.child("signals").fail(name, fmt::format("'{}' is also a state variable or action dimension", name));
+  BuildContext mctx{p->state_, p->actions_, p->dt_, {}, nullptr, p->signals_.names(), &p->signals_};
   p->transition_ = registry.make_transition(mctx, root.child("transition"));
   p->info_names_ = p->transition_->info_names();
-  BuildContext rctx{p->state_, p->actions_, p->dt_, p->info_names_, p->transition_.get()};
+  BuildContext rctx{p->state_, p->actions_, p->dt_, p->info_names_, p->transition_.get(), p->signals_.names(),
+                    &p->signals_};
   p->reward_ = registry.make_reward(rctx, root.child("reward"));
   p->term_names_ = p->reward_->term_names();
   p->reward_info_names_ = p->reward_->info_names();
@@ -194,9 +199,12 @@ std::shared_ptr<const Problem> Problem::build(ConfigNode root, Registry& registr
     if (!(s.signal == "reward" ? (s.source = Src::reward, true)
                                : find_in(p->state_.names(), Src::state) || find_in(p->actions_.names(), Src::action) ||
                                      find_in(p->info_names_, Src::info) ||
-                                     find_in(p->reward_info_names_, Src::reward_info) || find_in(terms, Src::term)))
+                                     find_in(p->reward_info_names_, Src::reward_info) || find_in(terms, Src::term) ||
+                                     find_in(p->signals_.names(), Src::signal)))
       m.fail("signal",
-             fmt::format("unknown signal '{}' (state, action, info, reward info, r_<term> or reward)", s.signal));
+             fmt::format("unknown signal '{}' (state, action, info, reward info, r_<term>, reward or an exogenous "
+                         "signal)",
+                         s.signal));
     m.finish();
     p->metrics_.push_back(s);
   }
@@ -335,11 +343,19 @@ std::shared_ptr<const Problem> Problem::with_overrides(const std::vector<Overrid
 
 void Problem::draw_scenarios(std::vector<std::vector<double>>& out, const ScenarioSetSpec& spec) const {
   Rng rng(derive_seed(spec.seed, 0));
-  out.assign(spec.count, std::vector<double>(state_.size()));
-  for (auto& x : out) start_->sample(rng, x);
+  out.assign(spec.count, std::vector<double>(scenario_size()));
+  for (auto& x : out) start_->sample(rng, std::span<double>(x.data(), state_.size()));
+  // The signal draws from their own stream: declaring signals leaves the start states as they were.
+  Rng draws(derive_seed(spec.seed, 1));
+  if (!signals_.empty())
+    for (auto& x : out) signals_.draw(draws, std::span<double>(x.data() + state_.size(), signals_.draw_count()));
 }
 
-void Problem::sample_start(Rng& rng, std::span<double> x) const { start_->sample(rng, x); }
+void Problem::sample_start(Rng& rng, std::span<double> x) const {
+  if (x.size() == state_.size() || x.size() != scenario_size()) return start_->sample(rng, x);
+  start_->sample(rng, x.first(state_.size()));
+  signals_.draw(rng, x.subspan(state_.size()));
+}
 
 std::vector<std::string> Problem::sensor_names() const { return sensor_names_; }
 
@@ -392,13 +408,18 @@ Episode Problem::make_episode(std::uint64_t seed) const {
   ep.reward_info.assign(reward_info_names_.size(), 0.0);
   ep.terms.assign(term_names_.size(), 0.0);
   ep.sensors.assign(sensors_.size(), 0.0);
+  ep.draws.assign(signals_.draw_count(), 0.0);
+  ep.signals.assign(signals_.size(), 0.0);
+  ep.step_signals.assign(signals_.size(), 0.0);
   ep.rng.reseed(seed);
   return ep;
 }
 
-void Problem::reset(Episode& ep, std::span<const double> x0) const {
-  if (x0.size() != state_.size())
-    throw Error(fmt::format("start state has {} values, the state space has {}", x0.size(), state_.size()));
+void Problem::reset(Episode& ep, std::span<const double> x0_in) const {
+  if (x0_in.size() != state_.size() && x0_in.size() != scenario_size())
+    throw Error(fmt::format("start state has {} values, the state space has {}{}", x0_in.size(), state_.size(),
+                            signals_.empty() ? "" : fmt::format(" (with the signal draws {})", scenario_size())));
+  const auto x0 = x0_in.first(state_.size());
   for (std::size_t i = 0; i < x0.size(); ++i) {
     const auto& d = state_[i];
     if (!std::isfinite(x0[i])) throw NumericError(fmt::format("start state: {} is {} (not finite)", d.name, x0[i]));
@@ -407,6 +428,16 @@ void Problem::reset(Episode& ep, std::span<const double> x0) const {
   }
   std::copy(x0.begin(), x0.end(), ep.x.begin());
   std::copy(x0.begin(), x0.end(), ep.prev.begin());
+  if (!signals_.empty()) {
+    if (x0_in.size() == scenario_size()) {
+      signals_.check_draws(x0_in.subspan(state_.size()));
+      std::copy(x0_in.begin() + static_cast<std::ptrdiff_t>(state_.size()), x0_in.end(), ep.draws.begin());
+    } else {
+      signals_.default_draws(ep.draws);
+    }
+    signals_.sample(ep.draws, 0.0, ep.signals);
+    ep.step_signals = ep.signals;  // same size: no allocation
+  }
   std::copy(initial_action_.begin(), initial_action_.end(), ep.action.begin());
   std::fill(ep.info.begin(), ep.info.end(), 0.0);
   std::fill(ep.reward_info.begin(), ep.reward_info.end(), 0.0);
@@ -434,6 +465,7 @@ StepOutcome Problem::step(Episode& ep, std::size_t a) const {
   std::copy(av.begin(), av.end(), ep.action.begin());
   ep.last_action = a;
   std::swap(ep.x, ep.prev);  // pointer swap: ep.prev is now the state at the start of this step
+  std::swap(ep.signals, ep.step_signals);  // step_signals: the samples at this step's start (held)
   StepOutcome out;
   if (ep.absorbed) {
     std::copy(ep.prev.begin(), ep.prev.end(), ep.x.begin());
@@ -444,7 +476,10 @@ StepOutcome Problem::step(Episode& ep, std::size_t a) const {
     out.reward = oob_penalty_;
     out.absorbed = true;
   } else {
-    transition_->step(ep.prev, av, ep.x, ep.info, ep.rng);
+    if (signals_.empty())
+      transition_->step(ep.prev, av, ep.x, ep.info, ep.rng);
+    else
+      transition_->step_with_signals(ep.prev, av, ep.step_signals, ep.x, ep.info, ep.rng);
     for (std::size_t i = 0; i < ep.x.size(); ++i)
       if (!std::isfinite(ep.x[i])) non_finite(ep, "state", state_[i].name, ep.x[i]);
     for (std::size_t i = 0; i < ep.info.size(); ++i)
@@ -462,8 +497,11 @@ StepOutcome Problem::step(Episode& ep, std::size_t a) const {
       out.absorbed = true;
     } else {
       const std::size_t nterms = term_names_.size() - (oob_dims_.empty() ? 0 : 1);  // no allocation per step
-      out.reward =
-          reward_->evaluate(ep.prev, av, ep.x, ep.info, std::span<double>(ep.terms.data(), nterms), ep.reward_info);
+      const std::span<double> terms(ep.terms.data(), nterms);
+      out.reward = signals_.empty()
+                       ? reward_->evaluate(ep.prev, av, ep.x, ep.info, terms, ep.reward_info)
+                       : reward_->evaluate_with_signals(ep.prev, av, ep.x, ep.info, ep.step_signals, terms,
+                                                        ep.reward_info);
       if (!oob_dims_.empty()) ep.terms.back() = 0.0;
       if (!std::isfinite(out.reward)) non_finite(ep, "reward", "reward", out.reward);
       for (std::size_t i = 0; i < nterms; ++i)
@@ -473,6 +511,9 @@ StepOutcome Problem::step(Episode& ep, std::size_t a) const {
     }
   }
   ++ep.t;
+  if (!signals_.empty()) {
+    signals_.sample(ep.draws, dt_ * ep.t, ep.signals);
+  }
   ep.reward = out.reward;
   out.terminated = !ep.absorbed && transition_->is_terminal(ep.x);
   ep.terminated = out.terminated;
@@ -482,12 +523,13 @@ StepOutcome Problem::step(Episode& ep, std::size_t a) const {
 
 Observation Problem::observe(Episode& ep) const {
   for (std::size_t i = 0; i < sensors_.size(); ++i) {
-    ep.sensors[i] = sensors_[i]->read(ep.x, ep.action);
+    ep.sensors[i] = signals_.empty() ? sensors_[i]->read(ep.x, ep.action)
+                                     : sensors_[i]->read_with_signals(ep.x, ep.action, ep.signals);
     if (!std::isfinite(ep.sensors[i]))
       throw NumericError(fmt::format("step {}: sensor '{}' read {} — non-finite values are never used", ep.t,
                                      sensor_names_[i], ep.sensors[i]));
   }
-  return Observation{ep.x, ep.sensors, ep.action, ep.t};
+  return Observation{ep.x, ep.sensors, ep.action, ep.t, ep.signals};
 }
 
 double Problem::signal(const Episode& ep, const MetricSpec& m) const {
@@ -505,6 +547,8 @@ double Problem::signal(const Episode& ep, const MetricSpec& m) const {
       return ep.terms[m.index];
     case Src::reward:
       return ep.reward;
+    case Src::signal:
+      return ep.step_signals[m.index];
   }
   return ep.reward;
 }

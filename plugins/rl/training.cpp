@@ -192,7 +192,7 @@ SolveResult train_learner(const Problem& p, const SolveOptions& o, const SolveHo
   };
 
   std::string status;
-  std::vector<double> x0(p.state_space().size());
+  std::vector<double> x0(p.scenario_size());  // with the signal draws, when the problem has signals
   SolveResult result;
   // Domain randomisation: the plants are drawn from the run's seed; an episode's plant from its
   // index alone, so a resumed run meets the same plants.

@@ -26,3 +26,19 @@ TEST(HotPath, SteppingAllocatesNothing) {
     }
   }
 }
+
+TEST(HotPath, EvCabinSteppingAllocatesNothing) {
+  for (const char* integ : {"exact", "rk4"}) {
+    auto P = load(example("cabin/ev.yaml"), {std::string("transition.integrator=") + integ});
+    auto ep = P->make_episode(3);
+    P->reset(ep, P->test_scenarios()[0]);
+    mdp::Rng rng(5);
+    const long before = mdp::test::allocation_count();
+    for (int t = 0; t < 1000; ++t) {
+      const auto o = P->step(ep, static_cast<std::size_t>(rng.below(P->actions().size())));
+      if (o.truncated) P->reset(ep, P->test_scenarios()[1]);
+      P->observe(ep);
+    }
+    EXPECT_EQ(mdp::test::allocation_count() - before, 0) << integ;
+  }
+}

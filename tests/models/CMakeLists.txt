@@ -6,6 +6,7 @@ include(GoogleTest)
 add_executable(test_models
   test_thermal_network.cpp
   test_equivalent_temperature.cpp
+  test_psychrometrics.cpp
 )
 target_link_libraries(test_models PRIVATE libmdp::models GTest::gtest_main)
 # The models throw mdp::Error (header-only mdp/error.hpp).

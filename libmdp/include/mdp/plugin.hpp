@@ -29,6 +29,14 @@ class Transition {
   /// Advances one control step. Must not allocate.
   virtual void step(std::span<const double> x, std::span<const double> action, std::span<double> x_next,
                     std::span<double> info, Rng& rng) const = 0;
+  /// The same step with the exogenous signals held over it (sampled at its start, in
+  /// BuildContext::signals order). Problem::step calls this one when the problem declares signals;
+  /// the default ignores them. Must not allocate.
+  virtual void step_with_signals(std::span<const double> x, std::span<const double> action,
+                                 std::span<const double> /*signals*/, std::span<double> x_next, std::span<double> info,
+                                 Rng& rng) const {
+    step(x, action, x_next, info, rng);
+  }
   /// Terminal states end the episode (learning does not bootstrap from them).
   virtual bool is_terminal(std::span<const double> /*x*/) const { return false; }
 };
@@ -42,6 +50,13 @@ class Reward {
   /// Returns the reward; writes the terms and info. `step_info` is the transition's info.
   virtual double evaluate(std::span<const double> x, std::span<const double> action, std::span<const double> x_next,
                           std::span<const double> step_info, std::span<double> terms, std::span<double> info) const = 0;
+  /// The same with the signals held over the step (see Transition::step_with_signals).
+  virtual double evaluate_with_signals(std::span<const double> x, std::span<const double> action,
+                                       std::span<const double> x_next, std::span<const double> step_info,
+                                       std::span<const double> /*signals*/, std::span<double> terms,
+                                       std::span<double> info) const {
+    return evaluate(x, action, x_next, step_info, terms, info);
+  }
   /// The worst reward a single step can give (absorbing out-of-bounds states pay it).
   virtual double worst() const = 0;
 };
@@ -51,6 +66,11 @@ class Sensor {
  public:
   virtual ~Sensor() = default;
   virtual double read(std::span<const double> x, std::span<const double> last_action) const = 0;
+  /// The same with the signals at the current time (those the next step holds).
+  virtual double read_with_signals(std::span<const double> x, std::span<const double> last_action,
+                                   std::span<const double> /*signals*/) const {
+    return read(x, last_action);
+  }
 };
 
 /// Draws start states.
@@ -66,6 +86,7 @@ struct Observation {
   std::span<const double> sensors;      ///< in the problem's sensor order
   std::span<const double> last_action;  ///< the problem's initial_action at step 0
   int step = 0;
+  std::span<const double> signals = {};  ///< exogenous signals now (held over the next step)
 };
 
 /// A policy: maps observations to action indices. Stateful controllers keep episode state and

@@ -19,6 +19,7 @@
 #include "mdp/report_spec.hpp"
 #include "mdp/rng.hpp"
 #include "mdp/search_space.hpp"
+#include "mdp/signals.hpp"
 #include "mdp/space.hpp"
 
 namespace mdp {
@@ -40,6 +41,9 @@ struct Episode {
   std::vector<double> reward_info;  ///< reward info of the last step
   std::vector<double> terms;        ///< reward terms of the last step (+ out_of_bounds when configured)
   std::vector<double> sensors;      ///< sensor readings, filled by Problem::observe
+  std::vector<double> draws;         ///< the scenario's signal draws (Problem::signals().draw_names())
+  std::vector<double> signals;       ///< exogenous signals at time t: what the next step holds
+  std::vector<double> step_signals;  ///< the signals the last step held (its start's samples)
   double reward = 0.0;              ///< reward of the last step
   std::size_t last_action = 0;
   int t = 0;
@@ -58,8 +62,8 @@ struct MetricSpec {
   double scale = 1.0;
   std::string unit;
   /// Where the signal lives in an Episode after a step.
-  enum class Source { state, action, info, reward_info, term, reward };
-  Source source = Source::state;  ///< state: at the end of the step
+  enum class Source { state, action, info, reward_info, term, reward, signal };
+  Source source = Source::state;  ///< state: at the end of the step; signal: held over the step
   std::size_t index = 0;          ///< into that vector (unused for reward)
 };
 
@@ -106,13 +110,21 @@ class Problem {
   bool has_out_of_bounds() const { return !oob_dims_.empty(); }
   double out_of_bounds_penalty() const { return oob_penalty_; }
 
-  /// Fixed, seeded scenario sets (start states), the same for every controller and run.
+  /// The exogenous signals (`signals:`), sampled at each step's start and held over it.
+  const SignalSet& signals() const { return signals_; }
+  /// Values in a scenario: the start state, then the signal draws (signals().draw_names()).
+  std::size_t scenario_size() const { return state_.size() + signals_.draw_count(); }
+
+  /// Fixed, seeded scenario sets (start states, each followed by its signal draws when the problem
+  /// declares signals: scenario_size() values), the same for every controller and run.
   const std::vector<std::vector<double>>& test_scenarios() const { return test_; }
   const std::vector<std::vector<double>>& train_scenarios() const { return train_; }
   /// Seed of the test set (its plants under a mismatch derive from it: scenario_plant_seed).
   std::uint64_t test_seed() const { return test_seed_; }
   /// Seed of the third stream, for solvers that draw their own start states.
   std::uint64_t solver_seed() const { return solver_seed_; }
+  /// Draws a start state (x: the state's size) or a whole scenario (x: scenario_size(), the signal
+  /// draws from the same generator after the state), for solvers that draw their own starts.
   void sample_start(Rng& rng, std::span<double> x) const;
 
   /// Named controllers declared in the problem (e.g. "bang-bang-air").
@@ -145,7 +157,9 @@ class Problem {
 
   // --- episodes -----------------------------------------------------------------------------
   Episode make_episode(std::uint64_t seed = 0) const;
-  /// Starts an episode at x0 (checked: finite and within the state space).
+  /// Starts an episode at x0 (checked: finite and within the state space). x0 is a scenario
+  /// (scenario_size() values) or a bare start state, which then takes the signals' default draws
+  /// (SignalSet::default_draws).
   void reset(Episode& ep, std::span<const double> x0) const;
   /// Applies action index `a`. Checks the action and catches non-finite states and rewards at the
   /// step where they appear. Allocation-free.
@@ -187,6 +201,7 @@ class Problem {
   std::unique_ptr<StartDistribution> start_;
   std::vector<std::string> sensor_names_;
   std::vector<std::unique_ptr<Sensor>> sensors_;
+  SignalSet signals_;
   std::vector<std::string> info_names_, reward_info_names_, term_names_;
   std::vector<MetricSpec> metrics_;
   std::vector<std::size_t> oob_dims_;

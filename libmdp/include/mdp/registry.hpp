@@ -11,6 +11,7 @@
 
 #include "mdp/config.hpp"
 #include "mdp/plugin.hpp"
+#include "mdp/signals.hpp"
 #include "mdp/space.hpp"
 
 namespace mdp {
@@ -27,6 +28,11 @@ struct BuildContext {
   /// The built transition, for rewards and sensors that derive bounds from the model (e.g. the
   /// cabin reward's worst case); null while the transition itself is built.
   const Transition* transition = nullptr;
+  /// The problem's exogenous signals, in the order of the `signals` span the *_with_signals calls
+  /// receive (mdp/signals.hpp); empty when it declares none.
+  std::vector<std::string> signals = {};
+  /// The signals themselves (their declared bounds); null when the problem declares none.
+  const SignalSet* signal_set = nullptr;
 };
 
 template <class T>

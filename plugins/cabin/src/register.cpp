@@ -3,6 +3,7 @@
 
 #include "mdp/cabin/comfort_reward.hpp"
 #include "mdp/cabin/et_sensor.hpp"
+#include "mdp/cabin/ev.hpp"
 #include "mdp/cabin/thermal_transition.hpp"
 
 namespace mdp::cabin {
@@ -16,6 +17,7 @@ void register_plugins(Registry& r) {
   r.add_sensor(
       "equivalent-temperature", "Madsen equivalent temperature with the last action's flow",
       [](const BuildContext& c, const ConfigNode& n) { return std::make_unique<EquivalentTemperatureSensor>(c, n); });
+  register_ev_plugins(r);
 }
 
 }  // namespace mdp::cabin

@@ -1,0 +1,120 @@
+# The EV cabin of issue 26 (docs/cabin-ev.md): the paper's cabin plus a windscreen glass node cooled
+# by the vehicle's speed, humidity with a dehumidifying coil, fresh-air leakage, a thermostatted
+# windscreen heater and the heat pump's electric power, driven through a standard drive cycle.
+# Every constant is the issue's; docs/cabin-ev.md gives their sources.
+name: cabin-ev
+description: EV cabin with windscreen fogging, humidity, drive cycles and heat-pump energy.
+state:
+  - {name: T_c, min: -30, max: 90, unit: degC}     # cabin air
+  - {name: T_m, min: -30, max: 90, unit: degC}     # interior mass (mean radiant temperature)
+  - {name: T_g, min: -30, max: 90, unit: degC}     # windscreen glass
+  - {name: W_c, min: 0, max: 60, unit: g/kg}       # cabin humidity ratio (g of water per kg of dry air)
+  - {name: T_amb, min: -20, max: 40, unit: degC}   # per-scenario constants from here on
+  - {name: RH_amb, min: 0, max: 1}
+  - {name: I_sol, min: 0, max: 1000, unit: W/m^2}
+  - {name: n_occ, min: 1, max: 4}
+actions:
+  - {name: v_i, values: [1, 34, 67, 100], unit: l/s}   # vent flow
+  - {name: T_i, linspace: [7, 60, 5], unit: degC}      # supply temperature: 7, 20.25, 33.5, 46.75, 60
+  - {name: A_r, values: [0, 0.5, 1]}                   # recirculation; fresh fraction 1 - A_r
+  - {name: u_def, values: [0, 1]}                      # windscreen heater
+  - {name: dehum, values: [0, 1]}                      # A/C dehumidification (coil at 5 degC)
+initial_action: {v_i: 1, T_i: 20.25, A_r: 1, u_def: 0, dehum: 0}
+dt: 5            # s
+horizon: 360     # 30 min
+discount: 0.99
+
+# The exogenous vehicle speed: a drive cycle drawn per scenario, started at an offset drawn uniformly
+# over its period, linear between the 1 s samples and periodic (data/drive-cycles/README.md).
+signals:
+  v_car:
+    files: [../../data/drive-cycles/wltc_3b.csv, ../../data/drive-cycles/udds.csv,
+            ../../data/drive-cycles/hwfet.csv, ../../data/drive-cycles/us06.csv]
+    time: cycSecs
+    column: cycMps
+    unit: m/s
+    min: 0
+    max: 40
+    periodic: true
+    offset: period
+
+start:
+  type: ev-soak
+  T_amb: [-20, 40]
+  RH_amb_cold: [0.5, 0.95]   # below cold_below
+  RH_amb_warm: [0.2, 0.7]
+  cold_below: 15
+  I_sol: [0, 800]
+  n_occ: [1, 4]
+  soak_gain: 0.02            # T_c = T_m = T_amb + 0.02 I_sol; T_g = T_amb; W_c = W_amb
+scenarios:
+  test: {count: 200, seed: 1001}
+  train: {count: 200, seed: 2002}
+
+transition:
+  type: cabin-ev
+  integrator: exact           # exact (phi1 series to rounding, exponential moisture) | rk4 (cross-check)
+  rk4_substeps: 20
+  speed: v_car                # the signal (or a constant speed in m/s)
+  density: 1.2                # kg/m^3
+  specific_heat: 1005         # J/(kg K)
+  pressure: 101325            # Pa
+  air_volume: 2.5             # m^3; cabin air node V_c rho c_p k = 24,120 J/K
+  capacity_factor: 8
+  mass_capacity: 70650        # J/K (the paper's)
+  glass_capacity: 10000       # J/K: 1.0 m^2 x 5 mm x 2500 kg/m^3 x 800 J/(kg K)
+  cabin_ambient_conductance: 22.966507176   # W/K (the paper's)
+  cabin_mass_conductance: 81                # W/K (the paper's)
+  cabin_glass_conductance: 8                # W/K: 8 W/(m^2 K) x 1 m^2
+  glass_area: 1.0                           # m^2
+  glass_film_scale: 1.163                   # h = 1.163 (4 + 10 sqrt(v_car)) W/(m^2 K)
+  glass_film_a: 4
+  glass_film_b: 10
+  leakage: 5                  # l/s of fresh air (heat and moisture)
+  solar_cabin_area: 0.6       # m^2: 0.6 I_sol W onto the cabin air
+  solar_glass_absorptance: 0.1   # 0.1 x 1.0 m^2 x I_sol onto the glass
+  occupant_heat: 120          # W per occupant
+  occupant_moisture: 50       # g/h per occupant
+  heater_power: 2470          # W at u_def = 1
+  heater_cutoff: 40           # degC: on only while T_g at the step's start is below it
+  dehum_coil_temperature: 5   # degC
+  latent_heat: 2.45e6         # J/kg
+  carnot_effectiveness: 0.3   # eta (Modelica Buildings' Carnot_TCon)
+  cop_max: 6
+  cop_min_lift: 5             # K
+  ptc_below: -10              # degC: COP_h = 1 below it
+  fan_power_per_lps: 2        # W per l/s
+
+reward:
+  type: comfort-energy-fog
+  comfort_band: [23, 25]      # degC of equivalent temperature
+  discomfort_penalty: 1
+  energy_weight: 10000        # r_energy = -E / 10,000
+  fog_band: [2, 5]            # K: r_fog = -clip((5 - M) / 3, 0, 1)
+  fog_penalty: 1
+  vehicle_consumption: 0.15   # kWh/km: range lost = kWh / 0.15
+  pressure: 101325
+  equivalent_temperature: {clothing_clo: 0.7, flow_to_air_speed: 0.1, still_air_threshold: 0.1, skin_temperature: 36.5}
+
+sensors:
+  air: {type: state, variable: T_c}
+  avg: {type: mean, variables: [T_c, T_m]}
+  et: {type: equivalent-temperature, air: T_c, radiant: T_m, flow: v_i}
+  fog_margin: {type: psychrometric, quantity: fog_margin}
+  rh: {type: psychrometric, quantity: relative_humidity}
+  dew_point: {type: psychrometric, quantity: dew_point}
+  v_car: {type: signal, signal: v_car}
+
+metrics:
+  comfort_fraction: {type: mean, signal: comfort}
+  fog_time: {type: mean, signal: fogged}              # fraction of steps with M < 0
+  fog_risk_time: {type: mean, signal: fog_risk}       # fraction with M < 2 K
+  min_fog_margin_K: {type: min, signal: fog_margin, unit: K}
+  mean_hvac_power_kw: {type: mean, signal: P_hvac, scale: 0.001, unit: kW}
+  energy_kwh: {type: integral, signal: E, scale: 2.777777777777778e-07, unit: kWh}
+  range_lost_km: {type: integral, signal: range_rate, unit: km}
+  time_to_comfort_s: {type: first_time, signal: comfort, unit: s}
+  mean_speed_mps: {type: mean, signal: v_car, unit: m/s}
+
+controllers:
+  off: {type: constant, action: {v_i: 1, T_i: 20.25, A_r: 1, u_def: 0, dehum: 0}}
