@@ -46,14 +46,15 @@ std::vector<std::string> moving_variables(const Problem& p) {
   auto ep = p.make_episode();
   const auto& x0 = p.test_scenarios().front();
   p.reset(ep, x0);
-  std::vector<bool> moved(x0.size(), false);
+  const std::size_t n = p.state_space().size();  // a scenario may carry signal draws after the state
+  std::vector<bool> moved(n, false);
   for (int t = 0; t < std::min(p.horizon(), 50) && !ep.terminated; ++t) {
     p.step(ep, p.initial_action_index());
-    for (std::size_t i = 0; i < x0.size(); ++i)
+    for (std::size_t i = 0; i < n; ++i)
       if (ep.x[i] != x0[i]) moved[i] = true;
   }
   std::vector<std::string> out;
-  for (std::size_t i = 0; i < x0.size(); ++i)
+  for (std::size_t i = 0; i < n; ++i)
     if (moved[i]) out.push_back(p.state_space()[i].name);
   return out;
 }

@@ -60,6 +60,8 @@ install(TARGETS libmdp_ext LIBRARY DESTINATION ${MDP_PYTHON_INSTALL_DIR}/libmdp)
 install(FILES ${MDP_PY_SOURCES} DESTINATION ${MDP_PYTHON_INSTALL_DIR}/libmdp)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/examples/cabin ${PROJECT_SOURCE_DIR}/examples/mountaincar
   DESTINATION ${MDP_PYTHON_INSTALL_DIR}/libmdp/problems)
+# The drive cycles examples/cabin/ev.yaml reads as ../../data/drive-cycles (from problems/cabin).
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/data/drive-cycles DESTINATION ${MDP_PYTHON_INSTALL_DIR}/libmdp/data)
 
 if(MDP_BUILD_TESTS)
   set(MDP_PY_PATH ${CMAKE_BINARY_DIR}/python)

@@ -141,8 +141,8 @@ std::shared_ptr<const Problem> Problem::build(ConfigNode root, Registry& registr
   BuildContext mctx{p->state_, p->actions_, p->dt_, {}, nullptr, p->signals_.names(), &p->signals_};
   p->transition_ = registry.make_transition(mctx, root.child("transition"));
   p->info_names_ = p->transition_->info_names();
-  BuildContext rctx{p->state_, p->actions_, p->dt_, p->info_names_, p->transition_.get(), p->signals_.names(),
-                    &p->signals_};
+  BuildContext rctx{p->state_,           p->actions_, p->dt_, p->info_names_, p->transition_.get(),
+                    p->signals_.names(), &p->signals_};
   p->reward_ = registry.make_reward(rctx, root.child("reward"));
   p->term_names_ = p->reward_->term_names();
   p->reward_info_names_ = p->reward_->info_names();
@@ -196,11 +196,11 @@ std::shared_ptr<const Problem> Problem::build(ConfigNode root, Registry& registr
     };
     std::vector<std::string> terms;
     for (const auto& t : p->term_names_) terms.push_back("r_" + t);
-    if (!(s.signal == "reward" ? (s.source = Src::reward, true)
-                               : find_in(p->state_.names(), Src::state) || find_in(p->actions_.names(), Src::action) ||
-                                     find_in(p->info_names_, Src::info) ||
-                                     find_in(p->reward_info_names_, Src::reward_info) || find_in(terms, Src::term) ||
-                                     find_in(p->signals_.names(), Src::signal)))
+    if (!(s.signal == "reward"
+              ? (s.source = Src::reward, true)
+              : find_in(p->state_.names(), Src::state) || find_in(p->actions_.names(), Src::action) ||
+                    find_in(p->info_names_, Src::info) || find_in(p->reward_info_names_, Src::reward_info) ||
+                    find_in(terms, Src::term) || find_in(p->signals_.names(), Src::signal)))
       m.fail("signal",
              fmt::format("unknown signal '{}' (state, action, info, reward info, r_<term>, reward or an exogenous "
                          "signal)",
@@ -464,7 +464,7 @@ StepOutcome Problem::step(Episode& ep, std::size_t a) const {
   const auto av = actions_.values(a);
   std::copy(av.begin(), av.end(), ep.action.begin());
   ep.last_action = a;
-  std::swap(ep.x, ep.prev);  // pointer swap: ep.prev is now the state at the start of this step
+  std::swap(ep.x, ep.prev);                // pointer swap: ep.prev is now the state at the start of this step
   std::swap(ep.signals, ep.step_signals);  // step_signals: the samples at this step's start (held)
   StepOutcome out;
   if (ep.absorbed) {
@@ -498,10 +498,9 @@ StepOutcome Problem::step(Episode& ep, std::size_t a) const {
     } else {
       const std::size_t nterms = term_names_.size() - (oob_dims_.empty() ? 0 : 1);  // no allocation per step
       const std::span<double> terms(ep.terms.data(), nterms);
-      out.reward = signals_.empty()
-                       ? reward_->evaluate(ep.prev, av, ep.x, ep.info, terms, ep.reward_info)
-                       : reward_->evaluate_with_signals(ep.prev, av, ep.x, ep.info, ep.step_signals, terms,
-                                                        ep.reward_info);
+      out.reward = signals_.empty() ? reward_->evaluate(ep.prev, av, ep.x, ep.info, terms, ep.reward_info)
+                                    : reward_->evaluate_with_signals(ep.prev, av, ep.x, ep.info, ep.step_signals, terms,
+                                                                     ep.reward_info);
       if (!oob_dims_.empty()) ep.terms.back() = 0.0;
       if (!std::isfinite(out.reward)) non_finite(ep, "reward", "reward", out.reward);
       for (std::size_t i = 0; i < nterms; ++i)

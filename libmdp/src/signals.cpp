@@ -101,14 +101,13 @@ TimeSeries TimeSeries::read_csv(const std::filesystem::path& file, const Column&
     if (!parse_finite(cells[time_col], t))
       throw Error(fmt::format("{}:{}: {}: '{}' is not a finite number", name, line_no, column.time, cells[time_col]));
     if (!parse_finite(cells[value_col], v))
-      throw Error(
-          fmt::format("{}:{}: {}: '{}' is not a finite number", name, line_no, column.value, cells[value_col]));
+      throw Error(fmt::format("{}:{}: {}: '{}' is not a finite number", name, line_no, column.value, cells[value_col]));
     v *= column.scale;
     if (!times.empty() && t == times.back())
       throw Error(fmt::format("{}:{}: {}: time {} appears twice", name, line_no, column.time, t));
     if (!times.empty() && t < times.back())
-      throw Error(fmt::format("{}:{}: {}: time {} is before the previous row's {} (times must increase)", name,
-                              line_no, column.time, t, times.back()));
+      throw Error(fmt::format("{}:{}: {}: time {} is before the previous row's {} (times must increase)", name, line_no,
+                              column.time, t, times.back()));
     if (v < column.min || v > column.max)
       throw Error(fmt::format("{}:{}: {}: {} is outside the declared bounds [{}, {}]", name, line_no, column.value, v,
                               column.min, column.max));
@@ -176,7 +175,8 @@ SignalSet SignalSet::read(const ConfigNode& section) {
       sig.offset_over_period = true;
     } else if (n.has("offset") && !n.peek("offset")) {
       const auto r = n.numbers("offset");
-      if (r.size() != 2 || !(r[0] <= r[1])) n.fail("offset", "expected [min, max] with min <= max, a number or 'period'");
+      if (r.size() != 2 || !(r[0] <= r[1]))
+        n.fail("offset", "expected [min, max] with min <= max, a number or 'period'");
       sig.offset_lo = r[0];
       sig.offset_hi = r[1];
     } else {
@@ -197,7 +197,7 @@ void SignalSet::draw(Rng& rng, std::span<double> draws) const {
     const auto& s = signals_[i];
     const auto f = s.files.size() == 1 ? 0 : rng.below(s.files.size());
     draws[2 * i] = static_cast<double>(f);
-    draws[2 * i + 1] = s.offset_over_period ? rng.uniform(0.0, s.files[f].period())
+    draws[2 * i + 1] = s.offset_over_period         ? rng.uniform(0.0, s.files[f].period())
                        : s.offset_lo == s.offset_hi ? s.offset_lo
                                                     : rng.uniform(s.offset_lo, s.offset_hi);
   }

@@ -43,8 +43,7 @@ void EvCabinParams::validate() const {
   nonneg(fan_power_per_lps, "fan power");
 }
 
-EvCabinModel::EvCabinModel(EvCabinParams params, double dt, double max_speed, double max_flow)
-    : p_(params), dt_(dt) {
+EvCabinModel::EvCabinModel(EvCabinParams params, double dt, double max_speed, double max_flow) : p_(params), dt_(dt) {
   p_.validate();
   if (!(dt > 0) || !std::isfinite(dt)) throw Error("EV cabin: dt must be positive");
   c_[0] = p_.cabin_capacity();
@@ -85,9 +84,10 @@ EvCabinPowers EvCabinModel::powers(const EvCabinState& x, const EvCabinInput& u)
   pw.q_cl = p_.density * v * p_.latent_heat * (w_mix - pw.w_supply);
   pw.q_hh = rc * (u.vent - t_coil);
   constexpr double kKelvin = 273.15;
-  pw.cop_h = u.t_amb >= p_.ptc_below
-                 ? std::min(p_.cop_max, p_.carnot_eta * (u.vent + kKelvin) / std::max(u.vent - u.t_amb, p_.cop_min_lift))
-                 : 1.0;
+  pw.cop_h =
+      u.t_amb >= p_.ptc_below
+          ? std::min(p_.cop_max, p_.carnot_eta * (u.vent + kKelvin) / std::max(u.vent - u.t_amb, p_.cop_min_lift))
+          : 1.0;
   pw.cop_c = std::min(p_.cop_max, p_.carnot_eta * (t_coil + kKelvin) / std::max(u.t_amb - t_coil, p_.cop_min_lift));
   pw.p_hvac = pw.q_hh / pw.cop_h + (pw.q_cs + pw.q_cl) / pw.cop_c;
   pw.p_def = x.t_g < p_.heater_cutoff ? p_.heater_power * u.defrost : 0.0;

@@ -54,9 +54,10 @@ def load_problem(problem: str | os.PathLike, overrides: Mapping[str, Any] | None
 
 
 def observation_space(p: _ext.Problem) -> spaces.Box:
-    """The state space: one float64 per state variable, bounded by its range."""
-    lo = np.array([d[1] for d in p.state], dtype=np.float64)
-    hi = np.array([d[2] for d in p.state], dtype=np.float64)
+    """The state space: one float64 per state variable, bounded by its range, then one per exogenous
+    signal (its value now, held over the next step), bounded by its declared range."""
+    lo = np.array([d[1] for d in p.state] + [s[1] for s in p.signals], dtype=np.float64)
+    hi = np.array([d[2] for d in p.state] + [s[2] for s in p.signals], dtype=np.float64)
     return spaces.Box(lo, hi, dtype=np.float64)
 
 

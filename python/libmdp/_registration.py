@@ -1,4 +1,4 @@
-"""Gymnasium ids: libmdp/CabinPaper-v0, libmdp/MountainCar-v0 and libmdp/Problem-v0 (problem=PATH)."""
+"""Gymnasium ids: libmdp/CabinPaper-v0, libmdp/CabinEV-v0, libmdp/MountainCar-v0 and libmdp/Problem-v0 (problem=PATH)."""
 
 from __future__ import annotations
 
@@ -50,6 +50,14 @@ def cabin_paper_vec(num_envs: int = 1, **kwargs):
     return _vec(problem_path("cabin/paper.yaml"), num_envs, **kwargs)
 
 
+def cabin_ev(**kwargs):
+    return _env(problem_path("cabin/ev.yaml"), **kwargs)
+
+
+def cabin_ev_vec(num_envs: int = 1, **kwargs):
+    return _vec(problem_path("cabin/ev.yaml"), num_envs, **kwargs)
+
+
 def mountain_car(**kwargs):
     return _env(problem_path("mountaincar/mountaincar.yaml"), **kwargs)
 
@@ -60,6 +68,7 @@ def mountain_car_vec(num_envs: int = 1, **kwargs):
 
 IDS = {
     "libmdp/CabinPaper-v0": ("libmdp._registration:cabin_paper", "libmdp._registration:cabin_paper_vec"),
+    "libmdp/CabinEV-v0": ("libmdp._registration:cabin_ev", "libmdp._registration:cabin_ev_vec"),
     "libmdp/MountainCar-v0": ("libmdp._registration:mountain_car", "libmdp._registration:mountain_car_vec"),
     "libmdp/Problem-v0": ("libmdp._registration:_env", "libmdp._registration:_vec"),
 }

@@ -13,7 +13,7 @@ Batch::Batch(std::shared_ptr<const Problem> problem, std::size_t n, int threads,
              Absorbing absorbing)
     : p_(std::move(problem)),
       n_(n),
-      sdim_(p_->state_space().size()),
+      sdim_(p_->state_space().size() + p_->signals().size()),
       nterms_(p_->term_names().size()),
       nmetrics_(p_->metrics().size()),
       absorbing_(absorbing),
@@ -45,11 +45,14 @@ Batch::Batch(std::shared_ptr<const Problem> problem, std::size_t n, int threads,
 }
 
 void Batch::write_obs(std::size_t i) {
-  // The observation is the state, clipped onto the state space (an absorbed state lies outside it).
+  // The observation is the state, clipped onto the state space (an absorbed state lies outside it),
+  // then the exogenous signals now (the values the next step holds; within their declared bounds).
   const auto& x = eps_[i].x;
   const auto& s = p_->state_space();
   double* o = obs.data() + i * sdim_;
-  for (std::size_t d = 0; d < sdim_; ++d) o[d] = std::clamp(x[d], s[d].min, s[d].max);
+  for (std::size_t d = 0; d < s.size(); ++d) o[d] = std::clamp(x[d], s[d].min, s[d].max);
+  const auto& sig = p_->signals();
+  for (std::size_t k = 0; k < sig.size(); ++k) o[s.size() + k] = std::clamp(eps_[i].signals[k], sig.min(k), sig.max(k));
 }
 
 void Batch::reset_env(std::size_t i, std::int64_t k) {

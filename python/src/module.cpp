@@ -56,7 +56,7 @@ py::dict buffers(py::object self) {
   auto& b = self.cast<Batch&>();
   const auto n = static_cast<py::ssize_t>(b.size());
   const auto& p = b.problem();
-  const auto sd = static_cast<py::ssize_t>(p.state_space().size());
+  const auto sd = static_cast<py::ssize_t>(p.state_space().size() + p.signals().size());  // obs: state, signals
   const auto nt = static_cast<py::ssize_t>(p.term_names().size());
   const auto nm = static_cast<py::ssize_t>(p.metrics().size());
   const auto f64 = py::dtype::of<double>(), i64 = py::dtype::of<std::int64_t>(), u1 = py::dtype("bool");
@@ -102,7 +102,8 @@ py::tuple get_state(Batch& b, std::size_t i) {
   const auto& r = e.rng.state();
   return py::make_tuple(e.x, e.prev, e.action, e.info, e.reward_info, e.terms, e.reward, e.last_action, e.t, e.absorbed,
                         e.terminated, std::vector<std::uint64_t>(r.begin(), r.end()), b.scenario[i],
-                        b.pending_reset[i] != 0, b.truncated[i] != 0, b.terminated[i] != 0);
+                        b.pending_reset[i] != 0, b.truncated[i] != 0, b.terminated[i] != 0, e.draws, e.signals,
+                        e.step_signals);
 }
 
 void set_state(Batch& b, std::size_t i, const py::tuple& s) {
@@ -119,6 +120,7 @@ void set_state(Batch& b, std::size_t i, const py::tuple& s) {
   const auto r = s[11].cast<std::vector<std::uint64_t>>();
   e.rng.set_state({r.at(0), r.at(1), r.at(2), r.at(3)});
   b.scenario[i] = s[12].cast<std::int64_t>();
+  if (s.size() >= 19) put(e.draws, s[16]), put(e.signals, s[17]), put(e.step_signals, s[18]);
   b.refresh(i);
   b.pending_reset[i] = s[13].cast<bool>(), b.truncated[i] = s[14].cast<bool>(), b.terminated[i] = s[15].cast<bool>();
 }
@@ -165,6 +167,14 @@ void bind_problem(py::module_& m) {
                                std::vector<py::tuple> out;
                                for (const auto& d : r.p->actions().dims())
                                  out.push_back(py::make_tuple(d.name, d.values, d.unit));
+                               return out;
+                             })
+      .def_property_readonly("signals",
+                             [](const ProblemRef& r) {
+                               std::vector<py::tuple> out;
+                               const auto& s = r.p->signals();
+                               for (std::size_t k = 0; k < s.size(); ++k)
+                                 out.push_back(py::make_tuple(s.names()[k], s.min(k), s.max(k)));
                                return out;
                              })
       .def_property_readonly("action_count", [](const ProblemRef& r) { return r.p->actions().size(); })

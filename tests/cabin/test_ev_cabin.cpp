@@ -24,16 +24,6 @@ std::size_t index_of(const std::vector<std::string>& names, const std::string& n
   return static_cast<std::size_t>(it - names.begin());
 }
 
-/// A random legal state of the EV cabin and a random action's values.
-std::vector<double> random_state(const mdp::Problem& p, mdp::Rng& rng) {
-  std::vector<double> x(p.state_space().size());
-  p.sample_start(rng, x);
-  const auto& s = p.state_space();
-  for (const char* v : {"T_c", "T_m", "T_g"}) x[*s.find(v)] = rng.uniform(-20, 60);
-  x[*s.find("W_c")] = rng.uniform(0.5, 30);
-  return x;
-}
-
 TEST(EvCabin, LoadsWithTheIssuesSpaces) {
   const auto P = load(example("cabin/ev.yaml"));
   EXPECT_EQ(P->name(), "cabin-ev");
@@ -73,10 +63,16 @@ TEST(EvCabin, ExactStepEqualsTheMatrixExponential) {
   const auto& p = m.params();
   mdp::Rng rng(17);
   for (int trial = 0; trial < 40; ++trial) {
-    mdp::models::EvCabinInput u{rng.uniform(-20, 40), rng.uniform(0, 1), rng.uniform(0, 1000),
-                                static_cast<double>(1 + rng.below(4)), rng.uniform(0, 40),
-                                P->actions().dim(0).values[rng.below(4)], rng.uniform(7, 60), rng.uniform(0, 1),
-                                static_cast<double>(rng.below(2)), static_cast<double>(rng.below(2))};
+    mdp::models::EvCabinInput u{rng.uniform(-20, 40),
+                                rng.uniform(0, 1),
+                                rng.uniform(0, 1000),
+                                static_cast<double>(1 + rng.below(4)),
+                                rng.uniform(0, 40),
+                                P->actions().dim(0).values[rng.below(4)],
+                                rng.uniform(7, 60),
+                                rng.uniform(0, 1),
+                                static_cast<double>(rng.below(2)),
+                                static_cast<double>(rng.below(2))};
     const mdp::models::EvCabinState x{rng.uniform(-20, 60), rng.uniform(-20, 60), rng.uniform(-20, 60), 0.008};
     mdp::models::EvCabinState xn;
     mdp::models::EvCabinPowers pw;
@@ -228,10 +224,15 @@ TEST(EvCabin, CopIdentitiesAndInfos) {
   const auto& m = ev(P).model();
   mdp::Rng rng(29);
   for (int trial = 0; trial < 500; ++trial) {
-    const mdp::models::EvCabinInput u{rng.uniform(-20, 40), rng.uniform(0, 1), rng.uniform(0, 1000),
-                                      static_cast<double>(1 + rng.below(4)), rng.uniform(0, 40),
-                                      P->actions().dim(0).values[rng.below(4)], P->actions().dim(1).values[rng.below(5)],
-                                      0.5 * static_cast<double>(rng.below(3)), static_cast<double>(rng.below(2)),
+    const mdp::models::EvCabinInput u{rng.uniform(-20, 40),
+                                      rng.uniform(0, 1),
+                                      rng.uniform(0, 1000),
+                                      static_cast<double>(1 + rng.below(4)),
+                                      rng.uniform(0, 40),
+                                      P->actions().dim(0).values[rng.below(4)],
+                                      P->actions().dim(1).values[rng.below(5)],
+                                      0.5 * static_cast<double>(rng.below(3)),
+                                      static_cast<double>(rng.below(2)),
                                       static_cast<double>(rng.below(2))};
     const mdp::models::EvCabinState x{rng.uniform(-20, 60), rng.uniform(-20, 60), rng.uniform(-20, 60),
                                       rng.uniform(0.0005, 0.03)};

@@ -67,8 +67,8 @@ TEST(Signals, LinearInterpolationAndPeriodicWrap) {
   const TimeSeries even({0, 1, 2, 4}, {0, 2, 2, 6}, true);  // uneven spacing: binary search
   EXPECT_DOUBLE_EQ(even.at(0.25), 0.5);
   EXPECT_DOUBLE_EQ(even.at(3.0), 4.0);
-  EXPECT_DOUBLE_EQ(even.at(4.0 + 0.25), 0.5);  // period 4
-  EXPECT_DOUBLE_EQ(even.at(-1.0), 4.0);        // t = 3 of the previous period
+  EXPECT_DOUBLE_EQ(even.at(4.0 + 0.25), 0.5);               // period 4
+  EXPECT_DOUBLE_EQ(even.at(-1.0), 4.0);                     // t = 3 of the previous period
   const TimeSeries uniform({0, 1, 2}, {0, 10, 20}, false);  // evenly spaced: direct index
   EXPECT_DOUBLE_EQ(uniform.at(1.5), 15.0);
   EXPECT_DOUBLE_EQ(uniform.at(7.0), 20.0);  // held past the end
@@ -125,7 +125,9 @@ TEST(Signals, ScenariosCarryDrawsAndEpisodesHoldSamples) {
   // A bare start state takes the default draws (first file, offset 0).
   p->reset(ep, std::vector<double>{0.0, 0.0});
   EXPECT_EQ(ep.signals[0], 0.0);
-  EXPECT_NE(error_of([&] { p->reset(ep, std::vector<double>{0.0, 0.0, 2.0, 0.0}); }).find("speed.file"),
+  EXPECT_NE(error_of([&] {
+              p->reset(ep, std::vector<double>{0.0, 0.0, 2.0, 0.0});
+            }).find("speed.file"),
             std::string::npos);
 }
 
@@ -141,9 +143,10 @@ TEST(Signals, ProblemErrorsNamePositions) {
   EXPECT_NE(e.find("a.csv:3:"), std::string::npos) << e;
   EXPECT_NE(e.find("outside the declared bounds"), std::string::npos) << e;
   write(d, "a.csv", "t,v\n0,0\n10,20\n");
-  const auto e2 = error_of([&] { Problem::load_string(signal_problem(d.path(), ", colour: red"), "sig.yaml", reg, {}, d.path()); });
+  const auto e2 =
+      error_of([&] { Problem::load_string(signal_problem(d.path(), ", colour: red"), "sig.yaml", reg, {}, d.path()); });
   EXPECT_NE(e2.find("colour"), std::string::npos) << e2;
-  auto text = edit(signal_problem(d.path()), "signal: speed}", "signal: sped}");
+  auto text = edit(signal_problem(d.path()), "type: signal, signal: speed}", "type: signal, signal: sped}");
   const auto e3 = error_of([&] { Problem::load_string(text, "sig.yaml", reg, {}, d.path()); });
   EXPECT_NE(e3.find("did you mean 'speed'"), std::string::npos) << e3;
 }

@@ -33,3 +33,22 @@ def test_sb3_check_env():
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         sb3_check(libmdp.make(CABIN), warn=True)
+
+
+def test_cabin_ev_registered_with_its_speed_in_the_observation():
+    import gymnasium as gym
+
+    env = gym.make("libmdp/CabinEV-v0")
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        check_env(env.unwrapped, skip_render_check=True)
+    raw = env.unwrapped
+    names = [d[0] for d in raw.problem.state] + [s[0] for s in raw.problem.signals]
+    assert names[-1] == "v_car" and raw.observation_space.shape == (len(names),)
+    obs, info = env.reset(seed=3)
+    speeds = [obs[-1]]
+    for _ in range(60):
+        obs, *_ = env.step(0)
+        speeds.append(obs[-1])
+    # a drive cycle: the speed varies, within the declared bounds [0, 40] m/s
+    assert min(speeds) >= 0 and max(speeds) <= 40 and max(speeds) > min(speeds)

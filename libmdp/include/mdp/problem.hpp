@@ -34,17 +34,17 @@ struct StepOutcome {
 
 /// Mutable per-rollout state. Allocate once (Problem::make_episode) and reuse: step() allocates nothing.
 struct Episode {
-  std::vector<double> x;            ///< current state
-  std::vector<double> prev;         ///< state at the start of the last step
-  std::vector<double> action;       ///< values of the last action (initial_action before the first)
-  std::vector<double> info;         ///< transition info of the last step
-  std::vector<double> reward_info;  ///< reward info of the last step
-  std::vector<double> terms;        ///< reward terms of the last step (+ out_of_bounds when configured)
-  std::vector<double> sensors;      ///< sensor readings, filled by Problem::observe
+  std::vector<double> x;             ///< current state
+  std::vector<double> prev;          ///< state at the start of the last step
+  std::vector<double> action;        ///< values of the last action (initial_action before the first)
+  std::vector<double> info;          ///< transition info of the last step
+  std::vector<double> reward_info;   ///< reward info of the last step
+  std::vector<double> terms;         ///< reward terms of the last step (+ out_of_bounds when configured)
+  std::vector<double> sensors;       ///< sensor readings, filled by Problem::observe
   std::vector<double> draws;         ///< the scenario's signal draws (Problem::signals().draw_names())
   std::vector<double> signals;       ///< exogenous signals at time t: what the next step holds
   std::vector<double> step_signals;  ///< the signals the last step held (its start's samples)
-  double reward = 0.0;              ///< reward of the last step
+  double reward = 0.0;               ///< reward of the last step
   std::size_t last_action = 0;
   int t = 0;
   bool absorbed = false;

@@ -20,8 +20,8 @@ namespace mdp {
 class TimeSeries {
  public:
   struct Column {
-    std::string time;   ///< name of the time column (s)
-    std::string value;  ///< name of the value column
+    std::string time;                  ///< name of the time column (s)
+    std::string value;                 ///< name of the value column
     double min = -1e300, max = 1e300;  ///< declared bounds of the value (inclusive)
     double scale = 1.0;                ///< applied to every value before the bound check
   };

@@ -18,8 +18,8 @@ namespace {
 std::size_t state_index(const BuildContext& ctx, const ConfigNode& node, const char* name) {
   const auto i = ctx.state.find(name);
   if (!i)
-    node.fail(fmt::format("the EV cabin needs a state variable '{}' (state: {})", name,
-                          fmt::join(ctx.state.names(), ", ")));
+    node.fail(
+        fmt::format("the EV cabin needs a state variable '{}' (state: {})", name, fmt::join(ctx.state.names(), ", ")));
   return *i;
 }
 
@@ -34,8 +34,7 @@ std::size_t action_index(const BuildContext& ctx, const ConfigNode& node, const 
 std::size_t state_key(const BuildContext& ctx, const ConfigNode& n, const char* key, const char* def) {
   const auto name = n.string(key, def);
   const auto i = ctx.state.find(name);
-  if (!i)
-    n.fail(key, fmt::format("'{}' is not a state variable{}", name, did_you_mean(name, ctx.state.names())));
+  if (!i) n.fail(key, fmt::format("'{}' is not a state variable{}", name, did_you_mean(name, ctx.state.names())));
   return *i;
 }
 
@@ -225,7 +224,8 @@ ComfortEnergyFogReward::ComfortEnergyFogReward(const BuildContext& ctx, const Co
   const auto e = n.string("energy", "E");
   const auto it = std::find(ctx.transition_info.begin(), ctx.transition_info.end(), e);
   if (it == ctx.transition_info.end())
-    n.fail("energy", fmt::format("'{}' is not an info of the transition ({})", e, fmt::join(ctx.transition_info, ", ")));
+    n.fail("energy",
+           fmt::format("'{}' is not an info of the transition ({})", e, fmt::join(ctx.transition_info, ", ")));
   energy_info_ = static_cast<std::size_t>(it - ctx.transition_info.begin());
   km_per_joule_ = 1.0 / (n.number("vehicle_consumption", 0.15, Range::positive()) * 3.6e6);  // kWh/km
   const auto et_node = n.optional_child("equivalent_temperature");
@@ -315,7 +315,8 @@ EvSoakStart::EvSoakStart(const BuildContext& ctx, const ConfigNode& n)
   inside(i_sol_, i_lo_, "I_sol"), inside(i_sol_, i_hi_, "I_sol");
   inside(t_c_, t_hi_ + gain_ * i_hi_, "the soak"), inside(t_m_, t_hi_ + gain_ * i_hi_, "the soak");
   inside(t_c_, t_lo_, "the soak"), inside(t_g_, t_lo_, "the soak"), inside(t_g_, t_hi_, "the soak");
-  inside(rh_amb_, std::min(rh_cold_[0], rh_warm_[0]), "RH_amb"), inside(rh_amb_, std::max(rh_cold_[1], rh_warm_[1]), "RH_amb");
+  inside(rh_amb_, std::min(rh_cold_[0], rh_warm_[0]), "RH_amb"),
+      inside(rh_amb_, std::max(rh_cold_[1], rh_warm_[1]), "RH_amb");
   inside(n_occ_, static_cast<double>(occ_lo_), "n_occ"), inside(n_occ_, static_cast<double>(occ_hi_), "n_occ");
   inside(w_c_, psy_.humidity_ratio(t_hi_, std::max(rh_cold_[1], rh_warm_[1])) / humidity_scale_, "W_amb");
 }
@@ -337,10 +338,12 @@ void EvSoakStart::sample(Rng& rng, std::span<double> x) const {
 }
 
 void register_ev_plugins(Registry& r) {
-  r.add_transition("cabin-ev", "EV cabin: air, mass and windscreen glass, humidity, coil, heater, heat-pump power",
-                   [](const BuildContext& c, const ConfigNode& n) { return std::make_unique<EvCabinTransition>(c, n); });
-  r.add_reward("comfort-energy-fog", "EV cabin: comfort band on T_e, electric energy, windscreen fog margin",
-               [](const BuildContext& c, const ConfigNode& n) { return std::make_unique<ComfortEnergyFogReward>(c, n); });
+  r.add_transition(
+      "cabin-ev", "EV cabin: air, mass and windscreen glass, humidity, coil, heater, heat-pump power",
+      [](const BuildContext& c, const ConfigNode& n) { return std::make_unique<EvCabinTransition>(c, n); });
+  r.add_reward(
+      "comfort-energy-fog", "EV cabin: comfort band on T_e, electric energy, windscreen fog margin",
+      [](const BuildContext& c, const ConfigNode& n) { return std::make_unique<ComfortEnergyFogReward>(c, n); });
   r.add_sensor("psychrometric", "fog_margin, relative_humidity or dew_point of the cabin air",
                [](const BuildContext& c, const ConfigNode& n) { return std::make_unique<PsychrometricSensor>(c, n); });
   r.add_start("ev-soak", "EV cabin soaked start over ambient, humidity, sun and occupants",

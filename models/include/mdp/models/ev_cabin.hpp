@@ -17,36 +17,38 @@
 namespace mdp::models {
 
 struct EvCabinParams {
-  double density = 1.2;                  ///< rho, kg/m^3
-  double specific_heat = 1005.0;         ///< c_p, J/(kg K)
-  double air_volume = 2.5;               ///< V_c, m^3
-  double capacity_factor = 8.0;          ///< k: cabin air node capacity V_c rho c_p k
-  double mass_capacity = 70650.0;        ///< J/K
-  double glass_capacity = 10000.0;       ///< J/K (1.0 m^2, 5 mm, 2500 kg/m^3, 800 J/(kg K))
-  double g_cabin_ambient = 22.966507176; ///< W/K (the paper's)
-  double g_cabin_mass = 81.0;            ///< W/K (the paper's)
-  double g_cabin_glass = 8.0;            ///< W/K (8 W/(m^2 K) x 1 m^2)
-  double glass_area = 1.0;               ///< m^2
-  double glass_h_scale = 1.163;          ///< h = scale (a + b sqrt(v)) W/(m^2 K)
+  double density = 1.2;                   ///< rho, kg/m^3
+  double specific_heat = 1005.0;          ///< c_p, J/(kg K)
+  double air_volume = 2.5;                ///< V_c, m^3
+  double capacity_factor = 8.0;           ///< k: cabin air node capacity V_c rho c_p k
+  double mass_capacity = 70650.0;         ///< J/K
+  double glass_capacity = 10000.0;        ///< J/K (1.0 m^2, 5 mm, 2500 kg/m^3, 800 J/(kg K))
+  double g_cabin_ambient = 22.966507176;  ///< W/K (the paper's)
+  double g_cabin_mass = 81.0;             ///< W/K (the paper's)
+  double g_cabin_glass = 8.0;             ///< W/K (8 W/(m^2 K) x 1 m^2)
+  double glass_area = 1.0;                ///< m^2
+  double glass_h_scale = 1.163;           ///< h = scale (a + b sqrt(v)) W/(m^2 K)
   double glass_h_a = 4.0;
   double glass_h_b = 10.0;
-  double leakage = 0.005;                ///< fresh-air leakage, m^3/s
-  double solar_cabin_area = 0.6;         ///< m^2 of I_sol onto the cabin air
-  double solar_glass_absorptance = 0.1;  ///< fraction of I_sol x glass area onto the glass
-  double occupant_heat = 120.0;          ///< W per occupant
+  double leakage = 0.005;                   ///< fresh-air leakage, m^3/s
+  double solar_cabin_area = 0.6;            ///< m^2 of I_sol onto the cabin air
+  double solar_glass_absorptance = 0.1;     ///< fraction of I_sol x glass area onto the glass
+  double occupant_heat = 120.0;             ///< W per occupant
   double occupant_moisture = 50.0 / 3.6e6;  ///< kg/s per occupant (50 g/h)
-  double heater_power = 2470.0;          ///< W at u_def = 1
-  double heater_cutoff = 40.0;           ///< degC: on only while T_g at the step's start is below it
-  double dehum_coil = 5.0;               ///< degC coil outlet with dehumidification on
-  double latent_heat = 2.45e6;           ///< h_fg, J/kg
-  double carnot_eta = 0.3;               ///< Carnot effectiveness
+  double heater_power = 2470.0;             ///< W at u_def = 1
+  double heater_cutoff = 40.0;              ///< degC: on only while T_g at the step's start is below it
+  double dehum_coil = 5.0;                  ///< degC coil outlet with dehumidification on
+  double latent_heat = 2.45e6;              ///< h_fg, J/kg
+  double carnot_eta = 0.3;                  ///< Carnot effectiveness
   double cop_max = 6.0;
-  double cop_min_lift = 5.0;             ///< K: the lift never counts below this
-  double ptc_below = -10.0;              ///< degC: below it the heater is a PTC (COP_h = 1)
-  double fan_power_per_lps = 2.0;        ///< W per l/s
+  double cop_min_lift = 5.0;       ///< K: the lift never counts below this
+  double ptc_below = -10.0;        ///< degC: below it the heater is a PTC (COP_h = 1)
+  double fan_power_per_lps = 2.0;  ///< W per l/s
   Psychrometrics psy{};
 
-  [[nodiscard]] double cabin_capacity() const noexcept { return air_volume * density * specific_heat * capacity_factor; }
+  [[nodiscard]] double cabin_capacity() const noexcept {
+    return air_volume * density * specific_heat * capacity_factor;
+  }
   [[nodiscard]] double air_mass() const noexcept { return density * air_volume; }
   [[nodiscard]] double glass_ambient(double speed) const noexcept;
   /// Throws mdp::Error naming the first non-physical value.

@@ -10,11 +10,11 @@
 namespace mdp::models {
 
 struct Psychrometrics {
-  double pressure = 101325.0;   ///< p, total pressure, Pa
-  double magnus_e0 = 611.2;     ///< Pa
-  double magnus_a = 17.62;      ///< -
-  double magnus_b = 243.12;     ///< degC
-  double molar_ratio = 0.622;   ///< M_w / M_a
+  double pressure = 101325.0;  ///< p, total pressure, Pa
+  double magnus_e0 = 611.2;    ///< Pa
+  double magnus_a = 17.62;     ///< -
+  double magnus_b = 243.12;    ///< degC
+  double molar_ratio = 0.622;  ///< M_w / M_a
 
   /// Saturation vapour pressure e_s(T) = 611.2 exp(17.62 T / (243.12 + T)), Pa.
   [[nodiscard]] double saturation_pressure(double t_c) const noexcept {
