@@ -21,6 +21,10 @@ void add_validate_command(CLI::App& app, Context& ctx) {
     fmt::print("actions   {} ({} dimensions)\n", p->actions().size(), p->actions().dim_count());
     for (const auto& d : p->actions().dims())
       fmt::print("          {:<10} {{{}}} {}\n", d.name, fmt::join(d.values, ", "), d.unit);
+    const auto& sig = p->signals();
+    for (std::size_t k = 0; k < sig.size(); ++k)
+      fmt::print("signal    {:<10} [{}, {}], per scenario: {}\n", sig.names()[k], sig.min(k), sig.max(k),
+                 fmt::join(sig.draw_names(), ", "));
     fmt::print("step      dt = {} s, horizon = {} steps, discount = {}\n", p->dt(), p->horizon(), p->discount());
     fmt::print("reward    terms: {}; worst per step {:.6g}\n", fmt::join(p->term_names(), ", "), p->reward().worst());
     if (p->has_out_of_bounds())
