@@ -9,6 +9,7 @@
 #include <boost/archive/iterators/base64_from_binary.hpp>
 #include <boost/archive/iterators/transform_width.hpp>
 
+#include "mdp/error.hpp"
 #include "mdp/io.hpp"
 
 namespace mdp::app {

@@ -54,5 +54,9 @@ std::string num(double v, int digits = 4);
 std::string compare_page(const std::filesystem::path& dir);
 std::string sweep_page(const std::filesystem::path& dir);
 std::string tune_page(const std::filesystem::path& parameter_file);
+/// Two sections of the compare page (report_html_compare_views.cpp): the per-scenario view (its
+/// data for report.js into `data`) and the tuned rows' parameters and costs.
+std::string per_scenario_section(const std::filesystem::path& dir, const nlohmann::json& results, nlohmann::json& data);
+std::string tuning_section(const std::filesystem::path& dir, const nlohmann::json& results);
 
 }  // namespace mdp::app

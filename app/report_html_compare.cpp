@@ -5,14 +5,11 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
-#include <sstream>
 
 #include <fmt/format.h>
-#include <yaml-cpp/yaml.h>
 
 #include "mdp/error.hpp"
 #include "mdp/io.hpp"
-#include "numeric_csv.hpp"
 #include "report_html.hpp"
 
 namespace mdp::app {
@@ -197,10 +194,6 @@ std::string statistics_section(const std::filesystem::path& dir, const json& res
 }
 
 }  // namespace
-
-// (defined in report_html_compare_views.cpp)
-std::string per_scenario_section(const std::filesystem::path& dir, const json& res, json& data);
-std::string tuning_section(const std::filesystem::path& dir, const json& res);
 
 std::string compare_page(const std::filesystem::path& dir) {
   const auto res = read_json(dir / "results.json");
