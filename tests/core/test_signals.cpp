@@ -2,8 +2,10 @@
 // and periodic wrap, per-scenario draws and the sampling an episode holds over each step.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <sstream>
 
 #include "mdp/problem.hpp"
 #include "mdp/signals.hpp"
@@ -149,6 +151,55 @@ TEST(Signals, ProblemErrorsNamePositions) {
   auto text = edit(signal_problem(d.path()), "type: signal, signal: speed}", "type: signal, signal: sped}");
   const auto e3 = error_of([&] { Problem::load_string(text, "sig.yaml", reg, {}, d.path()); });
   EXPECT_NE(e3.find("did you mean 'speed'"), std::string::npos) << e3;
+}
+
+}  // namespace
+}  // namespace mdp::test
+
+namespace mdp::test {
+namespace {
+
+std::vector<std::string> split(const std::string& line) {
+  std::vector<std::string> out;
+  std::stringstream ss(line);
+  std::string c;
+  while (std::getline(ss, c, ',')) out.push_back(c);
+  return out;
+}
+
+// The EV cabin's `mdp simulate --csv` contract (issue 26): one column per name, in this order; row
+// k holds step k's start state, its held v_car, its action, the reward and terms, the infos.
+TEST(Signals, EvSimulateCsvColumns) {
+  if (sanitized()) GTEST_SKIP() << "runs the mdp binary";
+  TempDir d("ev-csv");
+  const auto csv = d / "ev.csv";
+  const auto r = run_mdp(
+      "simulate " + (source_dir() / "examples/cabin/ev.yaml").string() +
+      " --controller constant:v_i=67,T_i=46.75,A_r=0.5,u_def=1,dehum=1 --scenario 2 --steps 40 --csv " + csv.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  std::stringstream text(read_file(csv));
+  std::string line;
+  std::getline(text, line);
+  EXPECT_EQ(
+      line,
+      "step,time_s,T_c,T_m,T_g,W_c,T_amb,RH_amb,I_sol,n_occ,v_car,v_i,T_i,A_r,u_def,dehum,reward,r_comfort,"
+      "r_energy,r_fog,Q_cs,Q_cl,Q_hh,COP_h,COP_c,P_hvac,P_def,E,T_e,comfort,fog_margin,fogged,fog_risk,range_rate");
+  const auto names = split(line);
+  auto col = [&](const std::vector<std::string>& row, const std::string& n) {
+    return std::stod(row[static_cast<std::size_t>(std::find(names.begin(), names.end(), n) - names.begin())]);
+  };
+  int rows = 0;
+  while (std::getline(text, line)) {
+    const auto row = split(line);
+    ASSERT_EQ(row.size(), names.size());
+    EXPECT_NEAR(col(row, "E"), col(row, "P_hvac") + 2.0 * col(row, "v_i") + col(row, "P_def"), 1e-9);
+    EXPECT_NEAR(col(row, "r_energy"), -col(row, "E") / 10000.0, 1e-12);
+    EXPECT_NEAR(col(row, "reward"), col(row, "r_comfort") + col(row, "r_energy") + col(row, "r_fog"), 1e-12);
+    EXPECT_EQ(col(row, "P_def"), col(row, "T_g") < 40 ? 2470.0 : 0.0);  // the start state's thermostat
+    EXPECT_GE(col(row, "v_car"), 0.0);
+    ++rows;
+  }
+  EXPECT_EQ(rows, 40);
 }
 
 }  // namespace
