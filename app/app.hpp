@@ -64,5 +64,6 @@ void add_compare_command(CLI::App& app, Context& ctx);   // cmd_compare.cpp
 void add_sweep_command(CLI::App& app, Context& ctx);     // cmd_sweep.cpp
 void add_bench_command(CLI::App& app, Context& ctx);     // cmd_bench.cpp
 void add_report_command(CLI::App& app, Context& ctx);    // cmd_report.cpp
+void add_fit_command(CLI::App& app, Context& ctx);       // cmd_fit.cpp
 
 }  // namespace mdp::app

@@ -23,9 +23,9 @@ int main(int argc, char** argv) {
   try {
     mdp::register_all_plugins(ctx.registry);
     using namespace mdp::app;
-    for (auto add :
-         {&add_validate_command, &add_list_command, &add_simulate_command, &add_evaluate_command, &add_train_command,
-          &add_tune_command, &add_compare_command, &add_sweep_command, &add_bench_command, &add_report_command})
+    for (auto add : {&add_validate_command, &add_list_command, &add_simulate_command, &add_evaluate_command,
+                     &add_train_command, &add_tune_command, &add_compare_command, &add_sweep_command,
+                     &add_bench_command, &add_report_command, &add_fit_command})
       add(app, ctx);
     // Only sweep and tune (--solver) know how to share their work between ranks; anything else
     // would run N times over the same files. (`mdp compare` under MPI: docs/mpi.md.)

@@ -1,4 +1,7 @@
-# mdp_optim: NLopt tuning of controller parameters (registered as the `nlopt-tune` solver) and successive
-# halving over a learning solver's settings (`mdp tune --solver`).
-mdp_add_module(NAME mdp_optim EXPORT_NAME optim SOURCES src/tune.cpp src/solver.cpp src/learner_tune.cpp
-  PUBLIC_DEPS mdp_core PRIVATE_DEPS NLopt::nlopt_cxx)
+# mdp_optim: NLopt tuning of controller parameters (registered as the `nlopt-tune` solver), successive
+# halving over a learning solver's settings (`mdp tune --solver`), and model calibration (`mdp fit`).
+if(NOT TARGET Eigen3::Eigen)
+  find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+endif()
+mdp_add_module(NAME mdp_optim EXPORT_NAME optim SOURCES src/tune.cpp src/solver.cpp src/learner_tune.cpp src/fit.cpp
+  PUBLIC_DEPS mdp_core PRIVATE_DEPS NLopt::nlopt_cxx Eigen3::Eigen)

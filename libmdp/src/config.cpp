@@ -631,6 +631,7 @@ std::filesystem::path ConfigNode::file(std::string_view key) const {
   const std::string name = string(key);
   if (name.empty()) fail_at(l, key, "expected a file name, got an empty string");
   std::filesystem::path p(name);
+  doc_->file_keys.push_back(segments_with(key));
   if (p.is_relative()) p = doc_->base_dir / p;
   std::error_code ec;
   if (!std::filesystem::is_regular_file(p, ec)) fail_at(l, key, fmt::format("file '{}' not found", p.string()));

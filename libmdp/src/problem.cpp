@@ -234,6 +234,10 @@ std::shared_ptr<const Problem> Problem::build(ConfigNode root, Registry& registr
   ctrls.finish();
   for (const auto& [k, n] : p->controller_nodes_) registry.make_controller(*p, n);
   p->read_solver(root, solver_type);
+  if (root.has("fit")) {
+    p->fit_ = read_fit_spec(root.child("fit"), p->state_, p->sensor_names_);
+    p->check_fit_keys();
+  }
   root.finish();
   p->root_ = root;
   p->solver_type_requested_ = solver_type;
@@ -324,6 +328,57 @@ void Problem::read_plant_variation_section(const ConfigNode& root) {
                                     v.where, v.key));
     v.nominal = *value;
   }
+}
+
+/// Each fitted key must be a number the problem read (its value, overrides applied).
+void Problem::check_fit_keys() const {
+  for (const auto& d : fit_->parameters) {
+    if (doc_->consumed.count(d.key) && resolved_number(*doc_, d.key)) continue;
+    std::vector<std::string> read;
+    for (const auto& k : doc_->consumed)
+      if (k.rfind("fit", 0) != 0 && resolved_number(*doc_, k)) read.push_back(k);
+    throw ConfigError(fmt::format("{}: fit.parameters.{}: the problem reads no number at '{}'{}", d.where, d.key, d.key,
+                                  did_you_mean(d.key, read)));
+  }
+}
+
+namespace {
+
+/// Without a transition's own replay: its step, for action-set values over dt (check_replayable).
+class StepReplay final : public Replay {
+ public:
+  StepReplay(const Transition& t, std::size_t info) : t_(t), info_(info) {}
+  void advance(std::span<const double> x, std::span<const double> inputs, double, std::span<double> x_next) override {
+    t_.step(x, inputs, x_next, info_, rng_);
+  }
+
+ private:
+  const Transition& t_;
+  std::vector<double> info_;
+  Rng rng_{0};
+};
+
+}  // namespace
+
+std::unique_ptr<Replay> Problem::make_replay() const { return make_replay(*transition_); }
+
+std::unique_ptr<Replay> Problem::make_replay(const Transition& transition) const {
+  if (auto r = transition.make_replay()) return r;
+  return std::make_unique<StepReplay>(transition, info_names_.size());
+}
+
+std::unique_ptr<Transition> Problem::make_transition(const std::vector<Override>& overrides) const {
+  auto root = root_->detached();
+  auto& mine = root.shared_document()->overrides;
+  for (const auto& o : overrides) {
+    auto same = std::find_if(mine.begin(), mine.end(), [&](const Override& m) { return m.path == o.path; });
+    if (same != mine.end())
+      *same = o;
+    else
+      mine.push_back(o);
+  }
+  BuildContext ctx{state_, actions_, dt_, {}, nullptr};
+  return registry_->make_transition(ctx, root.child("transition"));
 }
 
 std::shared_ptr<const Problem> Problem::with_overrides(const std::vector<Override>& overrides) const {

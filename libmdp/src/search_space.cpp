@@ -20,7 +20,9 @@ void read_range(const ConfigNode& node, const std::string& key, const std::vecto
     node.fail(key, fmt::format("no whole number in [{}, {}]", d.min, d.max));
 }
 
-SearchDim read_dim(const ConfigNode& node, const std::string& key) {
+}  // namespace
+
+SearchDim read_search_dim(const ConfigNode& node, const std::string& key) {
   SearchDim d;
   d.key = key;
   d.where = node.where(key);
@@ -43,6 +45,8 @@ SearchDim read_dim(const ConfigNode& node, const std::string& key) {
   return d;
 }
 
+namespace {
+
 std::string value_text(const SearchDim& d, Rng& rng) {
   using S = SearchDim::Scale;
   if (d.scale == S::choice) return d.choices[rng.below(d.choices.size())];
@@ -64,7 +68,7 @@ std::string value_text(const SearchDim& d, Rng& rng) {
 
 std::vector<SearchDim> read_search_space(const ConfigNode& node) {
   std::vector<SearchDim> dims;
-  for (const auto& k : node.keys()) dims.push_back(read_dim(node, k));
+  for (const auto& k : node.keys()) dims.push_back(read_search_dim(node, k));
   return dims;
 }
 

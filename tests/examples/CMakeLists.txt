@@ -1,7 +1,7 @@
 # Every example works after the README's build, as a new user would run it (the `mdp` binary).
-add_executable(test_examples test_examples.cpp)
+add_executable(test_examples test_examples.cpp test_calibration.cpp)
 target_include_directories(test_examples PRIVATE ${PROJECT_SOURCE_DIR}/tests/app)
-target_link_libraries(test_examples PRIVATE GTest::gtest_main fmt::fmt)
+target_link_libraries(test_examples PRIVATE GTest::gtest_main fmt::fmt nlohmann_json::nlohmann_json)
 add_dependencies(test_examples mdp)
 if(TARGET mdp_fan_noise)
   add_dependencies(test_examples mdp_fan_noise)

@@ -52,7 +52,10 @@ struct ConfigDocument {
   YAML::Node resolved = YAML::Node(YAML::NodeType::Map);  ///< every value used
   std::set<std::string> consumed;                         ///< full paths read
   std::set<std::string> list_paths;                       ///< paths read as lists (their elements resolve as sequences)
-  bool frozen = false;                                    ///< no more recording: writes throw
+  /// Where values read as file names sit in `resolved` (by segment), so a copy of the file written
+  /// elsewhere can make them absolute (`mdp fit`'s fitted problem).
+  std::vector<std::vector<std::string>> file_keys;
+  bool frozen = false;  ///< no more recording: writes throw
   /// Throws mdp::Error naming `what` when frozen.
   void check_writable(std::string_view what) const;
 };

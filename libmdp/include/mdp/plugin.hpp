@@ -20,6 +20,19 @@ namespace mdp {
 class Problem;
 struct EvalSummary;
 
+/// Drives a transition through a logged run (`mdp fit`): inputs held over intervals of any length,
+/// with values that need not be in the action set (a logger records what the car did, not what a
+/// controller of this problem would choose). Stateful (it may cache a discretisation per distinct
+/// input and interval): one per thread, built by Transition::make_replay.
+class Replay {
+ public:
+  virtual ~Replay() = default;
+  /// x_next = the state `duration` s after x with the action values `inputs` held (one per action
+  /// dimension, within its bounds). x_next may not alias x.
+  virtual void advance(std::span<const double> x, std::span<const double> inputs, double duration,
+                       std::span<double> x_next) = 0;
+};
+
 /// The model: x' = T(x, a). Immutable; any randomness comes from the generator passed in.
 class Transition {
  public:
@@ -39,6 +52,9 @@ class Transition {
   }
   /// Terminal states end the episode (learning does not bootstrap from them).
   virtual bool is_terminal(std::span<const double> /*x*/) const { return false; }
+  /// A replay of held inputs of any value and duration; nullptr (the default): this transition
+  /// steps action-set values over dt only, and Problem::make_replay falls back to step().
+  virtual std::unique_ptr<Replay> make_replay() const { return nullptr; }
 };
 
 /// r(x, a, x'), with its named terms (which sum to the reward) and extra per-step values.

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "mdp/config.hpp"
+#include "mdp/fit_spec.hpp"
 #include "mdp/planning_step.hpp"
 #include "mdp/plant_variation.hpp"
 #include "mdp/plugin.hpp"
@@ -103,6 +104,7 @@ class Problem {
   std::size_t initial_action_index() const { return initial_action_index_; }
   std::vector<std::string> sensor_names() const;
   std::optional<std::size_t> find_sensor(std::string_view name) const;
+  const Sensor& sensor(std::size_t i) const { return *sensors_[i]; }
   const std::vector<std::string>& info_names() const { return info_names_; }
   const std::vector<std::string>& reward_info_names() const { return reward_info_names_; }
   const std::vector<std::string>& term_names() const { return term_names_; }  ///< incl. out_of_bounds
@@ -152,6 +154,18 @@ class Problem {
   /// perturbed plant, a tuned variant. Nothing is written into this problem; safe from one thread
   /// at a time (building may load the file's plugin libraries into the registry).
   std::shared_ptr<const Problem> with_overrides(const std::vector<Override>& overrides) const;
+  /// `fit:`: what `mdp fit` estimates from logged runs (nullptr: no such section).
+  const FitSpec* fit() const { return fit_ ? &*fit_ : nullptr; }
+  /// Replays logged inputs through the transition (run_log.hpp): the transition's own Replay, or
+  /// one that steps action-set values over dt (check_replayable says which logs it takes). The
+  /// problem must outlive it.
+  std::unique_ptr<Replay> make_replay() const;
+  /// The same for another transition of this problem's spaces (one of make_transition's).
+  std::unique_ptr<Replay> make_replay(const Transition& transition) const;
+  /// A transition built from the file's section with `overrides` (full paths, `transition.*`):
+  /// a perturbed model without rebuilding the rest of the problem (`mdp fit`'s search). Nothing is
+  /// recorded into this problem; safe from one thread at a time, as with_overrides.
+  std::unique_ptr<Transition> make_transition(const std::vector<Override>& overrides) const;
   /// What reports of this problem show (the `report:` section, or defaults).
   const ReportSpec& report() const { return report_; }
 
@@ -219,6 +233,8 @@ class Problem {
   void check_search_keys() const;
   void read_plant_variation_section(const ConfigNode& root);
   std::vector<PlantVariation> plant_variation_;
+  std::optional<FitSpec> fit_;
+  void check_fit_keys() const;
   std::uint64_t test_seed_ = 1001;
   std::optional<ConfigNode> root_;     ///< the document's root, for with_overrides
   std::string solver_type_requested_;  ///< load()'s solver_type, for with_overrides

@@ -32,6 +32,8 @@ using SearchPoint = std::vector<std::pair<std::string, std::string>>;
 /// Reads the map `node` (strict: FILE:LINE:COL errors for min >= max, a log range through or
 /// below 0, an empty choice list, unknown keys of an entry).
 std::vector<SearchDim> read_search_space(const ConfigNode& node);
+/// One entry `key` of such a map.
+SearchDim read_search_dim(const ConfigNode& node, const std::string& key);
 
 /// A point drawn uniformly (log-uniformly for log dimensions) from `dims`.
 SearchPoint sample_point(const std::vector<SearchDim>& dims, Rng& rng);

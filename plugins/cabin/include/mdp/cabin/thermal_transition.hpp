@@ -56,6 +56,9 @@ class ThermalNetworkTransition final : public Transition,
   void successor_box(std::span<const double> lo, std::span<const double> hi, std::span<double> next_lo,
                      std::span<double> next_hi) const override;
   bool may_terminate_in(std::span<const double>, std::span<const double>) const override { return false; }
+  /// Logged runs: the exact (ZOH) step for any held flows and interval, whichever integrator the
+  /// problem steps with (thermal_replay.cpp).
+  std::unique_ptr<Replay> make_replay() const override;
 
   const models::ThermalNetwork& network() const noexcept { return stepper_.network(); }
   const models::ZohStepper& stepper() const noexcept { return stepper_; }
