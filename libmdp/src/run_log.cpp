@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "mdp/io.hpp"
 #include "mdp/problem.hpp"
@@ -183,6 +184,11 @@ RunLog read_run_log(const std::filesystem::path& file, const Problem& problem) {
 }
 
 void check_replayable(const Problem& problem, const RunLog& log) {
+  // Exogenous signals would have to come from the log's own columns: not replayed yet (issue 26
+  // landed them after this reader), so refuse rather than replay without them.
+  if (!problem.signals().empty())
+    throw Error(fmt::format("{}: the problem declares exogenous signals ({}), which logged runs cannot drive yet",
+                            log.where(log.rows()), fmt::join(problem.signals().names(), ", ")));
   if (problem.transition().make_replay()) return;
   for (std::size_t r = 0; r < log.rows(); ++r) {
     if (!problem.actions().find(log.inputs_at(r)))
