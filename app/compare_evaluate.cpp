@@ -15,15 +15,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
-/// The family of a controller name: the law without the sensor it names last ("bang-bang-avg" ->
-/// "bang-bang" where `avg` is a sensor of the problem; "full-throttle" stays itself).
-std::string family_of(const Problem& p, const std::string& name) {
-  const auto base = name.substr(0, name.find('@'));
-  const auto dash = base.rfind('-');
-  if (dash == std::string::npos || !p.find_sensor(base.substr(dash + 1))) return base;
-  return base.substr(0, dash);
-}
-
 /// Per-scenario mean over several evaluations of the same scenarios (a learner's mean row).
 EvalSummary mean_over(const std::vector<EvalSummary>& runs, const std::string& name) {
   EvalSummary s;
@@ -76,13 +67,13 @@ struct RowEvaluator {
   const PlantEntry& plant;
 
   /// A controller spec (NAME, NAME@FILE, policy:FILE) built on `p` (the nominal model: what the
-  /// controller knows), on the test scenarios; timed, and per decision for an mpc controller.
+  /// controller knows), on the test scenarios; timed, and per decision for a model-predictive one.
   EvalSummary run(const Problem& p, const std::string& spec, const std::string& name, RowInfo& info) const {
     const auto t0 = Clock::now();
     auto c = make_controller(p, spec);
     const auto base = spec.substr(0, spec.find('@'));
     std::shared_ptr<TimedController::Totals> totals;
-    if (spec.rfind("policy:", 0) != 0 && p.controller_type(base) == "mpc") {
+    if (spec.rfind("policy:", 0) != 0 && p.controller_traits(base).model_predictive) {
       totals = std::make_shared<TimedController::Totals>();
       c.controller = std::make_unique<TimedController>(std::move(c.controller), totals);
     }
@@ -150,7 +141,7 @@ CompareResults evaluate_rows(const ComparePlan& plan, const RunOutputs& run, con
   }
   ev.add_oracle(run, out);
   const auto add = [&](const std::string& spec, const std::string& name, RowKind kind, const std::string& family) {
-    RowInfo info{kind, family_of(P, family), {}, 0, 0};
+    RowInfo info{kind, P.controller_family(family), {}, 0, 0};
     auto s = ev.run(P, spec, name, info);
     out.add(std::move(s), info);
   };

@@ -27,9 +27,14 @@ std::vector<std::string> followed_rows(const ComparePlan& plan, const CompareRes
     const auto* r = f.tuned ? f.tuned : f.untuned;
     if (r) rows.push_back(r->controller);
   }
-  for (std::size_t i = 0; i < nominal.rows.size(); ++i)  // an mpc row and its tuning, both
-    if (nominal.info[i].family == "mpc" &&
-        std::find(rows.begin(), rows.end(), nominal.rows[i].controller) == rows.end())
+  const auto model_predictive = [&](std::size_t i) {
+    const auto kind = nominal.info[i].kind;
+    if (kind != RowKind::controller && kind != RowKind::tuned && kind != RowKind::parity) return false;
+    const auto& name = nominal.rows[i].controller;
+    return plan.problem->controller_traits(name.substr(0, name.find('@'))).model_predictive;
+  };
+  for (std::size_t i = 0; i < nominal.rows.size(); ++i)  // a model-predictive row and its tuning, both
+    if (model_predictive(i) && std::find(rows.begin(), rows.end(), nominal.rows[i].controller) == rows.end())
       rows.push_back(nominal.rows[i].controller);
   return rows;
 }

@@ -239,7 +239,7 @@ void quick_mpc_sets(Context& ctx, ComparePlan& plan) {
   bool changed = false;
   for (const auto& n : plan.problem->controller_names()) {
     const auto key = fmt::format("controllers.{}.block", n);
-    if (plan.problem->controller_type(n) != "mpc" || has_set(plan.sets, key)) continue;
+    if (!plan.problem->controller_traits(n).model_predictive || has_set(plan.sets, key)) continue;
     const auto params = plan.problem->make_named_controller(n)->parameters();
     const auto h = params.find("horizon");
     if (!h) continue;
@@ -289,13 +289,13 @@ void plan_controllers(ComparePlan& plan) {
   const auto& P = *plan.problem;
   const auto& o = plan.options;
   for (const auto& n : P.controller_names())
-    if (plan.mpc || P.controller_type(n) != "mpc") plan.controllers.push_back(n);
+    if (plan.mpc || !P.controller_traits(n).model_predictive) plan.controllers.push_back(n);
   if (!o.tune) return;
   const auto grid = plan.mpc ? mpc_grid(o) : std::vector<optim::GridPoint>{};
   for (const auto& n : plan.controllers)
     if (!P.make_named_controller(n)->parameters().empty()) {  // (nothing to tune otherwise)
       plan.tunings.push_back({n, o.out / "tuned" / (n + ".yaml"), o.out / "tuned" / (n + ".cost.json"), {}});
-      if (P.controller_type(n) == "mpc") plan.tunings.back().grid = grid;
+      if (P.controller_traits(n).model_predictive) plan.tunings.back().grid = grid;
     }
   std::sort(plan.tunings.begin(), plan.tunings.end(),  // the @tuned rows in name order, as they always were
             [](const TuneEntry& a, const TuneEntry& b) { return a.controller < b.controller; });

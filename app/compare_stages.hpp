@@ -154,7 +154,7 @@ RunOutputs run_plan(Context& ctx, const ComparePlan& plan);
 
 struct RowInfo {
   RowKind kind = RowKind::controller;
-  std::string family;       ///< controllers: the law without its sensor (bang-bang-air -> bang-bang)
+  std::string family;       ///< controllers: Problem::controller_family (bang-bang-air -> bang-bang)
   std::string source;       ///< imported: the results file it came from
   double eval_seconds = 0;  ///< wall time of its evaluation (controllers with their own costs, e.g. MPC)
   /// Model-predictive rows: the controller's own compute time per decision (CPU-thread seconds

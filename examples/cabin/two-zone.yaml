@@ -69,6 +69,8 @@ sensors:
   air_front: {type: state, variable: T_f}
   air_rear: {type: state, variable: T_r}
   avg: {type: mean, variables: [T_f, T_r, T_m]}
+  avg_front: {type: mean, variables: [T_f, T_m]}
+  avg_rear: {type: mean, variables: [T_r, T_m]}
   et_front: {type: equivalent-temperature, air: T_f, radiant: T_m, flow: v_f}
   et_rear: {type: equivalent-temperature, air: T_r, radiant: T_m, flow: v_r}
 
@@ -84,10 +86,162 @@ metrics:
   final_T_e_front: {type: final, signal: T_e_front, unit: degC}
   final_T_e_rear: {type: final, signal: T_e_rear, unit: degC}
 
-# controllers: (hand-coded controllers: added by the controllers engineer)
-# solver: (the learning solver: added by the RL engineer)
+# Hand-coded baselines: each of the paper's four laws with each of its three sensors, one law per
+# zone (the zone's own sensor, flow, vent and air temperature; docs/controllers.md "Zoned"), so each
+# drives both v_f and v_r. Both zones' flap rules choose A_r; the shared flap takes the smaller
+# choice (fresh air when either zone's mixing balance asks for it). The parameters are the union
+# of the zones' (front.target, rear.target, ...): compare tunes them together. `family:` groups
+# each law's three rows in compare's tables.
+controllers:
+  bang-bang-air:
+    type: zoned
+    family: bang-bang
+    zones:
+      front:
+        type: bang-bang
+        sensor: air_front
+        actions: &front_actions {flow: v_f, vent: T_f_vent, recirculation: A_r}
+        state: &front_state {cabin: T_f}
+      rear:
+        type: bang-bang
+        sensor: air_rear
+        actions: &rear_actions {flow: v_r, vent: T_r_vent, recirculation: A_r}
+        state: &rear_state {cabin: T_r}
+    shared: {A_r: min}
+  bang-bang-avg:
+    type: zoned
+    family: bang-bang
+    zones:
+      front: {type: bang-bang, sensor: avg_front, actions: *front_actions, state: *front_state}
+      rear: {type: bang-bang, sensor: avg_rear, actions: *rear_actions, state: *rear_state}
+    shared: {A_r: min}
+  bang-bang-et:
+    type: zoned
+    family: bang-bang
+    zones:
+      front: {type: bang-bang, sensor: et_front, actions: *front_actions, state: *front_state}
+      rear: {type: bang-bang, sensor: et_rear, actions: *rear_actions, state: *rear_state}
+    shared: {A_r: min}
+  proportional-air:
+    type: zoned
+    family: proportional
+    zones:
+      front: {type: proportional, sensor: air_front, actions: *front_actions, state: *front_state}
+      rear: {type: proportional, sensor: air_rear, actions: *rear_actions, state: *rear_state}
+    shared: {A_r: min}
+  proportional-avg:
+    type: zoned
+    family: proportional
+    zones:
+      front: {type: proportional, sensor: avg_front, actions: *front_actions, state: *front_state}
+      rear: {type: proportional, sensor: avg_rear, actions: *rear_actions, state: *rear_state}
+    shared: {A_r: min}
+  proportional-et:
+    type: zoned
+    family: proportional
+    zones:
+      front: {type: proportional, sensor: et_front, actions: *front_actions, state: *front_state}
+      rear: {type: proportional, sensor: et_rear, actions: *rear_actions, state: *rear_state}
+    shared: {A_r: min}
+  commercial-air:
+    type: zoned
+    family: commercial
+    zones:
+      front: {type: commercial, sensor: air_front, actions: *front_actions, state: *front_state}
+      rear: {type: commercial, sensor: air_rear, actions: *rear_actions, state: *rear_state}
+    shared: {A_r: min}
+  commercial-avg:
+    type: zoned
+    family: commercial
+    zones:
+      front: {type: commercial, sensor: avg_front, actions: *front_actions, state: *front_state}
+      rear: {type: commercial, sensor: avg_rear, actions: *rear_actions, state: *rear_state}
+    shared: {A_r: min}
+  commercial-et:
+    type: zoned
+    family: commercial
+    zones:
+      front: {type: commercial, sensor: et_front, actions: *front_actions, state: *front_state}
+      rear: {type: commercial, sensor: et_rear, actions: *rear_actions, state: *rear_state}
+    shared: {A_r: min}
+  fuzzy-air:
+    type: zoned
+    family: fuzzy
+    zones:
+      front: {type: fuzzy, sensor: air_front, actions: *front_actions, state: *front_state, rules: fuzzy.fll}
+      rear: {type: fuzzy, sensor: air_rear, actions: *rear_actions, state: *rear_state, rules: fuzzy.fll}
+    shared: {A_r: min}
+  fuzzy-avg:
+    type: zoned
+    family: fuzzy
+    zones:
+      front: {type: fuzzy, sensor: avg_front, actions: *front_actions, state: *front_state, rules: fuzzy.fll}
+      rear: {type: fuzzy, sensor: avg_rear, actions: *rear_actions, state: *rear_state, rules: fuzzy.fll}
+    shared: {A_r: min}
+  fuzzy-et:
+    type: zoned
+    family: fuzzy
+    zones:
+      front: {type: fuzzy, sensor: et_front, actions: *front_actions, state: *front_state, rules: fuzzy.fll}
+      rear: {type: fuzzy, sensor: et_rear, actions: *rear_actions, state: *rear_state, rules: fuzzy.fll}
+    shared: {A_r: min}
 
-# What `mdp compare` reports (it needs a `solver:` section too): the paper's columns, the
+# The learner: the paper's Sarsa(lambda) settings with tiles for two zones: one group per zone over
+# its air, the mass, the ambient and the actions it feels (its flow and vent, the flap), and a
+# coarse joint group over both zones' air and every action. 20,000 episodes (not tuned to this
+# cabin; `mdp compare --quick` caps them at 3000). The search space of the learner's tuning
+# (rows rl@tuned, docs/tuning.md) is below.
+solver:
+  type: sarsa-lambda
+  episodes: 20000
+  alpha: 0.01
+  alpha_per_tiling: false
+  gamma: 0.99
+  lambda: 0.98
+  epsilon: 0.16
+  epsilon_until: 0.95
+  epsilon_after: 0
+  traces: replacing
+  eval_every: 1000
+  tune:
+    alpha: {range: [0.002, 0.05], scale: log}
+    lambda: [0.6, 0.99]
+    epsilon: {range: [0.01, 0.25], scale: log}
+    epsilon_until: [0.5, 0.95]
+  tiles:
+    - name: front
+      tilings: 10
+      offsets: asymmetric
+      variables:
+        T_f: {min: 0, max: 50, intervals: 26}
+        T_m: {min: 10, max: 40, intervals: 7}
+        T_amb: {min: 0, max: 40, intervals: 7}
+        v_f: {min: 1, max: 50, intervals: 1}
+        T_f_vent: {min: 7, max: 60, intervals: 2}
+        A_r: {min: 0, max: 1, intervals: 1}
+    - name: rear
+      tilings: 10
+      offsets: asymmetric
+      variables:
+        T_r: {min: 0, max: 50, intervals: 26}
+        T_m: {min: 10, max: 40, intervals: 7}
+        T_amb: {min: 0, max: 40, intervals: 7}
+        v_r: {min: 1, max: 50, intervals: 1}
+        T_r_vent: {min: 7, max: 60, intervals: 2}
+        A_r: {min: 0, max: 1, intervals: 1}
+    - name: joint
+      tilings: 10
+      offsets: asymmetric
+      variables:
+        T_f: {min: 0, max: 50, intervals: 13}
+        T_r: {min: 0, max: 50, intervals: 13}
+        v_f: {min: 1, max: 50, intervals: 1}
+        T_f_vent: {min: 7, max: 60, intervals: 2}
+        v_r: {min: 1, max: 50, intervals: 1}
+        T_r_vent: {min: 7, max: 60, intervals: 2}
+        A_r: {min: 0, max: 1, intervals: 1}
+
+# What `mdp compare` reports: the paper's columns, the
 # learning-curve panels and the front zone's equivalent temperature in a cool-down.
 report:
   table:

@@ -440,6 +440,16 @@ std::string Problem::controller_type(const std::string& name) const {
       fmt::format("unknown controller '{}' (this problem declares: {})", name, fmt::join(controller_names(), ", ")));
 }
 
+std::string Problem::controller_family(const std::string& name) const {
+  for (const auto& [k, n] : controller_nodes_)
+    if (k == name) {
+      if (auto f = n.peek("family")) return *f;
+      return n.peek("sensor") ? n.peek("type").value_or(k) : k;
+    }
+  throw Error(
+      fmt::format("unknown controller '{}' (this problem declares: {})", name, fmt::join(controller_names(), ", ")));
+}
+
 std::unique_ptr<Solver> Problem::make_solver() const {
   if (!solver_node_) throw Error(fmt::format("{}: the problem has no 'solver' section", doc_->file));
   return registry_->make_solver(*this, solver_node_->detached());

@@ -52,8 +52,14 @@ void Registry::add_sensor(const std::string& n, std::string d, ModelFactory<Sens
 void Registry::add_start(const std::string& n, std::string d, ModelFactory<StartDistribution> f) {
   add(starts_, "start distribution", n, std::move(d), std::move(f));
 }
-void Registry::add_controller(const std::string& n, std::string d, ProblemFactory<Controller> f) {
+void Registry::add_controller(const std::string& n, std::string d, ProblemFactory<Controller> f,
+                              ControllerTraits traits) {
   add(controllers_, "controller", n, std::move(d), std::move(f));
+  controller_traits_[n] = traits;
+}
+ControllerTraits Registry::controller_traits(const std::string& type) const {
+  const auto it = controller_traits_.find(type);
+  return it == controller_traits_.end() ? ControllerTraits{} : it->second;
 }
 void Registry::add_solver(const std::string& n, std::string d, ProblemFactory<Solver> f) {
   add(solvers_, "solver", n, std::move(d), std::move(f));
@@ -75,6 +81,8 @@ std::unique_ptr<StartDistribution> Registry::make_start(const BuildContext& c, c
   return build(starts_, "start distribution", n, c);
 }
 std::unique_ptr<Controller> Registry::make_controller(const Problem& p, const ConfigNode& n) const {
+  if (n.has("family"))
+    (void)n.string("family");  // what reports group it with: the problem's (Problem::controller_family)
   return build(controllers_, "controller", n, p);
 }
 

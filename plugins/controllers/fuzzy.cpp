@@ -8,8 +8,9 @@
 namespace mdp::controllers {
 namespace {
 
-class Fuzzy final : public Controller {
+class Fuzzy final : public Controller, public BoundLaw {
  public:
+  Bindings bindings() const override { return io_.bindings(); }
   Fuzzy(const Problem& p, const ConfigNode& node)
       : io_(p, node, {StateRole::mass}), engine_(node.file("rules"), read_names(node)) {
     const auto s = engine_.shape();

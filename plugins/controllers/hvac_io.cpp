@@ -60,8 +60,12 @@ HvacIo::HvacIo(const Problem& p, const ConfigNode& node, std::vector<StateRole> 
               fmt::format("'{}' is not a state variable (state: {}){}", name, fmt::join(p.state_space().names(), ", "),
                           r < 2 ? "; the min-power recirculation rule needs the cabin and ambient temperatures" : ""));
     state_[r] = i.value_or(0);
+    if (needed && std::find(bindings_.state.begin(), bindings_.state.end(), name) == bindings_.state.end())
+      bindings_.state.push_back(name);
   }
   sn.finish();
+  bindings_.sensors = {sensor_name_};
+  bindings_.drives = {A.dim(flow_dim_).name, A.dim(vent_dim_).name, A.dim(flap_dim_).name};
 
   // Extra action dimensions (none in the paper) stay at the initial action's value.
   components_.assign(A.dim_count(), 0);

@@ -134,6 +134,13 @@ class Problem {
   std::unique_ptr<Controller> make_named_controller(const std::string& name) const;
   /// The `type:` of a named controller (throws for an unknown name).
   std::string controller_type(const std::string& name) const;
+  /// The family reports group a named controller with: its `family:` key; else, for a law that
+  /// names a `sensor:`, its type (bang-bang-air and bang-bang-et are both "bang-bang"); else its name.
+  std::string controller_family(const std::string& name) const;
+  /// What a named controller's type declares (Registry::controller_traits).
+  ControllerTraits controller_traits(const std::string& name) const {
+    return registry_->controller_traits(controller_type(name));
+  }
   /// A new controller / solver built from a private copy of its section (ConfigNode::detached):
   /// safe from any thread; nothing is recorded into the problem.
   /// The solver of the file's section (or of the type given to load()).

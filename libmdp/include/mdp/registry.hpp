@@ -41,6 +41,13 @@ template <class T>
 using ProblemFactory = std::function<std::unique_ptr<T>(const Problem&, const ConfigNode&)>;
 using PolicyLoader = std::function<std::unique_ptr<Controller>(const Problem&, const std::filesystem::path&)>;
 
+/// What a controller type declares about itself, for front ends that treat some kinds apart.
+struct ControllerTraits {
+  /// It plans on the problem's own model each step (an MPC): compare makes it a row only on request
+  /// (--mpc, --mismatch), times its decisions and tunes its planning grid.
+  bool model_predictive = false;
+};
+
 template <class F>
 struct Entry {
   std::string description;
@@ -53,7 +60,8 @@ class Registry {
   void add_reward(const std::string& name, std::string description, ModelFactory<Reward> f);
   void add_sensor(const std::string& name, std::string description, ModelFactory<Sensor> f);
   void add_start(const std::string& name, std::string description, ModelFactory<StartDistribution> f);
-  void add_controller(const std::string& name, std::string description, ProblemFactory<Controller> f);
+  void add_controller(const std::string& name, std::string description, ProblemFactory<Controller> f,
+                      ControllerTraits traits = {});
   void add_solver(const std::string& name, std::string description, ProblemFactory<Solver> f);
   /// `magic` is the first bytes of the policy file format this loader reads.
   void add_policy_loader(const std::string& magic, std::string description, PolicyLoader f);
@@ -69,6 +77,8 @@ class Registry {
   std::unique_ptr<Solver> make_solver(const Problem& p, const ConfigNode& node) const;
   std::unique_ptr<Controller> load_policy(const Problem& p, const std::filesystem::path& file) const;
   bool has_solver(const std::string& name) const { return solvers_.count(name) > 0; }
+  /// The traits a controller type was registered with (default traits for an unknown type).
+  ControllerTraits controller_traits(const std::string& type) const;
 
   /// dlopen()s a plugin library and calls its `extern "C" void mdp_register_plugins(mdp::Registry&)`.
   /// Idempotent: a library already loaded into this registry (by any path to the same file) is
@@ -88,6 +98,7 @@ class Registry {
   std::map<std::string, Entry<ModelFactory<Sensor>>> sensors_;
   std::map<std::string, Entry<ModelFactory<StartDistribution>>> starts_;
   std::map<std::string, Entry<ProblemFactory<Controller>>> controllers_;
+  std::map<std::string, ControllerTraits> controller_traits_;
   std::map<std::string, Entry<ProblemFactory<Solver>>> solvers_;
   std::map<std::string, Entry<PolicyLoader>> policy_loaders_;
 };

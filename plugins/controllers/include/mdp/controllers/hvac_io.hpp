@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "mdp/config.hpp"
+#include "mdp/controllers/bound_law.hpp"
 #include "mdp/plugin.hpp"
 #include "mdp/problem.hpp"
 
@@ -21,9 +22,10 @@ enum class StateRole { cabin, ambient, mass };
 
 class HvacIo {
  public:
-  /// Reads `sensor`, `actions: {flow, vent, recirculation}`, `state: {cabin, ambient, mass}` and
-  /// `recirculation`. `needs` lists the state roles this controller reads (besides those the
-  /// recirculation rule needs); a role whose variable is missing is an error on its key.
+  /// Reads the bindings `sensor`, `actions: {flow, vent, recirculation}` (defaults v_i, T_i, A_r),
+  /// `state: {cabin, ambient, mass}` (defaults T_c, T_amb, T_m) and the flap rule `recirculation`. `needs` lists the
+  /// state roles this controller reads (besides those the recirculation rule needs); a role whose variable is missing
+  /// is an error on its key.
   HvacIo(const Problem& p, const ConfigNode& node, std::vector<StateRole> needs);
 
   double sensor(const Observation& o) const { return o.sensors[sensor_]; }
@@ -39,6 +41,8 @@ class HvacIo {
   double vent_min() const { return vent_min_; }
   double vent_max() const { return vent_max_; }
   const std::string& sensor_name() const { return sensor_name_; }
+  /// The sensor, the state variables the law and its flap rule read, and the three dimensions it drives.
+  const Bindings& bindings() const { return bindings_; }
 
  private:
   const ActionSet* actions_ = nullptr;
@@ -50,6 +54,7 @@ class HvacIo {
   std::size_t fixed_flap_ = 0;           ///< component for fresh/half/full
   std::vector<std::size_t> components_;  ///< scratch, one per action dimension
   double flow_min_ = 0, flow_max_ = 0, vent_min_ = 0, vent_max_ = 0;
+  Bindings bindings_;
 };
 
 }  // namespace mdp::controllers

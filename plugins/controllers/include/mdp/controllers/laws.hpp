@@ -9,8 +9,9 @@
 namespace mdp::controllers {
 
 /// Shared plumbing: inputs/outputs and the parameter set (read by index on the hot path).
-class HvacController : public Controller {
+class HvacController : public Controller, public BoundLaw {
  public:
+  Bindings bindings() const override { return io_.bindings(); }
   ParameterSet parameters() const override { return params_; }
   void set_parameters(std::span<const double> v) override { params_.assign(v); }
 
