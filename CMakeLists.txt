@@ -69,6 +69,7 @@ add_subdirectory(libmdp)
 add_subdirectory(models)
 add_subdirectory(plugins)
 add_subdirectory(optim)
+add_subdirectory(runs)           # mdp_runs: what the front ends share (train_to_dir, report writers)
 add_subdirectory(app)
 if(MDP_BUILD_EXAMPLES)
   # examples/cabin/fan-noise.yaml loads build/libmdp_fan_noise.so: every example works after `make build`.

@@ -1,5 +1,5 @@
 // mdp train: trains a policy with the problem's solver into an output folder (see
-// mdp/rl/train.hpp). Ctrl-C writes a checkpoint at the next episode boundary and exits.
+// mdp/runs/train.hpp). Ctrl-C writes a checkpoint at the next episode boundary and exits.
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
@@ -10,7 +10,7 @@
 #include "app.hpp"
 #include "mdp/optim/learner_tune.hpp"
 #include "mdp/progress.hpp"
-#include "mdp/rl/train.hpp"
+#include "mdp/runs/train.hpp"
 
 namespace mdp::app {
 namespace {
@@ -76,7 +76,7 @@ void add_train_command(CLI::App& app, Context& ctx) {
     if (o->episodes > 0) popts.sets.push_back(fmt::format("solver.episodes={}", o->episodes));
     auto p = load_problem(ctx, popts, o->solver);  // builds the solver once: bad solver keys fail here
 
-    rl::TrainOptions t;
+    runs::TrainOptions t;
     t.solver = o->solver;
     t.seed = o->seed;
     t.eval_every = o->eval_every;
@@ -94,7 +94,7 @@ void add_train_command(CLI::App& app, Context& ctx) {
     check_overrides(*p);
     std::signal(SIGINT, on_interrupt);
     std::signal(SIGTERM, on_interrupt);
-    auto result = rl::train_to_dir(*p, out, t);
+    auto result = runs::train_to_dir(*p, out, t);
     std::signal(SIGINT, SIG_DFL);
     std::signal(SIGTERM, SIG_DFL);
     if (bar) bar->finish(last_status);

@@ -301,6 +301,38 @@ void plan_controllers(ComparePlan& plan) {
             [](const TuneEntry& a, const TuneEntry& b) { return a.controller < b.controller; });
 }
 
+/// The DP oracle on every moving variable (26 points each with --quick, else 51), unless its grid
+/// times the actions is past what a compare should spend on a reference: then a stated reason.
+void plan_oracle(ComparePlan& plan) {
+  const auto& P = *plan.problem;
+  const auto& o = plan.options;
+  if (!o.optimal) return;
+  if (!P.registry().has_solver("dynamic-programming")) {
+    plan.no_oracle = "no dynamic-programming solver is registered";
+    return;
+  }
+  dp::DpOptions d;
+  const int points = o.quick ? 26 : 51;
+  double cells = static_cast<double>(P.actions().size());
+  std::vector<std::string> axes;
+  for (const auto& v : moving_variables(P)) {
+    d.grid.push_back({v, points});
+    cells *= static_cast<double>(points);
+    axes.push_back(fmt::format("{}×{}", v, points));
+  }
+  const double budget = o.quick ? 2e5 : 2e6;  // the paper cabin's: 4.1e4 quick, 1.6e5 full
+  if (cells > budget) {
+    plan.no_oracle = fmt::format(
+        "the dynamic-programming oracle's grid ({}, × {} actions = {:.3g} point-actions per stage) is past compare's "
+        "budget for a reference ({:.0e}{})",
+        fmt::join(axes, " × "), P.actions().size(), cells, budget, o.quick ? " with --quick" : "");
+    fmt::print(stderr, "compare: no optimal row: {}\n", plan.no_oracle);
+    return;
+  }
+  d.hold = 10;
+  plan.oracle = d;
+}
+
 }  // namespace
 
 std::shared_ptr<const Problem> load_tuned_learner(Context& ctx, const ComparePlan& plan) {
@@ -368,12 +400,7 @@ ComparePlan make_plan(Context& ctx, const CompareOptions& o) {
   plan_controllers(plan);
   plan_plants(plan);
   plan_randomised_learner(ctx, plan);
-  if (o.optimal && P.registry().has_solver("dynamic-programming")) {
-    dp::DpOptions d;
-    for (const auto& v : moving_variables(P)) d.grid.push_back({v, o.quick ? 26 : 51});
-    d.hold = 10;
-    plan.oracle = d;
-  }
+  plan_oracle(plan);
   plan.imports = plan_imports(o);
   if (o.front && !P.report().front)
     throw Error(fmt::format("--front: {} has no report.front section (the key to sweep and the two figures to plot)",

@@ -71,6 +71,7 @@ nlohmann::json results_json(const ComparePlan& plan, const RunOutputs& run, cons
     if (score.defined) c["normalised_score"] = score.of(res.rows[i]);
   }
   if (run.oracle && !plan.plant_level) j["optimal_grid_estimate"] = run.oracle->grid_estimate;
+  if (!plan.no_oracle.empty()) j["optimal_missing"] = plan.no_oracle;
   j["worst_step_reward"] = score.worst;
   j["rank_by"] = plan.problem->report().rank_by;
   j["rl_improvement"] = improvement(plan, res).second;
@@ -137,6 +138,8 @@ std::string table_md(const ComparePlan& plan, const RunOutputs& run, const Compa
     if (score.defined)
       md += fmt::format(" Normalised score: (R − R_worst)/(R_optimal − R_worst), R_worst = {:.4f}.", score.worst);
     md += "\n";
+  } else if (!plan.no_oracle.empty()) {
+    md += fmt::format("\nNo `optimal` row: {}.\n", plan.no_oracle);
   }
   return md;
 }

@@ -20,7 +20,7 @@
 #include "mdp/optim/tune.hpp"
 #include "mdp/parallel.hpp"
 #include "mdp/progress.hpp"
-#include "mdp/rl/train.hpp"
+#include "mdp/runs/train.hpp"
 
 namespace mdp::app {
 namespace {
@@ -45,7 +45,7 @@ Job training(Context& ctx, const ComparePlan& plan, const LearnerEntry& l,
   const auto dir = l.dirs[static_cast<std::size_t>(k)];
   return {fmt::format("{}-seed{}", l.name, k + 1), [&ctx, &plan, &problem, dir, k](ProgressFn progress) {
             if (std::filesystem::exists(dir / "done")) return;
-            rl::TrainOptions t;
+            runs::TrainOptions t;
             t.seed = static_cast<std::uint64_t>(k + 1);
             t.resume = true;
             t.checkpoint_every = plan.options.quick ? 0 : 10000;
@@ -54,7 +54,7 @@ Job training(Context& ctx, const ComparePlan& plan, const LearnerEntry& l,
             t.stop = StopCondition(&ctx.stop);
             t.progress = [progress](long d, long n, const std::string&) { progress(d, n); };
             const double cpu0 = thread_cpu_seconds();
-            const auto r = rl::train_to_dir(*problem, dir, t);
+            const auto r = runs::train_to_dir(*problem, dir, t);
             if (is_interrupted(r.status)) interrupted();
             RunCost c;
             c.wall_seconds = r.seconds;

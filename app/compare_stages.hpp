@@ -104,6 +104,7 @@ struct ComparePlan {
   std::optional<LearnerTuning> learner_tuning;  ///< when tuning and the solver declares solver.tune
   int parity = 0;                       ///< re-tune this many best tuned controllers at the learner tuning's budget
   std::optional<dp::DpOptions> oracle;  ///< the DP oracle's grid, when it runs
+  std::string no_oracle;                ///< why there is no oracle row (empty: there is, or --no-optimal)
   std::vector<ImportEntry> imports;
   std::vector<PlantEntry> plants{PlantEntry{}};  ///< [0] the nominal model, then each --mismatch level
   bool mpc = false;                              ///< the mpc controllers are rows (--mpc, --mismatch)

@@ -37,10 +37,9 @@ set(MDP_PYTHON_INSTALL_DIR "lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION
   CACHE STRING "Where cmake --install puts the libmdp package, relative to the prefix")
 
 # NO_EXTRAS: no LTO (a serial link of minutes on two cores); visibility stays hidden.
-pybind11_add_module(libmdp_ext MODULE NO_EXTRAS src/module.cpp src/batch.cpp src/pool.cpp src/py_controller.cpp
-  ${PROJECT_SOURCE_DIR}/app/report.cpp)
-target_include_directories(libmdp_ext PRIVATE ${PROJECT_SOURCE_DIR}/app)
-target_link_libraries(libmdp_ext PRIVATE mdp_plugins_all nlohmann_json::nlohmann_json mdp_warnings)
+# The report writers come from the runs library, which the `mdp` program links too.
+pybind11_add_module(libmdp_ext MODULE NO_EXTRAS src/module.cpp src/batch.cpp src/pool.cpp src/py_controller.cpp)
+target_link_libraries(libmdp_ext PRIVATE mdp_plugins_all mdp_runs nlohmann_json::nlohmann_json mdp_warnings)
 file(RELATIVE_PATH MDP_PY_RPATH ${CMAKE_INSTALL_PREFIX}/${MDP_PYTHON_INSTALL_DIR}/libmdp
   ${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_LIBDIR})
 set_target_properties(libmdp_ext PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${MDP_PY_DIR}

@@ -14,8 +14,8 @@
 #include "mdp/evaluate.hpp"
 #include "mdp/io.hpp"
 #include "mdp/plugins/all.hpp"
+#include "mdp/runs/report.hpp"
 #include "py_controller.hpp"
-#include "report.hpp"
 
 namespace py = pybind11;
 using namespace mdp;
@@ -141,11 +141,11 @@ py::tuple evaluate_py(const ProblemRef& pr, const std::vector<std::pair<std::str
     rows.push_back(mdp::evaluate(p, c, name, scen, threads));
     seconds.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   }
-  auto j = app::report_json(p, rows, set);
+  auto j = runs::report_json(p, rows, set);
   j["space_hash"] = fmt::format("{:016x}", p.space_hash());
   j["resolved_crc32"] = crc32(p.resolved_yaml());
   for (std::size_t r = 0; r < rows.size(); ++r) j["controllers"][r]["evaluate_seconds"] = seconds[r];
-  return py::make_tuple(j.dump(2), app::report_csv(p, rows));
+  return py::make_tuple(j.dump(2), runs::report_csv(p, rows));
 }
 
 void bind_problem(py::module_& m) {
@@ -197,7 +197,7 @@ void bind_problem(py::module_& m) {
              if (set != "test" && set != "train") throw py::value_error("scenario set: 'test' or 'train'");
              return set == "test" ? r.p->test_scenarios() : r.p->train_scenarios();
            })
-      .def("scenarios_crc32", [](const ProblemRef& r, const std::string& s) { return app::scenarios_crc32(*r.p, s); })
+      .def("scenarios_crc32", [](const ProblemRef& r, const std::string& s) { return runs::scenarios_crc32(*r.p, s); })
       .def_property_readonly("has_out_of_bounds", [](const ProblemRef& r) { return r.p->has_out_of_bounds(); })
       .def_property_readonly("out_of_bounds_penalty", [](const ProblemRef& r) { return r.p->out_of_bounds_penalty(); })
       .def_property_readonly("space_hash",

@@ -5,7 +5,7 @@ file(GLOB APP_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(test_app ${APP_TEST_SOURCES} ${PROJECT_SOURCE_DIR}/app/compare_solvers.cpp
                         ${PROJECT_SOURCE_DIR}/app/numeric_csv.cpp ${PROJECT_SOURCE_DIR}/app/plot.cpp)
 target_include_directories(test_app PRIVATE ${PROJECT_SOURCE_DIR}/app)
-target_link_libraries(test_app PRIVATE mdp_plugins_all nlohmann_json::nlohmann_json GTest::gtest_main)
+target_link_libraries(test_app PRIVATE mdp_plugins_all mdp_runs nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(test_app PRIVATE MDP_SOURCE_DIR="${PROJECT_SOURCE_DIR}" MDP_BINARY="$<TARGET_FILE:mdp>")
 add_dependencies(test_app mdp)
 gtest_discover_tests(test_app DISCOVERY_TIMEOUT 60 PROPERTIES LABELS threaded TIMEOUT 600)

@@ -1,6 +1,6 @@
 // `mdp compare examples/cabin/two-zone.yaml --quick` (issue 25): a multi-zone cabin gets untuned and
-// tuned rows for its zoned controllers (each driving both zones' flows), learned rows and a
-// reference, grouped into the four laws' families by their declarations.
+// tuned rows for its zoned controllers (each driving both zones' flows), learned rows and the
+// stated reason it has no reference, grouped into the four laws' families by their declarations.
 #include <map>
 #include <set>
 
@@ -15,7 +15,7 @@ namespace {
 
 using nlohmann::json;
 
-TEST(CompareTwoZone, QuickRunGivesZonedTunedLearnedAndReferenceRows) {
+TEST(CompareTwoZone, QuickRunGivesZonedTunedAndLearnedRowsAndSaysWhyNoOracle) {
   if (sanitized()) GTEST_SKIP() << "an end-to-end compare: Release only";
   TempDir tmp("two-zone");
   const auto out = tmp / "out";
@@ -38,8 +38,12 @@ TEST(CompareTwoZone, QuickRunGivesZonedTunedLearnedAndReferenceRows) {
   EXPECT_EQ(rows["rl"]["kind"], "learned_mean");
   EXPECT_EQ(rows["rl-seed1"]["kind"], "learned");
   EXPECT_EQ(rows["rl@tuned"]["kind"], "learned_mean");  // two-zone.yaml declares solver.tune
-  ASSERT_TRUE(rows.count("optimal")) << r.output;
-  EXPECT_EQ(rows["optimal"]["kind"], "oracle");
+  // No reference: the DP grid over three moving temperatures is past compare's budget, and says so.
+  EXPECT_FALSE(rows.count("optimal"));
+  ASSERT_TRUE(j.contains("optimal_missing")) << r.output;
+  EXPECT_NE(j["optimal_missing"].get<std::string>().find("T_f×26 × T_r×26 × T_m×26"), std::string::npos)
+      << j["optimal_missing"];
+  EXPECT_NE(slurp(out / "table.md").find("No `optimal` row: "), std::string::npos);
   // The relative-improvement table groups rows by their declared family (the law), not by name.
   std::set<std::string> families;
   for (const auto& [family, v] : j["rl_improvement"].items()) families.insert(family);

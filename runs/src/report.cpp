@@ -1,4 +1,4 @@
-#include "report.hpp"
+#include "mdp/runs/report.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,7 +7,7 @@
 
 #include "mdp/io.hpp"
 
-namespace mdp::app {
+namespace mdp::runs {
 
 std::vector<std::string> report_figures(const Problem& p) {
   std::vector<std::string> f{"mean_reward"};
@@ -98,4 +98,4 @@ std::string report_csv(const Problem& p, std::span<const EvalSummary> rows) {
 
 void write_json(const std::string& file, const nlohmann::json& j) { write_atomic(file, j.dump(2) + "\n"); }
 
-}  // namespace mdp::app
+}  // namespace mdp::runs

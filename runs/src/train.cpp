@@ -1,11 +1,11 @@
-#include "mdp/rl/train.hpp"
+#include "mdp/runs/train.hpp"
 
 #include <fmt/format.h>
 
 #include "mdp/error.hpp"
 #include "mdp/io.hpp"
 
-namespace mdp::rl {
+namespace mdp::runs {
 
 SolveResult train_to_dir(const Problem& problem, const std::filesystem::path& dir, const TrainOptions& options) {
   if (!options.solver.empty() && options.solver != problem.solver_type())
@@ -28,4 +28,4 @@ SolveResult train_to_dir(const Problem& problem, const std::filesystem::path& di
   return solver->solve(problem, o, hooks);
 }
 
-}  // namespace mdp::rl
+}  // namespace mdp::runs
