@@ -19,7 +19,8 @@ DEB_PACKAGES := cmake make g++ pkg-config libeigen3-dev libnlopt-cxx-dev libboos
   libyaml-cpp-dev libgtest-dev libgmock-dev libbenchmark-dev libfuzzylite-dev libcli11-dev libfmt-dev \
   nlohmann-json3-dev gnuplot-nox libopenmpi-dev openmpi-bin clang libclang-rt-14-dev clang-format libmuparser-dev \
   pybind11-dev python3-pybind11 python3-dev python3-numpy python3-pytest python3-torch python3-pandas \
-  python3-matplotlib python3-cloudpickle chromium chromium-driver python3-selenium python3-pil
+  python3-matplotlib python3-cloudpickle chromium chromium-driver python3-selenium python3-pil python3-optuna \
+  python3-setuptools python3-wheel python3-venv python3-pip
 # Commands wanted whichever package provides them: npm fetches the Chart.js that report.html carries
 # (cmake/MdpChartJs.cmake; without it the pages are written without their charts).
 DEB_COMMANDS := npm
@@ -47,8 +48,11 @@ build: configure
 demo: build
 	./$(BUILD)/mdp compare examples/cabin/paper.yaml --out $(DEMO_OUT) --seeds $(DEMO_SEEDS) $(DEMO_ARGS)
 
+# Python tests whose packages are missing are skipped; their line (what to install) is repeated
+# after CTest's summary. MDP_REQUIRE_PYTHON=1 makes a skipped Python test a failure (.ci/run).
 test: build
-	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
+	@ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS); rc=$$?; \
+	  if [ -f $(BUILD)/python_tests_skipped.txt ]; then cat $(BUILD)/python_tests_skipped.txt; fi; exit $$rc
 
 sanitize: deps
 	cmake -S . -B $(SAN_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMDP_SANITIZE=ON -DMDP_BUILD_BENCH=OFF \

@@ -173,6 +173,15 @@ std::shared_ptr<const Problem> Problem::build(ConfigNode root, Registry& registr
     p->sensors_.push_back(registry.make_sensor(rctx, sensors.child(k)));
   }
   sensors.finish();
+  // Read only when present, so a file without it resolves exactly as before.
+  auto& scope = p->observation_.scope;
+  scope = {p->state_.names(), p->sensor_names_, p->actions_.names(), p->signals_.names(), {}, {}, p->horizon_, p->dt_};
+  for (std::size_t k = 0; k < p->signals_.size(); ++k) {
+    scope.signal_min.push_back(p->signals_.min(k));
+    scope.signal_max.push_back(p->signals_.max(k));
+  }
+  if (root.has("observation"))
+    p->observation_ = read_observation(root.child("observation"), p->state_, p->actions_, p->observation_.scope);
 
   // Metrics reduce per-step signals: state (end of step), action, info, reward info, terms, reward.
   auto metrics = root.optional_child("metrics");

@@ -88,6 +88,36 @@ bool uses_sensor(const mu::Parser& p, const FeatureScope& s) {
   return false;
 }
 
+// {observation: NAME}: a component of the problem's declared observation, as the sensor or
+// expression feature it is (so policy files carry it like any other feature).
+FeatureSpec observation_feature(const std::string& name, const ConfigNode& f, const Problem& p) {
+  using Kind = ObservationComponent::Kind;
+  const std::string wanted = f.string("observation");
+  const auto& spec = p.observation();
+  if (!spec.declared) f.fail("observation", "the problem declares no observation: section");
+  const auto names = spec.names();
+  const auto it = std::find(names.begin(), names.end(), wanted);
+  if (it == names.end())
+    f.fail("observation", fmt::format("'{}' is not in the problem's observation{} (observation: {})", wanted,
+                                      did_you_mean(wanted, names), fmt::join(names, ", ")));
+  const auto& c = spec.components[static_cast<std::size_t>(it - names.begin())];
+  switch (c.kind) {
+    case Kind::sensor:
+      return {name, true, p.sensor_names()[c.index]};
+    case Kind::feature:
+      return {name, false, c.expr};
+    case Kind::state:
+      return {name, false, p.state_space()[c.index].name};
+    case Kind::last_action:
+      return {name, false, p.actions().dim(c.index).name};
+    case Kind::signal:
+      f.fail("observation", fmt::format("the signal '{}' cannot be tiled: a learner's features see no signals", wanted));
+    case Kind::time_left:
+      break;
+  }
+  f.fail("observation", "time_left cannot be tiled: a learner's features see no time");
+}
+
 }  // namespace
 
 FeatureScope FeatureScope::of(const Problem& p) {
@@ -114,8 +144,13 @@ std::vector<FeatureSpec> read_features(const ConfigNode& n, const Problem& p) {
     if (contains(scope.actions, name))
       m.fail(name, fmt::format("feature '{}' would shadow the action dimension '{}': name it otherwise", name, name));
     const ConfigNode f = m.child(name);
+    if (f.has("observation")) {
+      out.push_back(observation_feature(name, f, p));
+      f.finish();
+      continue;
+    }
     FeatureSpec s{name, f.has("sensor"), {}};
-    if (s.sensor == f.has("expr")) f.fail("a feature is either {expr: \"...\"} or {sensor: NAME}");
+    if (s.sensor == f.has("expr")) f.fail("a feature is either {expr: \"...\"}, {sensor: NAME} or {observation: NAME}");
     if (s.sensor) {
       s.text = f.string("sensor");
       if (!p.find_sensor(s.text))

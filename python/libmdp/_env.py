@@ -104,8 +104,8 @@ class MdpEnv(gym.Env):
 
     def _info(self) -> dict[str, Any]:
         b = self._buf
-        info: dict[str, Any] = dict(zip(self._term_keys, b["terms"][0].tolist()))
-        info.update(zip(self._metric_keys, b["signals"][0].tolist()))
+        info: dict[str, Any] = dict(zip(self._term_keys, b["terms"][:, 0].tolist()))
+        info.update(zip(self._metric_keys, b["signals"][:, 0].tolist()))
         info["absorbed"] = bool(b["absorbed"][0])
         info["scenario"] = int(b["scenario"][0])
         info["step"] = int(b["steps"][0])

@@ -9,7 +9,6 @@ from collections.abc import Mapping
 from typing import Any
 
 import numpy as np
-from gymnasium import spaces
 
 from . import libmdp_ext as _ext
 
@@ -53,12 +52,19 @@ def load_problem(problem: str | os.PathLike, overrides: Mapping[str, Any] | None
     return _ext.load(os.path.abspath(path), [_override_text(k, v) for k, v in overrides.items()])
 
 
-def observation_space(p: _ext.Problem) -> spaces.Box:
-    """The state space: one float64 per state variable, bounded by its range, then one per exogenous
-    signal (its value now, held over the next step), bounded by its declared range."""
-    lo = np.array([d[1] for d in p.state] + [s[1] for s in p.signals], dtype=np.float64)
-    hi = np.array([d[2] for d in p.state] + [s[2] for s in p.signals], dtype=np.float64)
+def observation_space(p: _ext.Problem):
+    """The observation's box (a gymnasium Box of float64): the problem's declared `observation:`
+    components with their declared bounds, or, without that section, the state and its ranges."""
+    from gymnasium import spaces
+
+    lo = np.array([c[1] for c in p.observation], dtype=np.float64)
+    hi = np.array([c[2] for c in p.observation], dtype=np.float64)
     return spaces.Box(lo, hi, dtype=np.float64)
+
+
+def observation_names(p: _ext.Problem) -> list[str]:
+    """The names of the observation's components, in order."""
+    return [c[0] for c in p.observation]
 
 
 class ActionCodec:
@@ -74,7 +80,10 @@ class ActionCodec:
             strides[d] = strides[d + 1] * self.sizes[d + 1]
         self.strides = strides
 
-    def space(self, kind: str) -> spaces.Space:
+    def space(self, kind: str):
+        """The gymnasium action space: Discrete (flat index) or MultiDiscrete (one index per dimension)."""
+        from gymnasium import spaces
+
         if kind == "discrete":
             return spaces.Discrete(self.count)
         if kind == "multidiscrete":

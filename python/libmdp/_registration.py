@@ -4,8 +4,6 @@ from __future__ import annotations
 
 import os
 
-import gymnasium as gym
-
 _HERE = os.path.dirname(os.path.abspath(__file__))
 
 
@@ -76,6 +74,8 @@ IDS = {
 
 def register_envs() -> None:
     """Registers the ids (idempotent)."""
+    import gymnasium as gym
+
     for env_id, (entry, vector_entry) in IDS.items():
         if env_id not in gym.registry:
             gym.register(env_id, entry_point=entry, vector_entry_point=vector_entry)

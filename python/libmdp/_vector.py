@@ -77,6 +77,8 @@ class MdpVectorEnv(gym.vector.VectorEnv):
         self._all = np.ones(self.num_envs, dtype=bool)
         self._term_keys, self._metric_keys = info_keys(self.problem)
         self._batch.set_infos(self._infos)
+        self._nf, self._nu = self._batch.out_sizes  # one step's copies: doubles, bytes
+        self._odim = self.single_observation_space.shape[0]
         b = self._buf
         self._obs, self._rew, self._term, self._trunc = b["obs"], b["reward"], b["terminated"], b["truncated"]
         self._pending, self._next = b["pending_reset"], b["next_scenario"]
@@ -127,23 +129,34 @@ class MdpVectorEnv(gym.vector.VectorEnv):
         if resetting.any():
             for i in np.flatnonzero(resetting):  # per episode, not per step
                 self._next[i] = self._draw(int(i))
-        self._batch.step(actions)
-        if self._copy:
-            out = (self._obs.copy(), self._rew.copy(), self._term.copy(), self._trunc.copy())
-        else:
-            out = (self._obs, self._rew, self._term, self._trunc)
-        return (*out, self._info(resetting) if self._infos else {})
+        if not self._copy:
+            self._batch.step(actions)
+            b = self._buf
+            return (self._obs, self._rew, self._term, self._trunc,
+                    self._info(resetting, b["terms"], b["signals"], b["absorbed"]) if self._infos else {})
+        # The copies: two fresh arrays the C++ workers write as they step their chunks.
+        f, u = np.empty(self._nf), np.empty(self._nu, dtype=bool)
+        self._batch.step_into(actions, f, u)
+        n, d = self.num_envs, self._odim
+        obs, rew, term, trunc = f[:n * d].reshape(n, d), f[n * d:n * d + n], u[:n], u[n:2 * n]
+        if not self._infos:
+            return obs, rew, term, trunc, {}
+        nt = len(self._term_keys)
+        terms = f[n * d + n:n * (d + 1 + nt)].reshape(nt, n)
+        signals = f[n * (d + 1 + nt):].reshape(len(self._metric_keys), n)
+        return obs, rew, term, trunc, self._info(resetting, terms, signals, u[2 * n:])
 
-    def _info(self, resetting: np.ndarray) -> dict[str, Any]:
+    def _info(self, resetting: np.ndarray, terms: np.ndarray, signals: np.ndarray,
+              absorbed: np.ndarray) -> dict[str, Any]:
+        """The info arrays: one row of `terms` / `signals` per key (copies, or the buffers with copy=False)."""
         b = self._buf
         stepped = ~resetting
-        terms, signals = b["terms"].T.copy(), b["signals"].T.copy()  # two copies; the columns are rows of them
         info: dict[str, Any] = {}
         for j, k in enumerate(self._term_keys):
             info[k], info["_" + k] = terms[j], stepped
         for j, k in enumerate(self._metric_keys):
             info[k], info["_" + k] = signals[j], stepped
-        info["absorbed"], info["_absorbed"] = b["absorbed"].copy(), stepped
+        info["absorbed"], info["_absorbed"] = absorbed, stepped
         info["scenario"], info["_scenario"] = b["scenario"].copy(), self._all
         return info
 

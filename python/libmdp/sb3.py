@@ -12,10 +12,15 @@ from collections.abc import Mapping
 from typing import Any
 
 import numpy as np
-from gymnasium.utils import seeding
-from stable_baselines3.common.vec_env import VecEnv
 
-from . import libmdp_ext as _ext
+from ._extras import require
+
+require("gymnasium", "libmdp.sb3")
+require("stable_baselines3", "libmdp.sb3")
+from gymnasium.utils import seeding  # noqa: E402
+from stable_baselines3.common.vec_env import VecEnv  # noqa: E402
+
+from . import libmdp_ext as _ext  # noqa: E402
 from ._problem import ActionCodec, load_problem, observation_space
 
 

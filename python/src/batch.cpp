@@ -13,7 +13,7 @@ Batch::Batch(std::shared_ptr<const Problem> problem, std::size_t n, int threads,
              Absorbing absorbing)
     : p_(std::move(problem)),
       n_(n),
-      sdim_(p_->state_space().size() + p_->signals().size()),
+      odim_(observation_size(*p_)),
       nterms_(p_->term_names().size()),
       nmetrics_(p_->metrics().size()),
       absorbing_(absorbing),
@@ -26,7 +26,7 @@ Batch::Batch(std::shared_ptr<const Problem> problem, std::size_t n, int threads,
   else
     throw std::invalid_argument(fmt::format("scenarios '{}': expected 'train' or 'test'", scenario_set));
   if (scen_->empty()) throw Error(fmt::format("the {} scenario set of {} is empty", scenario_set, p_->name()));
-  obs.assign(n * sdim_, 0.0);
+  obs.assign(n * odim_, 0.0);
   reward.assign(n, 0.0);
   terms.assign(n * nterms_, 0.0);
   signals.assign(n * nmetrics_, 0.0);
@@ -41,19 +41,14 @@ Batch::Batch(std::shared_ptr<const Problem> problem, std::size_t n, int threads,
   for (const auto& m : p_->metrics())
     signal_scale_.push_back(m.scale * (m.kind == MetricSpec::Kind::integral ? p_->dt() : 1.0));
   eps_.reserve(n);
-  for (std::size_t i = 0; i < n; ++i) eps_.push_back(p_->make_episode());
+  writers_.reserve(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    eps_.push_back(p_->make_episode());
+    writers_.emplace_back(*p_);
+  }
 }
 
-void Batch::write_obs(std::size_t i) {
-  // The observation is the state, clipped onto the state space (an absorbed state lies outside it),
-  // then the exogenous signals now (the values the next step holds; within their declared bounds).
-  const auto& x = eps_[i].x;
-  const auto& s = p_->state_space();
-  double* o = obs.data() + i * sdim_;
-  for (std::size_t d = 0; d < s.size(); ++d) o[d] = std::clamp(x[d], s[d].min, s[d].max);
-  const auto& sig = p_->signals();
-  for (std::size_t k = 0; k < sig.size(); ++k) o[s.size() + k] = std::clamp(eps_[i].signals[k], sig.min(k), sig.max(k));
-}
+void Batch::write_obs(std::size_t i) { writers_[i].write(eps_[i], std::span<double>(obs.data() + i * odim_, odim_)); }
 
 void Batch::reset_env(std::size_t i, std::int64_t k) {
   if (k < 0 || static_cast<std::size_t>(k) >= scen_->size())
@@ -65,8 +60,8 @@ void Batch::reset_env(std::size_t i, std::int64_t k) {
   scenario[i] = k;
   refresh(i);
   reward[i] = 0.0;
-  std::fill_n(terms.data() + i * nterms_, nterms_, 0.0);
-  std::fill_n(signals.data() + i * nmetrics_, nmetrics_, 0.0);
+  for (std::size_t j = 0; j < nterms_; ++j) terms[j * n_ + i] = 0.0;
+  for (std::size_t m = 0; m < nmetrics_; ++m) signals[m * n_ + i] = 0.0;
 }
 
 void Batch::refresh(std::size_t i) {
@@ -99,9 +94,9 @@ void Batch::step_env(std::size_t i) {
   steps[i] = ep.t;
   write_obs(i);
   if (!infos_) return;
-  std::copy(ep.terms.begin(), ep.terms.end(), terms.begin() + static_cast<std::ptrdiff_t>(i * nterms_));
+  for (std::size_t j = 0; j < nterms_; ++j) terms[j * n_ + i] = ep.terms[j];
   const auto& ms = p_->metrics();
-  for (std::size_t m = 0; m < nmetrics_; ++m) signals[i * nmetrics_ + m] = p_->signal(ep, ms[m]) * signal_scale_[m];
+  for (std::size_t m = 0; m < nmetrics_; ++m) signals[m * n_ + i] = p_->signal(ep, ms[m]) * signal_scale_[m];
 }
 
 void Batch::reset(std::span<const std::uint8_t> mask) {
@@ -109,13 +104,28 @@ void Batch::reset(std::span<const std::uint8_t> mask) {
     if (mask[i]) reset_env(i, next_scenario[i]);
 }
 
-void Batch::step() {
+void Batch::copy_out(const Out& out, std::size_t begin, std::size_t end) const {
+  const std::size_t m = end - begin;
+  std::copy_n(obs.data() + begin * odim_, m * odim_, out.f + begin * odim_);
+  double* f = out.f + n_ * odim_;
+  std::copy_n(reward.data() + begin, m, f + begin);
+  std::copy_n(terminated.data() + begin, m, out.u + begin);
+  std::copy_n(truncated.data() + begin, m, out.u + n_ + begin);
+  std::copy_n(absorbed.data() + begin, m, out.u + 2 * n_ + begin);
+  if (!infos_) return;
+  f += n_;
+  for (std::size_t j = 0; j < nterms_; ++j) std::copy_n(terms.data() + j * n_ + begin, m, f + j * n_ + begin);
+  f += nterms_ * n_;
+  for (std::size_t k = 0; k < nmetrics_; ++k) std::copy_n(signals.data() + k * n_ + begin, m, f + k * n_ + begin);
+}
+
+void Batch::step(Out out) {
   const auto na = static_cast<std::int64_t>(p_->actions().size());
   for (std::size_t i = 0; i < n_; ++i)
     if (!pending_reset[i] && (actions[i] < 0 || actions[i] >= na))
       throw std::invalid_argument(
           fmt::format("actions[{}] = {} is outside the action space Discrete({})", i, actions[i], na));
-  pool_.run(n_, [this](std::size_t begin, std::size_t end) {
+  pool_.run(n_, [this, out](std::size_t begin, std::size_t end) {
     for (std::size_t i = begin; i < end; ++i) {
       if (pending_reset[i]) {
         reset_env(i, next_scenario[i]);
@@ -125,6 +135,7 @@ void Batch::step() {
         step_env(i);
       }
     }
+    if (out.f) copy_out(out, begin, end);  // while the chunk is in cache, on its own thread
   });
 }
 

@@ -56,15 +56,15 @@ py::dict buffers(py::object self) {
   auto& b = self.cast<Batch&>();
   const auto n = static_cast<py::ssize_t>(b.size());
   const auto& p = b.problem();
-  const auto sd = static_cast<py::ssize_t>(p.state_space().size() + p.signals().size());  // obs: state, signals
+  const auto sd = static_cast<py::ssize_t>(python::observation_size(p));
   const auto nt = static_cast<py::ssize_t>(p.term_names().size());
   const auto nm = static_cast<py::ssize_t>(p.metrics().size());
   const auto f64 = py::dtype::of<double>(), i64 = py::dtype::of<std::int64_t>(), u1 = py::dtype("bool");
   py::dict d;
   d["obs"] = view(b.obs, {n, sd}, self, f64);
   d["reward"] = view(b.reward, {n}, self, f64);
-  d["terms"] = view(b.terms, {n, nt}, self, f64);
-  d["signals"] = view(b.signals, {n, nm}, self, f64);
+  d["terms"] = view(b.terms, {nt, n}, self, f64);  // one row per term
+  d["signals"] = view(b.signals, {nm, n}, self, f64);
   d["terminated"] = view(b.terminated, {n}, self, u1);
   d["truncated"] = view(b.truncated, {n}, self, u1);
   d["absorbed"] = view(b.absorbed, {n}, self, u1);
@@ -177,6 +177,18 @@ void bind_problem(py::module_& m) {
                                  out.push_back(py::make_tuple(s.names()[k], s.min(k), s.max(k)));
                                return out;
                              })
+      .def_property_readonly(
+          "observation",
+          [](const ProblemRef& r) {
+            // (name, min, max): the declared observation, or the state and the signals
+            const auto lo = python::observation_low(*r.p), hi = python::observation_high(*r.p);
+            const auto names = python::observation_names(*r.p);
+            std::vector<py::tuple> out;
+            for (std::size_t k = 0; k < lo.size(); ++k) out.push_back(py::make_tuple(names[k], lo[k], hi[k]));
+            return out;
+          })
+      .def_property_readonly("sensor_names", [](const ProblemRef& r) { return r.p->sensor_names(); })
+      .def_property_readonly("observation_declared", [](const ProblemRef& r) { return r.p->observation().declared; })
       .def_property_readonly("action_count", [](const ProblemRef& r) { return r.p->actions().size(); })
       .def("action_values",
            [](const ProblemRef& r, std::size_t a) {
@@ -227,6 +239,19 @@ void bind_batch(py::module_& m) {
              py::gil_scoped_release nogil;
              b.step();
            })
+      .def("step_into",
+           [](Batch& b, const py::array& a, py::array_t<double, py::array::c_style>& f,
+              py::array_t<bool, py::array::c_style>& u) {
+             // f, u: fresh arrays of out_doubles() and out_bytes() the step writes its outputs into
+             if (static_cast<std::size_t>(f.size()) != b.out_doubles() ||
+                 static_cast<std::size_t>(u.size()) != b.out_bytes())
+               throw py::value_error("step_into: output arrays of the wrong size");
+             take_actions(b, a);
+             const Batch::Out out{f.mutable_data(), reinterpret_cast<std::uint8_t*>(u.mutable_data())};
+             py::gil_scoped_release nogil;
+             b.step(out);
+           })
+      .def_property_readonly("out_sizes", [](const Batch& b) { return py::make_tuple(b.out_doubles(), b.out_bytes()); })
       .def("step_one", &Batch::step_one)
       .def("set_infos", &Batch::set_infos)
       .def("get_state", &get_state)

@@ -59,17 +59,23 @@ std::size_t to_action(py::handle r, std::size_t n, const char* who) {
                                    py::str(py::type::of(r).attr("__name__")).cast<std::string>()));
 }
 
-PyController::PyController(const Problem& p, py::object fn) : p_(&p) {
+PyController::PyController(const Problem& p, py::object fn) : p_(&p), writer_(p), buf_(observation_size(p)) {
   if (py::hasattr(fn, "reset") && PyCallable_Check(fn.attr("reset").ptr())) reset_ = hold(fn.attr("reset"));
   fn_ = hold(std::move(fn));
 }
 
+PyController::PyController(const Problem& p, std::shared_ptr<py::object> fn, std::shared_ptr<py::object> reset)
+    : p_(&p), writer_(p), buf_(observation_size(p)), fn_(std::move(fn)), reset_(std::move(reset)) {}
+
+std::unique_ptr<Controller> PyController::clone() const {
+  return std::unique_ptr<Controller>(new PyController(*p_, fn_, reset_));
+}
+
 std::size_t PyController::act(const Observation& o) {
+  writer_.write(o, buf_);  // without the GIL: only this clone's buffers
   py::gil_scoped_acquire gil;
-  const auto& s = p_->state_space();
-  py::array_t<double> obs(static_cast<py::ssize_t>(o.state.size()));
-  auto* d = obs.mutable_data();
-  for (std::size_t i = 0; i < o.state.size(); ++i) d[i] = std::clamp(o.state[i], s[i].min, s[i].max);
+  py::array_t<double> obs(static_cast<py::ssize_t>(buf_.size()));
+  std::copy(buf_.begin(), buf_.end(), obs.mutable_data());
   return to_action((*fn_)(obs), p_->actions().size(), "policy");
 }
 

@@ -6,6 +6,7 @@
 
 #include "mdp/plugin.hpp"
 #include "mdp/problem.hpp"
+#include "obs_writer.hpp"
 
 namespace mdp::python {
 
@@ -20,10 +21,13 @@ class PyController final : public Controller {
   /// Takes the GIL for each call: the evaluator runs its workers without it.
   std::size_t act(const Observation& obs) override;
   void reset() override;
-  std::unique_ptr<Controller> clone() const override { return std::make_unique<PyController>(*this); }
+  std::unique_ptr<Controller> clone() const override;
 
  private:
+  PyController(const Problem& p, std::shared_ptr<pybind11::object> fn, std::shared_ptr<pybind11::object> reset);
   const Problem* p_;
+  ObsWriter writer_;  ///< the problem's declared observation (or the state), one per clone
+  std::vector<double> buf_;
   std::shared_ptr<pybind11::object> fn_;     ///< shared by clones; released under the GIL
   std::shared_ptr<pybind11::object> reset_;  ///< the callable's reset(), when it has one
 };

@@ -27,6 +27,28 @@ def test_check_env(path, action_space):
         check_env(env, skip_render_check=True)
 
 
+def declared_observation(path):
+    """An observation section of every kind for this example: its state (but for variables that a
+    sensor of the same name shows: a name appears once), each sensor (wide bounds),
+    a feature over its first state variable, the last action and the time left."""
+    p = libmdp.load_problem(path, example_overrides(path))
+    first = p.state[0][0]
+    state = [d[0] for d in p.state if d[0] not in p.sensor_names]  # Mountain Car's sensor `position`
+    return {"observation": {"state": state, "sensors": {s: {"min": -1e4, "max": 1e4} for s in p.sensor_names},
+                            "features": {"twice_first": {"expr": f"2 * {first}", "min": -1e4, "max": 1e4}},
+                            "last_action": True, "time_left": True}}
+
+
+@pytest.mark.parametrize("path", EXAMPLES, ids=lambda p: os.path.relpath(p, SOURCE_DIR))
+def test_check_env_with_a_declared_observation(path):
+    overrides = {**example_overrides(path), **declared_observation(path)}
+    env = libmdp.make(path, overrides)
+    assert env.observation_space.shape[0] > len(env.problem.state)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        check_env(env, skip_render_check=True)
+
+
 def test_sb3_check_env():
     from stable_baselines3.common.env_checker import check_env as sb3_check
 

@@ -13,6 +13,7 @@
 
 #include "mdp/config.hpp"
 #include "mdp/fit_spec.hpp"
+#include "mdp/observation.hpp"
 #include "mdp/planning_step.hpp"
 #include "mdp/plant_variation.hpp"
 #include "mdp/plugin.hpp"
@@ -173,6 +174,8 @@ class Problem {
   /// a perturbed model without rebuilding the rest of the problem (`mdp fit`'s search). Nothing is
   /// recorded into this problem; safe from one thread at a time, as with_overrides.
   std::unique_ptr<Transition> make_transition(const std::vector<Override>& overrides) const;
+  /// The `observation:` section (declared() false without one: the observation is the state).
+  const ObservationSpec& observation() const { return observation_; }
   /// What reports of this problem show (the `report:` section, or defaults).
   const ReportSpec& report() const { return report_; }
 
@@ -242,6 +245,7 @@ class Problem {
   std::vector<PlantVariation> plant_variation_;
   std::optional<FitSpec> fit_;
   void check_fit_keys() const;
+  ObservationSpec observation_;
   std::uint64_t test_seed_ = 1001;
   std::optional<ConfigNode> root_;     ///< the document's root, for with_overrides
   std::string solver_type_requested_;  ///< load()'s solver_type, for with_overrides
