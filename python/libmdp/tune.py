@@ -212,7 +212,7 @@ def search(run: Runner, a: argparse.Namespace) -> dict[str, Any]:
                 run.learn(model, max(0, target - model.num_timesteps))
                 value = run.score(model, norm)
                 record["scores"].append({"steps": int(model.num_timesteps), "mean_return": value})
-                trial.report(value, r)
+                trial.report(value, target)  # the rung's step count: Optuna's rungs are min_resource * eta^k
                 if r + 1 < len(rungs) and trial.should_prune():
                     record["pruned"] = True
                     raise optuna.TrialPruned()
@@ -224,7 +224,8 @@ def search(run: Runner, a: argparse.Namespace) -> dict[str, Any]:
 
     sampler = optuna.samplers.TPESampler(seed=a.seed)
     # Multi-fidelity: successive halving over the rungs (keeps the best 1/eta at each).
-    pruner = optuna.pruners.SuccessiveHalvingPruner(min_resource=1, reduction_factor=a.eta)
+    # Its rungs at rungs[0] * eta^k steps are ours, so every rung but the last can stop a trial.
+    pruner = optuna.pruners.SuccessiveHalvingPruner(min_resource=rungs[0], reduction_factor=a.eta)
     study = optuna.create_study(direction="maximize", sampler=sampler, pruner=pruner)
     study.optimize(objective, n_trials=a.trials)
     best = study.best_trial
