@@ -102,8 +102,9 @@ void read_signals(const ConfigNode& n, const ObservationScope& scope, std::vecto
   for (const auto& name : names) {
     const auto it = std::find(scope.signals.begin(), scope.signals.end(), name);
     if (it == scope.signals.end())
-      n.fail("signals", fmt::format("unknown signal '{}'{} (signals: {})", name, did_you_mean(name, scope.signals),
-                                    scope.signals.empty() ? "none" : fmt::format("{}", fmt::join(scope.signals, ", "))));
+      n.fail("signals",
+             fmt::format("unknown signal '{}'{} (signals: {})", name, did_you_mean(name, scope.signals),
+                         scope.signals.empty() ? "none" : fmt::format("{}", fmt::join(scope.signals, ", "))));
     const auto k = static_cast<std::size_t>(it - scope.signals.begin());
     add(n, out, {name, Kind::signal, k, {}, scope.signal_min[k], scope.signal_max[k]});
   }

@@ -111,7 +111,8 @@ FeatureSpec observation_feature(const std::string& name, const ConfigNode& f, co
     case Kind::last_action:
       return {name, false, p.actions().dim(c.index).name};
     case Kind::signal:
-      f.fail("observation", fmt::format("the signal '{}' cannot be tiled: a learner's features see no signals", wanted));
+      f.fail("observation",
+             fmt::format("the signal '{}' cannot be tiled: a learner's features see no signals", wanted));
     case Kind::time_left:
       break;
   }

@@ -289,8 +289,8 @@ def main(argv: list[str] | None = None) -> int:
     cost = {"agent": a.agent, "search": search_cost, "final": final_cost,
             "env_steps": search_cost["env_steps"] + final_cost["env_steps"],
             "cpu_seconds": search_cost["cpu_seconds"] + final_cost["cpu_seconds"],
-            "note": "env_steps: training steps plus scoring rollouts (scenarios x horizon); final: trainings and "
-                    "their test-set evaluation"}
+            "note": "search env_steps: training steps plus scoring rollouts, counted exactly; final env_steps: the "
+                    "trainings; final cpu_seconds include the test-set evaluation"}
     write_json(os.path.join(a.out, "cost.json"), cost)
     res["tuning"] = {"agent": a.agent, "params": params, "seeds": runs, "cost": cost}
     path = res.write(a.out)

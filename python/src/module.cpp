@@ -177,16 +177,16 @@ void bind_problem(py::module_& m) {
                                  out.push_back(py::make_tuple(s.names()[k], s.min(k), s.max(k)));
                                return out;
                              })
-      .def_property_readonly(
-          "observation",
-          [](const ProblemRef& r) {
-            // (name, min, max): the declared observation, or the state and the signals
-            const auto lo = python::observation_low(*r.p), hi = python::observation_high(*r.p);
-            const auto names = python::observation_names(*r.p);
-            std::vector<py::tuple> out;
-            for (std::size_t k = 0; k < lo.size(); ++k) out.push_back(py::make_tuple(names[k], lo[k], hi[k]));
-            return out;
-          })
+      .def_property_readonly("observation",
+                             [](const ProblemRef& r) {
+                               // (name, min, max): the declared observation, or the state and the signals
+                               const auto lo = python::observation_low(*r.p), hi = python::observation_high(*r.p);
+                               const auto names = python::observation_names(*r.p);
+                               std::vector<py::tuple> out;
+                               for (std::size_t k = 0; k < lo.size(); ++k)
+                                 out.push_back(py::make_tuple(names[k], lo[k], hi[k]));
+                               return out;
+                             })
       .def_property_readonly("sensor_names", [](const ProblemRef& r) { return r.p->sensor_names(); })
       .def_property_readonly("observation_declared", [](const ProblemRef& r) { return r.p->observation().declared; })
       .def_property_readonly("action_count", [](const ProblemRef& r) { return r.p->actions().size(); })

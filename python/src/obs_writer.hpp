@@ -1,7 +1,7 @@
 #pragma once
 // The observation the Python environments and policies see: the problem's declared observation
-// (its `observation:` section) or, without one, the state and then the exogenous signals; clipped onto its declared box (an
-// absorbed state, or a sensor or feature beyond its declared bounds, lies outside it).
+// (its `observation:` section) or, without one, the state and then the exogenous signals; clipped onto its declared box
+// (an absorbed state, or a sensor or feature beyond its declared bounds, lies outside it).
 #include <cstddef>
 #include <span>
 #include <string>

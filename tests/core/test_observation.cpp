@@ -113,3 +113,41 @@ TEST_F(ObservationSection, ANonFiniteFeatureIsAnErrorNamingIt) {
 }
 
 }  // namespace
+
+namespace {
+
+// The EV cabin (issue 26) has an exogenous signal, v_car: by default it follows the state; a
+// declared observation may list it and compute with it.
+TEST_F(ObservationSection, SignalsAreComponentsAndInFeatures) {
+  const auto ev_file = mdp::test::source_dir() / "examples/cabin/ev.yaml";
+  const auto p = Problem::load_string(read_file(ev_file) + R"(
+observation:
+  state: [T_c]
+  features: {fast: {expr: "v_car > 10", min: 0, max: 1}}
+)",
+                                      "ev.yaml", registry, {}, ev_file.parent_path());
+  const std::vector<std::string> want = {"T_c", "v_car", "fast"};
+  EXPECT_EQ(p->observation().names(), want);
+  EXPECT_EQ(p->observation().components[1].min, p->signals().min(0));
+  EXPECT_EQ(p->observation().components[1].max, p->signals().max(0));
+  ObservationMap map(p->observation());
+  auto ep = p->make_episode(1);
+  p->reset(ep, p->test_scenarios()[2]);
+  std::vector<double> out(map.size());
+  int fast = 0;
+  for (int t = 0; t < p->horizon(); ++t) {  // 30 min of a drive cycle: above 10 m/s at times
+    map.compute(p->observe(ep), out);
+    EXPECT_EQ(out[1], ep.signals[0]);
+    EXPECT_EQ(out[2], ep.signals[0] > 10 ? 1.0 : 0.0);
+    fast += out[2] > 0.5;
+    p->step(ep, 0);
+  }
+  EXPECT_GT(fast, 0);
+  const auto e = error_of([&] {
+    Problem::load_string(read_file(ev_file) + "\nobservation:\n  signals: [v_bus]\n", "ev.yaml", registry, {},
+                         ev_file.parent_path());
+  });
+  EXPECT_NE(e.find("unknown signal 'v_bus'"), std::string::npos) << e;
+}
+
+}  // namespace

@@ -34,7 +34,9 @@ def declared_observation(path):
     p = libmdp.load_problem(path, example_overrides(path))
     first = p.state[0][0]
     state = [d[0] for d in p.state if d[0] not in p.sensor_names]  # Mountain Car's sensor `position`
-    return {"observation": {"state": state, "sensors": {s: {"min": -1e4, "max": 1e4} for s in p.sensor_names},
+    signals = [g[0] for g in p.signals]  # by default after the state; the EV cabin's sensor v_car shows one
+    sensors = [s for s in p.sensor_names if s not in signals]
+    return {"observation": {"state": state, "sensors": {s: {"min": -1e4, "max": 1e4} for s in sensors},
                             "features": {"twice_first": {"expr": f"2 * {first}", "min": -1e4, "max": 1e4}},
                             "last_action": True, "time_left": True}}
 
