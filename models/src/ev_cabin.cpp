@@ -43,7 +43,9 @@ void EvCabinParams::validate() const {
   nonneg(fan_power_per_lps, "fan power");
 }
 
-EvCabinModel::EvCabinModel(EvCabinParams params, double dt, double max_speed, double max_flow) : p_(params), dt_(dt) {
+EvCabinModel::EvCabinModel(EvCabinParams params, double dt, double max_speed, double max_flow,
+                           double max_glass_conductance)
+    : p_(params), dt_(dt) {
   p_.validate();
   if (!(dt > 0) || !std::isfinite(dt)) throw Error("EV cabin: dt must be positive");
   c_[0] = p_.cabin_capacity();
@@ -52,9 +54,10 @@ EvCabinModel::EvCabinModel(EvCabinParams params, double dt, double max_speed, do
   g_leak_ = p_.density * p_.specific_heat * p_.leakage;
   air_c_ = p_.density * p_.specific_heat / 1000.0;
   // The infinity norm of A dt over every held input bounds the phi1 series' remainder.
+  const double g_ga_max = max_glass_conductance >= 0 ? max_glass_conductance : p_.glass_ambient(max_speed);
   const double rows[3] = {
       2.0 * (p_.g_cabin_ambient + g_leak_ + p_.g_cabin_mass + p_.g_cabin_glass + air_c_ * max_flow) / c_[0],
-      2.0 * p_.g_cabin_mass / c_[1], 2.0 * (p_.g_cabin_glass + p_.glass_ambient(max_speed)) / c_[2]};
+      2.0 * p_.g_cabin_mass / c_[1], 2.0 * (p_.g_cabin_glass + g_ga_max) / c_[2]};
   const double norm = *std::max_element(rows, rows + 3) * dt;
   substeps_ = std::max(1, static_cast<int>(std::ceil(norm / 0.5)));
   const double z = norm / substeps_;
@@ -98,7 +101,7 @@ EvCabinPowers EvCabinModel::powers(const EvCabinState& x, const EvCabinInput& u)
 void EvCabinModel::heat_system(const EvCabinInput& u, double heater_w, double A[9], double b[3]) const noexcept {
   const double I = air_c_ * u.flow;
   const double g_ca = p_.g_cabin_ambient + g_leak_, g_cm = p_.g_cabin_mass, g_cg = p_.g_cabin_glass;
-  const double g_ga = p_.glass_ambient(u.speed);
+  const double g_ga = u.glass_conductance >= 0 ? u.glass_conductance : p_.glass_ambient(u.speed);
   const double cc = c_[0], cm = c_[1], cg = c_[2];
   A[0] = -(g_ca + g_cm + g_cg + I) / cc, A[1] = g_cm / cc, A[2] = g_cg / cc;
   A[3] = g_cm / cm, A[4] = -g_cm / cm, A[5] = 0.0;

@@ -3,6 +3,7 @@
 
 #include "../common/counting_new.hpp"
 #include "cabin_fixture.hpp"
+#include "ev_expression_fixture.hpp"
 
 using namespace cabin_test;
 
@@ -41,4 +42,20 @@ TEST(HotPath, EvCabinSteppingAllocatesNothing) {
     }
     EXPECT_EQ(mdp::test::allocation_count() - before, 0) << integ;
   }
+}
+
+// The glass-ambient conductance as a muparser expression of v_car: compiled once, evaluated per step.
+TEST(HotPath, EvGlassExpressionSteppingAllocatesNothing) {
+  const auto b = ev_expression_test::build(ev_expression_test::with_expression("1.163*(4+10*sqrt(v_car))", 90));
+  auto& P = *b->problem;
+  auto ep = P.make_episode(3);
+  P.reset(ep, P.test_scenarios()[0]);
+  mdp::Rng rng(5);
+  const long before = mdp::test::allocation_count();
+  for (int t = 0; t < 1000; ++t) {
+    const auto o = P.step(ep, static_cast<std::size_t>(rng.below(P.actions().size())));
+    if (o.truncated) P.reset(ep, P.test_scenarios()[1]);
+    P.observe(ep);
+  }
+  EXPECT_EQ(mdp::test::allocation_count() - before, 0);
 }

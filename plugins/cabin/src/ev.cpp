@@ -44,7 +44,7 @@ models::Psychrometrics read_psychrometrics(const ConfigNode& n) {
   return p;
 }
 
-models::EvCabinParams read_params(const ConfigNode& n) {
+models::EvCabinParams read_params(const ConfigNode& n, bool film_law) {
   models::EvCabinParams p;
   const Range pos = Range::positive(), nonneg = Range::at_least(0);
   p.density = n.number("density", 1.2, pos);
@@ -58,10 +58,12 @@ models::EvCabinParams read_params(const ConfigNode& n) {
   p.g_cabin_mass = n.number("cabin_mass_conductance", 81.0, nonneg);
   p.g_cabin_glass = n.number("cabin_glass_conductance", 8.0, nonneg);
   p.glass_area = n.number("glass_area", 1.0, nonneg);
-  // The glass's outside film: h = scale (a + b sqrt(v_car)) W/(m^2 K).
-  p.glass_h_scale = n.number("glass_film_scale", 1.163, nonneg);
-  p.glass_h_a = n.number("glass_film_a", 4.0, nonneg);
-  p.glass_h_b = n.number("glass_film_b", 10.0, nonneg);
+  // The glass's outside film: h = scale (a + b sqrt(v_car)) W/(m^2 K), unless declared as an expression.
+  if (film_law) {
+    p.glass_h_scale = n.number("glass_film_scale", 1.163, nonneg);
+    p.glass_h_a = n.number("glass_film_a", 4.0, nonneg);
+    p.glass_h_b = n.number("glass_film_b", 10.0, nonneg);
+  }
   p.leakage = n.number("leakage", 5.0, nonneg) / 1000.0;
   p.solar_cabin_area = n.number("solar_cabin_area", 0.6, nonneg);
   p.solar_glass_absorptance = n.number("solar_glass_absorptance", 0.1, Range::unit());
@@ -118,12 +120,25 @@ EvLayout EvLayout::find(const BuildContext& ctx, const ConfigNode& n) {
 }
 
 namespace {
-models::EvCabinModel make_model(const BuildContext& ctx, const ConfigNode& n, const EvLayout& at, std::size_t& signal,
-                                double& constant) {
-  const auto params = read_params(n);
-  const double vmax = speed_bound(ctx, n, signal, constant);
+// `glass_ambient_conductance: {expr, max}` replaces the film law and the speed.
+std::unique_ptr<SignalExpression> read_glass_expression(const BuildContext& ctx, const ConfigNode& n) {
+  const char* key = "glass_ambient_conductance";
+  if (!n.has(key)) return nullptr;
+  for (const char* k : {"speed", "glass_film_scale", "glass_film_a", "glass_film_b"})
+    if (n.has(k)) n.fail(k, fmt::format("'{}' and '{}' are alternatives: give one", k, key));
+  if (!n.is_map_at(key)) n.fail(key, "expected {expr: \"...\", max: W/K}");
+  const ConfigNode e = n.child(key);
+  auto out = std::make_unique<SignalExpression>(e, ctx.signals);
+  e.finish();
+  return out;
+}
+
+models::EvCabinModel make_model(const BuildContext& ctx, const ConfigNode& n, const EvLayout& at,
+                                const SignalExpression* glass, std::size_t& signal, double& constant) {
+  auto params = read_params(n, glass == nullptr);
+  const double vmax = glass ? 0.0 : speed_bound(ctx, n, signal, constant);
   try {
-    return models::EvCabinModel(params, ctx.dt, vmax, max_value(ctx.actions, at.v_i));
+    return models::EvCabinModel(params, ctx.dt, vmax, max_value(ctx.actions, at.v_i), glass ? glass->max() : -1.0);
   } catch (const Error& e) {
     n.fail(e.what());
   }
@@ -131,7 +146,9 @@ models::EvCabinModel make_model(const BuildContext& ctx, const ConfigNode& n, co
 }  // namespace
 
 EvCabinTransition::EvCabinTransition(const BuildContext& ctx, const ConfigNode& n)
-    : at_(EvLayout::find(ctx, n)), model_(make_model(ctx, n, at_, speed_signal_, constant_speed_)) {
+    : at_(EvLayout::find(ctx, n)),
+      glass_expr_(read_glass_expression(ctx, n)),
+      model_(make_model(ctx, n, at_, glass_expr_.get(), speed_signal_, constant_speed_)) {
   integrator_ = n.choice("integrator", {"exact", "rk4"}, "exact") == "rk4" ? Integrator::rk4 : Integrator::exact;
   rk4_substeps_ = static_cast<int>(n.integer("rk4_substeps", 20, Range{1, 100000}));
   for (std::size_t d : {at_.a_r, at_.u_def, at_.dehum})
@@ -161,8 +178,10 @@ models::EvCabinInput EvCabinTransition::input(std::span<const double> x, std::sp
 }
 
 void EvCabinTransition::advance(std::span<const double> x, std::span<const double> a, double speed,
-                                std::span<double> x_next, std::span<double> info) const noexcept {
-  const auto u = input(x, a, speed);
+                                double glass_conductance, std::span<double> x_next,
+                                std::span<double> info) const noexcept {
+  auto u = input(x, a, speed);
+  u.glass_conductance = glass_conductance;
   const models::EvCabinState s{x[at_.t_c], x[at_.t_m], x[at_.t_g], x[at_.w_c] * kHumidityScale};
   models::EvCabinState n;
   models::EvCabinPowers pw;
@@ -187,16 +206,17 @@ void EvCabinTransition::advance(std::span<const double> x, std::span<const doubl
 
 void EvCabinTransition::step(std::span<const double> x, std::span<const double> a, std::span<double> x_next,
                              std::span<double> info, Rng&) const {
-  if (speed_signal_ != std::numeric_limits<std::size_t>::max())
-    throw Error("the cabin-ev transition reads the speed signal: step it through Problem::step");
-  advance(x, a, constant_speed_, x_next, info);
+  if (speed_signal_ != std::numeric_limits<std::size_t>::max() || (glass_expr_ && glass_expr_->uses_signals()))
+    throw Error("the cabin-ev transition reads a signal: step it through Problem::step");
+  advance(x, a, constant_speed_, glass_expr_ ? glass_expr_->evaluate({}) : -1.0, x_next, info);
 }
 
 void EvCabinTransition::step_with_signals(std::span<const double> x, std::span<const double> a,
                                           std::span<const double> signals, std::span<double> x_next,
                                           std::span<double> info, Rng&) const {
-  advance(x, a, speed_signal_ == std::numeric_limits<std::size_t>::max() ? constant_speed_ : signals[speed_signal_],
-          x_next, info);
+  const double speed =
+      speed_signal_ == std::numeric_limits<std::size_t>::max() ? constant_speed_ : signals[speed_signal_];
+  advance(x, a, speed, glass_expr_ ? glass_expr_->evaluate(signals) : -1.0, x_next, info);
 }
 
 ComfortEnergyFogReward::ComfortEnergyFogReward(const BuildContext& ctx, const ConfigNode& n) {

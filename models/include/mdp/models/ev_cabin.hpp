@@ -61,6 +61,7 @@ struct EvCabinInput {
   double speed;                        ///< v_car, m/s
   double flow, vent, recirculation;    ///< v_i (l/s), T_i (degC), A_r
   double defrost, dehum;               ///< u_def, dehum in {0, 1}
+  double glass_conductance = -1.0;     ///< W/K glass to ambient; < 0: params' film law at `speed`
 };
 
 struct EvCabinState {
@@ -76,8 +77,9 @@ struct EvCabinPowers {
 class EvCabinModel {
  public:
   /// `max_speed` (m/s) and `dt` fix the phi1 series' degree and substeps (exact up to rounding
-  /// for speeds up to max_speed and flows up to `max_flow` l/s).
-  EvCabinModel(EvCabinParams params, double dt, double max_speed, double max_flow);
+  /// for speeds up to max_speed and flows up to `max_flow` l/s). `max_glass_conductance` >= 0
+  /// (W/K) bounds a glass-ambient conductance given per step in EvCabinInput instead.
+  EvCabinModel(EvCabinParams params, double dt, double max_speed, double max_flow, double max_glass_conductance = -1.0);
   [[nodiscard]] const EvCabinParams& params() const noexcept { return p_; }
   [[nodiscard]] int series_degree() const noexcept { return degree_; }
   [[nodiscard]] int substeps() const noexcept { return substeps_; }

@@ -4,10 +4,12 @@
 // `comfort-energy-fog` reward, the `psychrometric` sensor and the `ev-soak` start distribution.
 #include <cstddef>
 #include <limits>
+#include <memory>
 #include <span>
 #include <string>
 #include <vector>
 
+#include "mdp/cabin/signal_expression.hpp"
 #include "mdp/models/equivalent_temperature.hpp"
 #include "mdp/models/ev_cabin.hpp"
 #include "mdp/plugin.hpp"
@@ -42,16 +44,20 @@ class EvCabinTransition final : public Transition {
   models::EvCabinInput input(std::span<const double> x, std::span<const double> action, double speed) const noexcept;
   /// Upper bound of E (W) over the state box and the action set, behind the reward's worst().
   double max_energy() const noexcept { return e_max_; }
+  /// The declared `glass_ambient_conductance` expression, or null (the film law of the speed).
+  const SignalExpression* glass_expression() const noexcept { return glass_expr_.get(); }
 
  private:
-  void advance(std::span<const double> x, std::span<const double> action, double speed, std::span<double> x_next,
-               std::span<double> info) const noexcept;
+  void advance(std::span<const double> x, std::span<const double> action, double speed, double glass_conductance,
+               std::span<double> x_next, std::span<double> info) const noexcept;
   EvLayout at_;
+  std::unique_ptr<SignalExpression> glass_expr_;  ///< before model_: its max fixes the phi1 degree
+  // Before model_: make_model sets them, and a member declared later would be re-initialised after.
+  std::size_t speed_signal_ = std::numeric_limits<std::size_t>::max();  ///< max: a constant speed
+  double constant_speed_ = 0.0;
   models::EvCabinModel model_;
   Integrator integrator_ = Integrator::exact;
   int rk4_substeps_ = 20;
-  std::size_t speed_signal_ = std::numeric_limits<std::size_t>::max();  ///< max: a constant speed
-  double constant_speed_ = 0.0;
   double e_max_ = 0.0;
 };
 
