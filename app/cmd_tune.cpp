@@ -239,7 +239,8 @@ void add_tune_command(CLI::App& app, Context& ctx) {
     write_tune_report_inputs(ctx, o->out, o->controller, r);
     fmt::print("{}: {} evaluations in {:.1f} s (stopped by {}), {} training scenarios\n", o->controller, r.evals,
                r.seconds, to_string(r.status), r.train_scenarios);
-    fmt::print("training mean reward {:.6g} -> {:.6g}\n", r.train_before, r.train_after);
+    fmt::print("training {} ({}) {:.6g} -> {:.6g}\n", r.figure, p->objective().direction(), r.train_before,
+               r.train_after);
     for (std::size_t i = 0; i < r.best.size(); ++i)
       fmt::print("  {:<18} {:>10.4g} -> {:<10.4g} [{}, {}]\n", r.best[i].name, r.defaults[i].value, r.best[i].value,
                  r.best[i].min, r.best[i].max);

@@ -145,19 +145,20 @@ std::string fill_title(const Problem& p, std::string title, std::span<const doub
 
 /// Who a trajectory plot shows: RL's best seed, each family's best row, as (label, controller spec).
 std::vector<std::pair<std::string, std::string>> plotted_rows(const ComparePlan& plan, const CompareResults& res) {
-  const auto& by = plan.problem->report().rank_by;
+  const auto& objective = plan.problem->objective();
+  const auto& by = objective.figure;
   const auto& rl = plan.learners.front();
   std::size_t best_seed = 0;
   for (std::size_t k = 1; k < rl.dirs.size(); ++k)
-    if (res.find(fmt::format("rl-seed{}", k + 1))->at(by).mean >
-        res.find(fmt::format("rl-seed{}", best_seed + 1))->at(by).mean)
+    if (objective.better(res.find(fmt::format("rl-seed{}", k + 1))->at(by).mean,
+                         res.find(fmt::format("rl-seed{}", best_seed + 1))->at(by).mean))
       best_seed = k;
   std::vector<std::pair<std::string, std::string>> who;
   who.emplace_back(fmt::format("rl (seed {})", best_seed + 1),
                    "policy:" + (rl.dirs[best_seed] / "policy.bin").string());
   for (const auto& b : family_bests(plan, res)) {
     const EvalSummary* e = b.untuned;
-    if (b.tuned && (!e || b.tuned->at(by).mean > e->at(by).mean)) e = b.tuned;
+    if (b.tuned && (!e || objective.better(b.tuned->at(by).mean, e->at(by).mean))) e = b.tuned;
     if (!e) continue;
     const auto base = e->controller.substr(0, e->controller.find('@'));
     std::string spec = base;
@@ -218,10 +219,12 @@ std::vector<std::size_t> profiled_rows(const ComparePlan& plan, const CompareRes
     const auto k = res.info[i].kind;
     if (k == RowKind::learned_mean || k == RowKind::oracle || k == RowKind::imported) rows.push_back(i);
   }
-  const auto& by = plan.problem->report().rank_by;
+  const auto& objective = plan.problem->objective();
+  const auto& by = objective.figure;
   for (const auto& b : family_bests(plan, res)) {
-    const EvalSummary* e =
-        b.tuned && (!b.untuned || b.tuned->at(by).mean >= b.untuned->at(by).mean) ? b.tuned : b.untuned;
+    const EvalSummary* e = b.tuned && (!b.untuned || !objective.better(b.untuned->at(by).mean, b.tuned->at(by).mean))
+                               ? b.tuned
+                               : b.untuned;
     if (e) rows.push_back(static_cast<std::size_t>(e - res.rows.data()));
   }
   return rows;

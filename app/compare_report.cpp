@@ -29,8 +29,11 @@ std::string table_cell(const EvalSummary& row, const ReportFigure& column) {
 
 /// The relative improvement of RL over each family's best rows: a markdown table and its JSON.
 std::pair<std::string, nlohmann::json> improvement(const ComparePlan& plan, const CompareResults& res) {
-  const auto& by = plan.problem->report().rank_by;
+  const auto& objective = plan.problem->objective();
+  const auto& by = objective.figure;
   const double r_rl = res.rows.front().at(by).mean;
+  // (oriented: positive when rl is better, for a minimised figure too)
+  const auto gain = [&](double rb) { return (objective.score(r_rl) - objective.score(rb)) / std::fabs(rb); };
   std::string md =
       "| family | best untuned | R_b | (R_rl − R_b)/|R_b| | best tuned | R_b | (R_rl − R_b)/|R_b| "
       "|\n|---|---|---|---|---|---|---|\n";
@@ -39,8 +42,8 @@ std::pair<std::string, nlohmann::json> improvement(const ComparePlan& plan, cons
     auto cell = [&](const EvalSummary* e, const char* key) -> std::array<std::string, 3> {
       if (!e) return {"—", "—", "—"};
       const double rb = e->at(by).mean;
-      j[b.family][key] = {{"controller", e->controller}, {by, rb}, {"rl_improvement", (r_rl - rb) / std::fabs(rb)}};
-      return {e->controller, fmt::format("{:.4f}", rb), fmt::format("{:+.1f} %", 100.0 * (r_rl - rb) / std::fabs(rb))};
+      j[b.family][key] = {{"controller", e->controller}, {by, rb}, {"rl_improvement", gain(rb)}};
+      return {e->controller, fmt::format("{:.4f}", rb), fmt::format("{:+.1f} %", 100.0 * gain(rb))};
     };
     const auto u = cell(b.untuned, "untuned"), t = cell(b.tuned, "tuned");
     md += fmt::format("| {} | {} | {} | {} | {} | {} | {} |\n", b.family, u[0], u[1], u[2], t[0], t[1], t[2]);
@@ -73,7 +76,9 @@ nlohmann::json results_json(const ComparePlan& plan, const RunOutputs& run, cons
   if (run.oracle && !plan.plant_level) j["optimal_grid_estimate"] = run.oracle->grid_estimate;
   if (!plan.no_oracle.empty()) j["optimal_missing"] = plan.no_oracle;
   j["worst_step_reward"] = score.worst;
-  j["rank_by"] = plan.problem->report().rank_by;
+  const auto& objective = plan.problem->objective();
+  j["rank_by"] = objective.figure;
+  j["objective"] = {{"figure", objective.figure}, {"direction", objective.direction()}};
   j["rl_improvement"] = improvement(plan, res).second;
   nlohmann::json eval = nlohmann::json::object();
   for (std::size_t i = 0; i < res.rows.size(); ++i)
@@ -105,7 +110,8 @@ std::string table_md(const ComparePlan& plan, const RunOutputs& run, const Compa
     std::vector<const EvalSummary*> sorted;
     for (const auto& r : res.rows) sorted.push_back(&r);
     std::stable_sort(sorted.begin(), sorted.end(), [&](const EvalSummary* a, const EvalSummary* b) {
-      return a->at(spec.rank_by).mean < b->at(spec.rank_by).mean;  // the paper sorts worst first
+      const auto& o = P.objective();  // (the paper sorts worst first)
+      return o.score(a->at(o.figure).mean) < o.score(b->at(o.figure).mean);
     });
     std::string head = "| agent |", rule = "|---|";
     for (const auto& c : spec.table) head += fmt::format(" {} |", c.label), rule += "---|";
@@ -120,7 +126,7 @@ std::string table_md(const ComparePlan& plan, const RunOutputs& run, const Compa
     }
   }
   md += "\nRelative improvement of RL over the best controller of each family, `(R_rl − R_b)/|R_b|`";
-  if (spec.rank_by != "mean_reward") md += fmt::format(" (R: {})", spec.rank_by);
+  if (P.objective().figure != kMeanReward) md += fmt::format(" (R: {})", P.objective().figure);
   md += ":\n\n" + improvement(plan, res).first;
   if (run.oracle && plan.plant_level) {
     md += fmt::format(
@@ -206,7 +212,7 @@ std::string statistics_md(const ComparePlan& plan, const CompareResults& res, co
                       interval_md(r.iqm), interval_md(r.median));
     md += st.normalised ? fmt::format(" {} |\n", interval_md(r.optimality_gap)) : std::string("\n");
   }
-  md += duels_md(res, st, plan.problem->report().rank_by);
+  md += duels_md(res, st, plan.problem->objective().figure);
   std::vector<std::size_t> tuned;  // each family's best tuned row
   for (const auto& b : family_bests(plan, res))
     if (b.tuned) tuned.push_back(static_cast<std::size_t>(b.tuned - res.rows.data()));
@@ -229,15 +235,15 @@ std::string statistics_md(const ComparePlan& plan, const CompareResults& res, co
 /// Sums costs, where an unknown (negative) count makes the sum unknown.
 double add_count(double sum, double c) { return c >= 0 && sum >= 0 ? sum + c : -1; }
 
-BenchEntry learning_entry(const LearnerEntry& l, const CompareResults& res) {
+BenchEntry learning_entry(const LearnerEntry& l, const CompareResults& res, const std::string& figure) {
   BenchEntry e;
   e.row = l.name;
   e.summary = res.find(l.name);
   e.cost.wall_seconds = e.cost.cpu_seconds = e.total.wall_seconds = e.total.cpu_seconds = 0;
   e.cost.env_steps = e.total.env_steps = e.cost.episodes = e.total.episodes = 0;
   for (std::size_t k = 0; k < l.dirs.size(); ++k) {
-    e.seed_rewards.push_back(res.find(fmt::format("{}-seed{}", l.name, k + 1))->at("mean_reward").mean);
-    e.runs.push_back(read_training(l.dirs[k]));
+    e.seed_rewards.push_back(res.find(fmt::format("{}-seed{}", l.name, k + 1))->at(figure).mean);
+    e.runs.push_back(read_training(l.dirs[k], figure));
     const auto& t = e.runs.back().total;
     e.total.wall_seconds += t.wall_seconds;  // NaN when a seed's cost is unknown: the sum is unknown
     e.total.cpu_seconds += t.cpu_seconds;
@@ -255,6 +261,7 @@ BenchEntry learning_entry(const LearnerEntry& l, const CompareResults& res) {
 }
 
 BenchEntry tuning_entry(const ComparePlan& plan, const CompareResults& res) {
+  const auto& objective = plan.problem->objective();
   BenchEntry e;
   e.total.wall_seconds = e.total.cpu_seconds = 0;
   e.total.env_steps = e.total.evaluations = 0;
@@ -265,14 +272,14 @@ BenchEntry tuning_entry(const ComparePlan& plan, const CompareResults& res) {
     e.total.cpu_seconds += c.cpu_seconds;
     e.total.env_steps = add_count(e.total.env_steps, c.env_steps);
     e.total.evaluations = add_count(e.total.evaluations, c.evaluations);
-    if (!e.summary || r->at("mean_reward").mean > e.summary->at("mean_reward").mean) {
+    if (!e.summary || objective.better(r->at(objective.figure).mean, e.summary->at(objective.figure).mean)) {
       e.summary = r;
       e.cost = c;
     }
   }
   if (e.summary) {
     e.row = e.summary->controller;
-    e.reward = e.summary->at("mean_reward");
+    e.reward = e.summary->at(objective.figure);
   } else {
     e.reward.mean = e.reward.ci95 = std::nan("");
     e.note = "no controller of this problem has parameters to tune.";
@@ -286,13 +293,13 @@ std::vector<BenchEntry> bench_entries(const ComparePlan& plan, const RunOutputs&
   for (const auto& b : plan.bench) {
     BenchEntry e;
     if (b.kind == BenchItem::Kind::learning) {
-      e = learning_entry(plan.learners[b.learner], res);
+      e = learning_entry(plan.learners[b.learner], res, plan.problem->objective().figure);
     } else if (b.kind == BenchItem::Kind::tuning) {
       e = tuning_entry(plan, res);
     } else {
       e.row = "optimal";
       e.summary = score.optimal;
-      e.reward = score.optimal->at("mean_reward");
+      e.reward = score.optimal->at(plan.problem->objective().figure);
       e.cost.wall_seconds = run.oracle->wall_seconds;
       e.cost.cpu_seconds = run.oracle->cpu_seconds;
       e.total = e.cost;
@@ -304,6 +311,16 @@ std::vector<BenchEntry> bench_entries(const ComparePlan& plan, const RunOutputs&
     out.push_back(std::move(e));
   }
   return out;
+}
+
+/// The benchmark's objective (labelled as the learning curve labels it) and the table's other columns.
+BenchFigures bench_figures(const Problem& p) {
+  BenchFigures f{p.objective().figure, p.objective().figure, {}};
+  for (const auto& c : p.report().learning_curve)
+    if (c.figure == f.objective) f.label = c.label;
+  for (const auto& c : p.report().table)
+    if (c.figure != f.objective) f.columns.push_back(c);
+  return f;
 }
 
 /// One tuned row's tuning cost: what it searched with and what that cost.
@@ -386,15 +403,16 @@ Score score_of(const Problem& p, const CompareResults& res) {
   s.worst = p.reward().worst();
   for (std::size_t i = 0; i < res.rows.size(); ++i)
     if (res.info[i].kind == RowKind::oracle) s.optimal = &res.rows[i];
-  if (s.optimal) {
-    const double d = s.optimal->at("mean_reward").mean - s.worst;
+  if (s.optimal && p.objective().normalisable()) {
+    const double d = s.optimal->at(kMeanReward).mean - s.worst;
     s.defined = std::isfinite(d) && d != 0;
   }
   return s;
 }
 
 std::vector<FamilyBest> family_bests(const ComparePlan& plan, const CompareResults& res) {
-  const auto& by = plan.problem->report().rank_by;
+  const auto& objective = plan.problem->objective();
+  const auto& by = objective.figure;
   std::map<std::string, FamilyBest> best;
   for (std::size_t i = 0; i < res.rows.size(); ++i) {
     const auto kind = res.info[i].kind;
@@ -402,7 +420,7 @@ std::vector<FamilyBest> family_bests(const ComparePlan& plan, const CompareResul
     auto& slot = best[res.info[i].family];
     slot.family = res.info[i].family;
     auto*& b = kind == RowKind::tuned ? slot.tuned : slot.untuned;
-    if (!b || res.rows[i].at(by).mean > b->at(by).mean) b = &res.rows[i];
+    if (!b || objective.better(res.rows[i].at(by).mean, b->at(by).mean)) b = &res.rows[i];
   }
   std::vector<FamilyBest> out;
   for (auto& [f, b] : best) out.push_back(b);
@@ -420,10 +438,11 @@ std::string write_tables(const ComparePlan& plan, const RunOutputs& run, const C
   const auto costs = tuning_costs(plan, run);
   std::string solvers_md;
   if (!entries.empty()) {
-    j["solvers"] = bench_json(entries);
-    solvers_md = bench_markdown(entries, P.name(), P.test_scenarios().size());
+    const auto figures = bench_figures(P);
+    j["solvers"] = bench_json(entries, figures);
+    solvers_md = bench_markdown(entries, P.name(), P.test_scenarios().size(), figures);
     std::filesystem::create_directories(out / "plots");
-    bench_plot(out / "plots", entries);  // (its data are these entries)
+    bench_plot(out / "plots", entries, figures);  // (its data are these entries)
   }
   if (!costs.empty()) {
     j["tuning_cost"] = tuning_costs_json(costs);

@@ -154,7 +154,8 @@ std::vector<ParityEntry> plan_parity(const ComparePlan& plan) {
     if (!t.grid.empty()) continue;  // (an MPC's grid is not an evaluation budget)
     auto c = make_controller(P, t.controller + "@" + t.file.string());
     ParityEntry e;
-    e.train_objective = evaluate(P, *c.controller, t.controller, scenarios, plan.threads).at(P.report().rank_by).mean;
+    const auto summary = evaluate(P, *c.controller, t.controller, scenarios, plan.threads);
+    e.train_objective = P.objective().score(summary.at(P.objective().figure).mean);
     e.unit = cpu ? "cpu_seconds" : "env_steps";
     e.budget = budget;
     const auto dir = plan.options.out / "parity";

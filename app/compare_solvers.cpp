@@ -86,11 +86,11 @@ RunCost read_cost(const std::filesystem::path& file) {
   return c;
 }
 
-TrainRecord read_training(const std::filesystem::path& dir) {
+TrainRecord read_training(const std::filesystem::path& dir, const std::string& figure) {
   TrainRecord t;
   const auto curve = read_csv_if_present(dir / "learning_curve.csv");
   const auto timing = read_csv_if_present(dir / "timing.csv");
-  const int ce = curve.col("episode"), cr = curve.col("mean_reward_mean");
+  const int ce = curve.col("episode"), cr = curve.col(figure + "_mean");
   if (ce < 0 || cr < 0) return t;
   const int te = timing.col("episode"), ts = timing.col("env_steps"), tc = timing.col("cpu_seconds"),
             tw = timing.col("wall_seconds");
@@ -110,7 +110,7 @@ TrainRecord read_training(const std::filesystem::path& dir) {
   for (const auto& r : curve.rows) {
     CurvePoint p;
     p.episode = r[ce];
-    p.mean_reward = r[cr];
+    p.value = r[cr];
     bool found = false;
     if (t.measured)
       for (const auto& q : timing.rows)
@@ -131,14 +131,14 @@ TrainRecord read_training(const std::filesystem::path& dir) {
   return t;
 }
 
-nlohmann::json bench_json(const std::vector<BenchEntry>& entries) {
+nlohmann::json bench_json(const std::vector<BenchEntry>& entries, const BenchFigures& figures) {
   nlohmann::json out = nlohmann::json::object();
   for (const auto& e : entries) {
     nlohmann::json j;
     j["kind"] = e.kind;
     j["row"] = e.row;
-    j["mean_reward"] = num(e.reward.mean);
-    j["mean_reward_ci95"] = num(e.reward.ci95);
+    j[figures.objective] = num(e.reward.mean);
+    j[figures.objective + "_ci95"] = num(e.reward.ci95);
     j["ci_over"] = e.kind == "learning" ? "seeds" : "test scenarios";
     j["normalised_score"] = num(e.score);
     if (e.summary) {
@@ -155,7 +155,7 @@ nlohmann::json bench_json(const std::vector<BenchEntry>& entries) {
       for (std::size_t k = 0; k < e.runs.size(); ++k) {
         nlohmann::json r = cost_json(e.runs[k].total);
         r["seed"] = k + 1;
-        r["mean_reward"] = k < e.seed_rewards.size() ? num(e.seed_rewards[k]) : nlohmann::json(nullptr);
+        r[figures.objective] = k < e.seed_rewards.size() ? num(e.seed_rewards[k]) : nlohmann::json(nullptr);
         r["timing"] = e.runs[k].measured ? "timing.csv" : "estimated";
         runs.push_back(r);
       }
@@ -168,25 +168,28 @@ nlohmann::json bench_json(const std::vector<BenchEntry>& entries) {
 }
 
 std::string bench_markdown(const std::vector<BenchEntry>& entries, const std::string& problem_name,
-                           std::size_t test_scenarios) {
-  bool comfort = false, power = false, estimated = false;
-  for (const auto& e : entries) {
-    comfort = comfort || std::isfinite(figure_or_nan(e.summary, "comfort_fraction"));
-    power = power || std::isfinite(figure_or_nan(e.summary, "mean_hvac_power_kw"));
+                           std::size_t test_scenarios, const BenchFigures& figures) {
+  std::vector<const ReportFigure*> columns;  // (those some entry reports)
+  bool estimated = false;
+  for (const auto& c : figures.columns)
+    for (const auto& e : entries)
+      if (std::isfinite(figure_or_nan(e.summary, c.figure))) {
+        columns.push_back(&c);
+        break;
+      }
+  for (const auto& e : entries)
     for (const auto& r : e.runs) estimated = estimated || !r.measured;
-  }
   std::string md = fmt::format("# {} — solver benchmark on the {} test scenarios\n\n", problem_name, test_scenarios);
-  md +=
-      "Reward: mean per-step test reward; for a learning solver the mean over seeds of each seed's test mean, ± 95 % "
-      "CI "
-      "over the seeds; for `nlopt-tune` (the best tuned hand-coded controller) and `dynamic-programming` (the oracle) "
-      "± 95 % CI over the test scenarios. Normalised score: (R − R_worst)/(R_optimal − R_worst). Costs: per seed for a "
-      "learning solver (learning-curve evaluations included), the best controller's own tuning for `nlopt-tune`, the "
-      "solve and rollout for the oracle.\n\n";
-  md += "| solver | row | seeds | test reward | normalised score |";
+  md += fmt::format(
+      "Objective: the test mean of `{}`; for a learning solver the mean over seeds of each seed's test mean, ± 95 % "
+      "CI over the seeds; for `nlopt-tune` (the best tuned hand-coded controller) and `dynamic-programming` (the "
+      "oracle) ± 95 % CI over the test scenarios. Normalised score: (R − R_worst)/(R_optimal − R_worst) of the mean "
+      "reward, where the oracle defines it. Costs: per seed for a learning solver (learning-curve evaluations "
+      "included), the best controller's own tuning for `nlopt-tune`, the solve and rollout for the oracle.\n\n",
+      figures.objective);
+  md += fmt::format("| solver | row | seeds | test {} | normalised score |", figures.objective);
   std::string rule = "|---|---|---|---|---|";
-  if (comfort) md += " comfort |", rule += "---|";
-  if (power) md += " power (kW) |", rule += "---|";
+  for (const auto* c : columns) md += fmt::format(" {} |", c->label), rule += "---|";
   md += " wall (s) | CPU (s) | env steps |\n";
   rule += "---|---|---|\n";
   md += rule;
@@ -194,11 +197,8 @@ std::string bench_markdown(const std::vector<BenchEntry>& entries, const std::st
     md += fmt::format("| {} | {} | {} | {} ± {} | {} |", e.name, e.row,
                       e.kind == "learning" ? fmt::format("{}", e.seed_rewards.size()) : std::string("—"),
                       cell(e.reward.mean, "{:.4f}"), cell(e.reward.ci95, "{:.2g}"), cell(e.score, "{:.3f}"));
-    if (comfort)
-      md += fmt::format(" {} |", std::isfinite(figure_or_nan(e.summary, "comfort_fraction"))
-                                     ? fmt::format("{:.1f} %", 100 * figure_or_nan(e.summary, "comfort_fraction"))
-                                     : std::string("—"));
-    if (power) md += fmt::format(" {} |", cell(figure_or_nan(e.summary, "mean_hvac_power_kw"), "{:.2f}"));
+    for (const auto* c : columns)
+      md += fmt::format(" {} |", cell(c->scale * figure_or_nan(e.summary, c->figure), "{:.3g}"));
     md += fmt::format(" {} | {} | {} |\n", cell(e.cost.wall_seconds, "{:.1f}"), cell(e.cost.cpu_seconds, "{:.1f}"),
                       cell_count(e.cost.env_steps));
   }
@@ -212,12 +212,14 @@ std::string bench_markdown(const std::vector<BenchEntry>& entries, const std::st
     md +=
         "\n\nSome trainings have no `timing.csv`: their per-point costs in the plot are the run's totals in proportion "
         "to the episodes done (an estimate).";
-  md +=
-      "\n\nPlot: `plots/solver_benchmark.png` (test reward against training CPU time and against environment steps).\n";
+  md += fmt::format(
+      "\n\nPlot: `plots/solver_benchmark.png` (test {} against training CPU time and against environment steps).\n",
+      figures.objective);
   return md;
 }
 
-void bench_plot(const std::filesystem::path& plots, const std::vector<BenchEntry>& entries) {
+void bench_plot(const std::filesystem::path& plots, const std::vector<BenchEntry>& entries,
+                const BenchFigures& figures) {
   // Data: one block per learning solver (columns: episode cpu_s env_steps mean lo hi wall_s, mean
   // over seeds at each curve row), then one block of single points for nlopt-tune's cost.
   std::string dat;
@@ -236,13 +238,13 @@ void bench_plot(const std::filesystem::path& plots, const std::vector<BenchEntry
     std::size_t n = e.runs.front().curve.size();
     for (const auto& r : e.runs) n = std::min(n, r.curve.size());
     if (n == 0) continue;
-    dat += fmt::format("# {}: episode cpu_seconds env_steps mean_reward lo hi wall_seconds (mean over {} seeds)\n",
-                       e.name, e.runs.size());
+    dat += fmt::format("# {}: episode cpu_seconds env_steps {} lo hi wall_seconds (mean over {} seeds)\n", e.name,
+                       figures.objective, e.runs.size());
     for (std::size_t i = 0; i < n; ++i) {
       std::vector<double> y;
       double cpu = 0, steps = 0, wall = 0;
       for (const auto& r : e.runs) {
-        y.push_back(r.curve[i].mean_reward);
+        y.push_back(r.curve[i].value);
         cpu += r.curve[i].cpu_seconds, steps += r.curve[i].env_steps, wall += r.curve[i].wall_seconds;
       }
       const double k = static_cast<double>(e.runs.size());
@@ -262,14 +264,14 @@ void bench_plot(const std::filesystem::path& plots, const std::vector<BenchEntry
     extend(tuned->cost.env_steps, steps_lo, steps_hi);
   }
   if (tuned_point)
-    dat += fmt::format("# nlopt-tune ({}): cpu_seconds env_steps mean_reward\n{} {} {}\n\n\n", tuned->row,
+    dat += fmt::format("# nlopt-tune ({}): cpu_seconds env_steps {}\n{} {} {}\n\n\n", tuned->row, figures.objective,
                        tuned->cost.cpu_seconds, tuned->cost.env_steps, tuned->reward.mean);
   if (learners.empty() && !tuned_point) dat += "# nothing to plot\n0 0 0\n";
   write_atomic(plots / "solver_benchmark.dat", dat);
 
   const char* colours[] = {"#08519c", "#e6550d", "#31a354", "#756bb1", "#636363", "#d6616b", "#3182bd", "#8c6d31"};
   auto panel = [&](const std::string& xlabel, int xcol, int tuned_col, double lo, double hi, bool key) {
-    std::string b = fmt::format("set xlabel {}\nset ylabel 'test mean reward per step'\n", gp_quote(xlabel));
+    std::string b = fmt::format("set xlabel {}\nset ylabel {}\n", gp_quote(xlabel), gp_quote("test " + figures.label));
     b += key ? "set key outside right top\n" : "unset key\n";  // one key for both panels
     if (lo <= hi) b += fmt::format("set xrange [{}:{}]\n", lo / 1.5, hi * 1.5);
     std::string p = "plot ";
@@ -296,8 +298,9 @@ void bench_plot(const std::filesystem::path& plots, const std::vector<BenchEntry
     return b + p + "\n";
   };
   std::string body =
-      "set multiplot layout 2,1 title 'Solver benchmark: test mean reward against training cost (mean over seeds, 95 % "
-      "CI)'\n";
+      fmt::format("set multiplot layout 2,1 title {}\n",
+                  gp_quote(fmt::format("Solver benchmark: test {} against training cost (mean over seeds, 95 % CI)",
+                                       figures.label)));
   body += learners.empty() && !tuned_point ? "set xrange [0:1]\n" : "set logscale x\nset format x '10^{%L}'\n";
   body += "set lmargin at screen 0.08\nset rmargin at screen 0.62\n";  // both panels the same width
   body += panel("training CPU time (s)", 2, 1, cpu_lo, cpu_hi, true);

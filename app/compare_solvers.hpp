@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "mdp/evaluate.hpp"
+#include "mdp/report_spec.hpp"
 
 namespace mdp::app {
 
@@ -31,19 +32,20 @@ nlohmann::json cost_json(const RunCost& c);
 void write_cost(const std::filesystem::path& file, const RunCost& c);
 RunCost read_cost(const std::filesystem::path& file);
 
-/// One learning-curve row with what the training had cost when it was evaluated.
+/// One learning-curve row (its objective figure's test mean) with what the training had cost when
+/// it was evaluated.
 struct CurvePoint {
-  double episode = 0, env_steps = 0, cpu_seconds = 0, wall_seconds = 0, mean_reward = 0;
+  double episode = 0, env_steps = 0, cpu_seconds = 0, wall_seconds = 0, value = 0;
 };
 struct TrainRecord {
   std::vector<CurvePoint> curve;
   RunCost total;
   bool measured = false;  ///< true: DIR/timing.csv; false: costs pro rata to episodes from DIR/train_cost.json
 };
-/// Reads DIR/learning_curve.csv and DIR/timing.csv (episode,env_steps,cpu_seconds,wall_seconds, one
-/// row per curve row); without timing.csv each row's cost is the run's total (DIR/train_cost.json)
-/// in proportion to its episode.
-TrainRecord read_training(const std::filesystem::path& dir);
+/// Reads DIR/learning_curve.csv (column FIGURE_mean) and DIR/timing.csv (episode,env_steps,
+/// cpu_seconds,wall_seconds, one row per curve row); without timing.csv each row's cost is the
+/// run's total (DIR/train_cost.json) in proportion to its episode.
+TrainRecord read_training(const std::filesystem::path& dir, const std::string& figure);
 
 /// One benchmark entry: a learning solver over seeds, the tuned baselines, or the oracle.
 struct BenchEntry {
@@ -51,8 +53,8 @@ struct BenchEntry {
   std::string kind;                      ///< "learning", "tuning" or "oracle"
   std::string row;                       ///< the results row it reports
   const EvalSummary* summary = nullptr;  ///< that row
-  Aggregate reward;                      ///< learning: over the seeds' test means; else over test scenarios
-  std::vector<double> seed_rewards;      ///< learning: each seed's test mean reward
+  Aggregate reward;  ///< the objective figure: learning: over the seeds' test means; else over test scenarios
+  std::vector<double> seed_rewards;                         ///< learning: each seed's test mean of the objective figure
   double score = std::numeric_limits<double>::quiet_NaN();  ///< normalised; NaN without the oracle
   RunCost cost;                   ///< learning: mean per seed; tuning: that controller's tuning
   RunCost total;                  ///< learning: all seeds; tuning: every controller tuned
@@ -60,13 +62,21 @@ struct BenchEntry {
   std::string note;
 };
 
+/// The objective a benchmark compares entries on, and the other figures solvers.md shows.
+struct BenchFigures {
+  std::string objective;              ///< its figure (JSON keys OBJECTIVE, OBJECTIVE_ci95)
+  std::string label;                  ///< its axis label
+  std::vector<ReportFigure> columns;  ///< the report table's other columns
+};
+
 /// The `solvers` object of results.json.
-nlohmann::json bench_json(const std::vector<BenchEntry>& entries);
+nlohmann::json bench_json(const std::vector<BenchEntry>& entries, const BenchFigures& figures);
 /// DIR/solvers.md.
 std::string bench_markdown(const std::vector<BenchEntry>& entries, const std::string& problem_name,
-                           std::size_t test_scenarios);
-/// plots/solver_benchmark.{dat,gp,png,svg}: test mean reward against training CPU time and against
+                           std::size_t test_scenarios, const BenchFigures& figures);
+/// plots/solver_benchmark.{dat,gp,png,svg}: the test objective against training CPU time and against
 /// environment steps, per learning solver; the tuned best controller and the oracle as lines.
-void bench_plot(const std::filesystem::path& plots, const std::vector<BenchEntry>& entries);
+void bench_plot(const std::filesystem::path& plots, const std::vector<BenchEntry>& entries,
+                const BenchFigures& figures);
 
 }  // namespace mdp::app

@@ -4,7 +4,9 @@
 //   run      the trainings and tunings (one parallel pool, resumable) and the oracle's solve;
 //   evaluate every row on the test scenarios of each plant;
 //   report   table.md, results.json, scenarios.csv, solvers.md, the plots and the studies.
-// The problem's own names (KPIs, plots, start states) come from its report spec, never from here.
+// The problem's KPIs, plots and start states come from its report spec and the figure it is optimised
+// and ranked by from its objective (Problem::objective). Not yet all of its names: the `mpc`
+// controller type, families parsed from LAW-SENSOR names and a few labels are still named here.
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -184,9 +186,9 @@ struct RowStatistics {
   stats::Profile profile;  ///< normalised only
 };
 
-/// rl@tuned against one NAME@tuned row on the report's rank_by figure (the mean reward): the paired
-/// per-scenario difference, rl@tuned's seed k minus the row, bootstrapped like every interval; won:
-/// the estimate is above 0 and so is the whole interval.
+/// rl@tuned against one NAME@tuned row on the objective's figure: the paired per-scenario
+/// difference, rl@tuned's seed k minus the row (oriented: negated for a minimised figure, so above 0
+/// is better), bootstrapped like every interval; won: the estimate is above 0 and so is the whole interval.
 struct Duel {
   std::size_t rival = 0;  ///< row index
   stats::Interval difference;
@@ -195,7 +197,7 @@ struct Duel {
 
 /// The statistics of every row of a results table, in row order.
 struct CompareStatistics {
-  std::string figure;       ///< `normalised_score`, or the report's rank_by figure without an oracle
+  std::string figure;       ///< `normalised_score`, or the objective's figure where that is not defined
   bool normalised = false;  ///< the oracle defines the normalised score (optimality gap, profiles)
   stats::BootstrapOptions bootstrap;
   std::vector<double> taus;  ///< the performance profiles' thresholds
@@ -224,17 +226,18 @@ void run_alpha_study(Context& ctx, const ComparePlan& plan);
 void run_front(Context& ctx, const ComparePlan& plan, const CompareResults& results);
 
 /// The oracle's row, and whether the normalised score (R − R_worst)/(R_optimal − R_worst) of the
-/// mean reward is defined (it is not when the oracle does no better than the worst step reward).
+/// mean reward is defined: only for that objective (Objective::normalisable), and not when the
+/// oracle does no better than the worst step reward.
 struct Score {
   const EvalSummary* optimal = nullptr;
   double worst = 0;
   bool defined = false;
-  double of_reward(double r) const { return (r - worst) / (optimal->at("mean_reward").mean - worst); }
-  double of(const EvalSummary& r) const { return of_reward(r.at("mean_reward").mean); }
+  double of_reward(double r) const { return (r - worst) / (optimal->at(kMeanReward).mean - worst); }
+  double of(const EvalSummary& r) const { return of_reward(r.at(kMeanReward).mean); }
 };
 Score score_of(const Problem& p, const CompareResults& results);
 
-/// The row name of the best (by the report's rank_by) untuned and tuned row of each family.
+/// The row name of the best (by the objective) untuned and tuned row of each family.
 struct FamilyBest {
   std::string family;
   const EvalSummary* untuned = nullptr;

@@ -58,15 +58,17 @@ void row_statistics(RowStatistics& r, const stats::BootstrapOptions& o, std::siz
 
 /// rl@tuned's seed rows minus `rival`, scenario by scenario, on `figure`.
 stats::Runs paired_differences(const ComparePlan& plan, const CompareResults& res, const std::string& name,
-                               const EvalSummary& rival, const std::string& figure) {
+                               const EvalSummary& rival, const Objective& objective) {
   stats::Runs runs;
+  const auto& figure = objective.figure;
   const auto f = rival.index(figure);
   for (const auto& l : plan.learners)
     if (l.name == name)
       for (std::size_t k = 0; k < l.dirs.size(); ++k) {
         const auto& seed = *res.find(fmt::format("{}-seed{}", name, k + 1));
         std::vector<double> d(rival.scenarios.size());
-        for (std::size_t i = 0; i < d.size(); ++i) d[i] = seed.scenarios[i].values[f] - rival.scenarios[i].values[f];
+        for (std::size_t i = 0; i < d.size(); ++i)
+          d[i] = objective.score(seed.scenarios[i].values[f]) - objective.score(rival.scenarios[i].values[f]);
         runs.push_back(std::move(d));
       }
   return runs;
@@ -77,12 +79,12 @@ void duel_tuned_rows(const ComparePlan& plan, const CompareResults& res, Compare
   for (std::size_t i = 0; i < res.rows.size(); ++i)
     if (res.rows[i].controller == name && res.info[i].kind == RowKind::learned_mean) st.tuned_learner = i;
   if (!st.tuned_learner) return;
-  const auto& figure = plan.problem->report().rank_by;
+  const auto& objective = plan.problem->objective();
   for (std::size_t b = 0; b < res.rows.size(); ++b) {
     if (res.info[b].kind != RowKind::tuned) continue;
     Duel d;
     d.rival = b;
-    d.difference = stats::bootstrap(paired_differences(plan, res, name, res.rows[b], figure), stats::Statistic::mean,
+    d.difference = stats::bootstrap(paired_differences(plan, res, name, res.rows[b], objective), stats::Statistic::mean,
                                     stream(st.bootstrap, (std::uint64_t{1} << 42) + b));
     d.won = d.difference.estimate > 0 && d.difference.lo > 0;
     st.duels.push_back(d);
@@ -95,8 +97,9 @@ CompareStatistics compute_statistics(const ComparePlan& plan, const CompareResul
   CompareStatistics st;
   const Normaliser norm{score_of(*plan.problem, res)};
   st.normalised = norm.score.defined;
-  st.figure = st.normalised ? "normalised_score" : plan.problem->report().rank_by;
-  const auto& figure = st.normalised ? std::string("mean_reward") : st.figure;
+  const auto& objective = plan.problem->objective();
+  st.figure = st.normalised ? "normalised_score" : objective.figure;
+  const auto& figure = objective.figure;  // (the normalised score is of the objective's mean reward)
   st.bootstrap = {plan.options.bootstrap_resamples, plan.options.bootstrap_seed, 0.95};
   if (st.normalised) st.taus = stats::linspace(0.0, 1.0, 101);
   const std::size_t n = res.rows.size();
@@ -112,7 +115,10 @@ CompareStatistics compute_statistics(const ComparePlan& plan, const CompareResul
     if (a == b) return;
     auto o = st.bootstrap;
     o.seed = derive_seed(pairs_seed, ij);
-    st.improvement[a][b] = stats::probability_of_improvement(st.rows[a].runs, st.rows[b].runs, true, o);
+    // P(a better than b): for a minimised figure, that b's values are the higher.
+    st.improvement[a][b] = objective.maximise
+                               ? stats::probability_of_improvement(st.rows[a].runs, st.rows[b].runs, true, o)
+                               : stats::probability_of_improvement(st.rows[b].runs, st.rows[a].runs, true, o);
   });
   duel_tuned_rows(plan, res, st);
   return st;
@@ -147,7 +153,7 @@ void add_statistics_json(nlohmann::json& j, const CompareResults& res, const Com
     all = all && d.won;
   }
   j["tuned_learner_against_tuned"] = {{"row", res.rows[*st.tuned_learner].controller},
-                                      {"figure", j.value("rank_by", std::string("mean_reward"))},
+                                      {"figure", j.value("rank_by", std::string(kMeanReward))},
                                       {"paired", "per scenario, rl@tuned's seed k minus the row"},
                                       {"rows", duels},
                                       {"won_all", all}};

@@ -15,10 +15,10 @@
 
 namespace mdp::app {
 
-// Mean test figure (the report's rank_by) over episodes [E/2, E] of short runs, against α.
+// Mean test figure (the objective's) over episodes [E/2, E] of short runs, against α.
 void run_alpha_study(Context& ctx, const ComparePlan& plan) {
   const auto& o = plan.options;
-  const auto& by = plan.problem->report().rank_by;
+  const auto& by = plan.problem->objective().figure;
   const long E = o.quick ? 400 : 2000, every = 100;
   SweepSpec s;
   s.problem_file = o.problem_file;

@@ -82,11 +82,13 @@ metrics:
   discomfort_Kh: {type: integral, signal: discomfort_K, scale: 0.000277777777777777777, unit: K h}
   mean_energy_w: {type: mean, signal: energy, unit: W}
 
+# The one figure tuning, the learner's search, rankings and statistics optimise (docs/configuration.md).
+objective: {figure: mean_reward, direction: max}
+
 # What `mdp compare` reports for this problem (docs: REPRODUCTION.md, "What compare writes"): the
 # paper's table columns, the learning-curve panels, the cool-down and warm-up trajectories of the
 # equivalent temperature with the comfort band shaded, and the energy-comfort front (--front).
 report:
-  rank_by: mean_reward
   note: |-
     Average reward is the mean per-step reward; the paper's column is on another scale (below −1), so compare
     with the paper through comfort, power and the ordering of the controllers.

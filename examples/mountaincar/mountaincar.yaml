@@ -26,6 +26,9 @@ metrics:
 controllers:
   coast: {type: constant, action: {throttle: 0}}
   full-throttle: {type: constant, action: {throttle: 1}}
+  # Push the way the car moves, switched by a phase term: throttle +1 when v + gain (x + pi/6) >= 0.
+  # The gain (default 0.01) is what compare tunes; gain 0 is pure pumping.
+  pump: {type: energy-pumping, gain: 0.01}
 # Sutton & Barto's settings (Example 10.1 / Figure 10.2): 8 tilings of 8 x 8 over position and
 # velocity, asymmetric offsets, alpha 0.5/8 per weight, epsilon 0, Q = 0, gamma 1, lambda 0.9.
 # Here the tiles span the throttle as well (3 values in 2 intervals: one tile per value in
@@ -48,10 +51,12 @@ solver:
         velocity: {min: -0.07, max: 0.07, intervals: 8}
         throttle: {min: -1, max: 1, intervals: 2}
 
-# What `mdp compare` reports: every step costs -1, so the mean reward per step is -1 for every
-# controller; rows are ranked by the return (minus the steps to the goal) instead.
+# Every step costs -1, so the mean reward per step is -1 for every controller: the objective that
+# tuning optimises and rows are ranked by is the return (minus the steps to the goal).
+objective: {figure: return, direction: max}
+
+# What `mdp compare` reports.
 report:
-  rank_by: return
   table:
     - {figure: return, label: return}
     - {figure: steps, label: steps to the goal (or the cap)}

@@ -218,7 +218,7 @@ std::shared_ptr<const Problem> Problem::build(ConfigNode root, Registry& registr
     p->metrics_.push_back(s);
   }
   metrics.finish();
-  p->report_ = read_report_spec(root.optional_child("report"), *p);
+  p->read_objective_and_report(root);
 
   auto sc = root.optional_child("scenarios");
   auto read_set = [&](const char* key, std::uint64_t seed) {
@@ -253,6 +253,22 @@ std::shared_ptr<const Problem> Problem::build(ConfigNode root, Registry& registr
   // Everything is recorded now; from here on the problem is shared read-only (see ConfigDocument).
   p->doc_->frozen = true;
   return p;
+}
+
+/// `objective:` then `report:` (whose rank_by defaults to the objective's figure). A file from
+/// before the objective section ranks by `report.rank_by`: that figure, maximised, is its objective;
+/// given both, they must agree.
+void Problem::read_objective_and_report(const ConfigNode& root) {
+  const bool declared = root.has("objective");
+  objective_ = read_objective(root.optional_child("objective"), *this);
+  const auto report = root.optional_child("report");
+  const bool ranked = report.has("rank_by");
+  report_ = read_report_spec(report, *this);
+  if (ranked && !declared) objective_.figure = report_.rank_by;
+  if (ranked && declared && report_.rank_by != objective_.figure)
+    report.fail("rank_by", fmt::format("'{}' differs from objective.figure '{}' (rows are ranked by the objective: "
+                                       "drop report.rank_by)",
+                                       report_.rank_by, objective_.figure));
 }
 
 void Problem::read_solver(const ConfigNode& root, const std::string& type_override) {

@@ -161,7 +161,7 @@ FrontSpec read_front(const ConfigNode& n, const Problem& p) {
 
 ReportSpec read_report_spec(const ConfigNode& section, const Problem& problem) {
   ReportSpec r;
-  r.rank_by = figure_at(section, "rank_by", problem, r.rank_by);
+  r.rank_by = figure_at(section, "rank_by", problem, problem.objective().figure);
   r.table = read_figures(section, "table", problem);
   r.note = section.string("note", "");
   r.learning_curve = read_figures(section, "learning_curve", problem);

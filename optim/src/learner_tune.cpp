@@ -80,7 +80,8 @@ LearnerTrial run_trial(const TrialContext& c, const SearchPoint& point, std::siz
     auto res = solver->solve(*problem, so, hooks);
     if (is_interrupted(res.status)) throw Error("interrupted");
     const auto s = evaluate(*problem, *res.policy, "trial", c.scenarios, 1);
-    t.score = s.at(problem->report().rank_by).mean;
+    const auto& objective = problem->objective();
+    t.score = objective.score(s.at(objective.figure).mean);
     const double steps = s.at("steps").mean * static_cast<double>(c.scenarios.size());
     t.env_steps = res.env_steps + 2 * std::llround(steps);  // the solver's own measurement and ours
   } catch (const NumericError& e) {
@@ -139,7 +140,7 @@ LearnerTuneResult tune_learner(const Problem& base, const ProblemLoader& load, c
   const auto t0 = std::chrono::steady_clock::now();
   LearnerTuneResult r;
   r.solver = base.solver_type();
-  r.score_figure = base.report().rank_by;
+  r.score_figure = base.objective().figure;
   r.settings = draw_settings(base, o);
   const long max_episodes = o.max_episodes > 0 ? o.max_episodes : std::stol(current_value(base, "episodes"));
   const auto budgets = rung_episodes(max_episodes, o);

@@ -70,7 +70,8 @@ struct Run {
     return true;
   }
 
-  /// Mean reward over the training scenarios at unit-cube point u (free parameters only).
+  /// The problem's objective over the training scenarios at unit-cube point u (free parameters
+  /// only), oriented so that NLopt maximises it (Objective::score).
   double eval(const double* u) {
     for (std::size_t k = 0; k < free.size(); ++k) {
       double v = lo[k] + std::min(1.0, std::max(0.0, u[k])) * (hi[k] - lo[k]);
@@ -87,13 +88,14 @@ struct Run {
     ++evals;
     const std::size_t steps = s.index("steps");
     for (const auto& sc : s.scenarios) env_steps += static_cast<long>(sc.values[steps]);
-    const double f = s.at("mean_reward").mean;
+    const auto& objective = problem.objective();
+    const double f = objective.score(s.at(objective.figure).mean);
     if (f > best) {  // strict: ties keep the earlier point (the defaults first)
       best = f;
       best_values = proto->parameters().values();
       best_unit.assign(u, u + free.size());
     }
-    if (opt.progress) opt.progress(evals, opt.max_evals, best);
+    if (opt.progress) opt.progress(evals, opt.max_evals, objective.score(best));
     return f;
   }
 
@@ -186,7 +188,7 @@ void grid_search(Run& r, const ParameterSet& params, const std::string& name) {
 TuneResult finish(Run& r, TuneResult& out) {
   r.proto->set_parameters(r.best_values);
   out.best = r.proto->parameters();
-  out.train_after = r.best;
+  out.train_after = r.problem.objective().score(r.best);  // (score is its own inverse: the figure's value)
   out.evals = r.evals;
   out.env_steps = r.env_steps;
   out.seconds = r.seconds();
@@ -256,7 +258,8 @@ TuneResult tune_controller(const Problem& problem, const Controller& prototype, 
   out.controller = name;
   out.defaults = params;
   out.train_scenarios = static_cast<long>(n);
-  out.train_before = r.best;
+  out.figure = problem.objective().figure;
+  out.train_before = problem.objective().score(r.best);
 
   if (!options.grid.empty()) {
     grid_search(r, params, name);
@@ -280,9 +283,9 @@ void write_tuned_file(const std::filesystem::path& file, const TuneResult& r, co
   const auto method = o.grid.empty() ? fmt::format("NLopt {} then {}, seed {}", o.global, o.local, o.seed)
                                      : fmt::format("a grid of {} points", o.grid.size());
   const auto comment = fmt::format(
-      "tuned by {}, {} evaluations (stopped by {}); mean reward on {} training scenarios "
+      "tuned by {}, {} evaluations (stopped by {}); {} on {} training scenarios "
       "{:.9g} -> {:.9g}",
-      method, r.evals, to_string(r.status), r.train_scenarios, r.train_before, r.train_after);
+      method, r.evals, to_string(r.status), r.figure, r.train_scenarios, r.train_before, r.train_after);
   write_parameter_file(file, r.controller, r.best, comment);
 }
 

@@ -25,14 +25,14 @@ TEST(BenchCosts, TimingCsvGivesEveryPoint) {
   put(d / "learning_curve.csv", curve);
   put(d / "timing.csv",
       "episode,env_steps,cpu_seconds,wall_seconds\n100,50000,0.5,1\n200,99000,1.25,2.5\n400,190000,3,7\n");
-  const auto t = app::read_training(d.path());
+  const auto t = app::read_training(d.path(), "mean_reward");
   ASSERT_TRUE(t.measured);
   ASSERT_EQ(t.curve.size(), 3u);
   EXPECT_EQ(t.curve[1].episode, 200);
   EXPECT_EQ(t.curve[1].env_steps, 99000);
   EXPECT_EQ(t.curve[1].cpu_seconds, 1.25);
   EXPECT_EQ(t.curve[1].wall_seconds, 2.5);
-  EXPECT_EQ(t.curve[2].mean_reward, -0.5);
+  EXPECT_EQ(t.curve[2].value, -0.5);
   EXPECT_EQ(t.total.env_steps, 190000);
   EXPECT_EQ(t.total.cpu_seconds, 3);
   EXPECT_EQ(t.total.episodes, 400);
@@ -44,7 +44,7 @@ TEST(BenchCosts, WithoutTimingCsvCostsArePerEpisode) {
   app::RunCost c;
   c.wall_seconds = 8, c.cpu_seconds = 4, c.env_steps = 200000, c.episodes = 400;
   app::write_cost(d / "train_cost.json", c);
-  const auto t = app::read_training(d.path());
+  const auto t = app::read_training(d.path(), "mean_reward");
   EXPECT_FALSE(t.measured);
   ASSERT_EQ(t.curve.size(), 3u);
   EXPECT_DOUBLE_EQ(t.curve[0].env_steps, 50000);  // 100 of 400 episodes
@@ -57,7 +57,7 @@ TEST(BenchCosts, WithoutTimingCsvCostsArePerEpisode) {
 TEST(BenchCosts, NothingKnownReadsAsUnknown) {
   TempDir d("unknown");
   put(d / "learning_curve.csv", curve);
-  const auto t = app::read_training(d.path());
+  const auto t = app::read_training(d.path(), "mean_reward");
   EXPECT_FALSE(t.measured);
   ASSERT_EQ(t.curve.size(), 3u);
   EXPECT_TRUE(std::isnan(t.curve[0].cpu_seconds));

@@ -53,6 +53,15 @@ TEST(CompareReport, MountainCarReportsItsOwnFigures) {
   auto rows = rows_of(j);
   for (const char* n : {"rl", "rl-seed1", "coast", "full-throttle"}) EXPECT_TRUE(rows.count(n)) << n;
   EXPECT_EQ(rows["coast"]["kind"], "controller");
+  // Its objective is the return (a mean reward of -1 a step could never move a tuning): the
+  // energy-pumping law's tuned gain shortens the climb on the test starts too.
+  EXPECT_EQ(j["objective"]["figure"], "return");
+  EXPECT_EQ(j["objective"]["direction"], "max");
+  ASSERT_TRUE(rows.count("pump") && rows.count("pump@tuned"));
+  EXPECT_EQ(rows["pump@tuned"]["kind"], "tuned");
+  EXPECT_GT(rows["pump@tuned"]["return"].get<double>(), rows["pump"]["return"].get<double>());
+  const auto tuned = slurp(out / "tuned" / "pump.yaml");
+  EXPECT_NE(tuned.find("return on"), std::string::npos) << tuned;
   EXPECT_EQ(rows["rl"]["kind"], "learned_mean");
   // Every step costs -1: the per-step mean is -1 for every row, so the score of the mean reward is
   // undefined and left out; the return is minus the steps.
@@ -139,11 +148,11 @@ TEST(CompareReport, BadReportSectionFailsAtLoad) {
     std::string from, to, message;
   };
   const std::vector<Case> cases{
-      {"rank_by: return", "rank_by: retrun", "unknown figure 'retrun' (did you mean 'return'?)"},
+      {"  table:\n", "  rank_by: retrun\n  table:\n", "unknown figure 'retrun' (did you mean 'return'?)"},
       {"signal: position\n", "signal: speed\n", "unknown signal 'speed'"},
       {"start: {position: -0.5, velocity: 0}", "start: {position: -0.5, velocity: 0, pos: 1}", "not a state variable"},
       {"start: {position: -0.5, velocity: 0}", "start: {position: -3, velocity: 0}", "position"},
-      {"  rank_by: return", "  rank_by: return\n  colour: red", "colour"},
+      {"  table:\n", "  colour: red\n  table:\n", "colour"},
   };
   for (const auto& c : cases) {
     SCOPED_TRACE(c.to);

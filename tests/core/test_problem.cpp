@@ -61,7 +61,7 @@ TEST_F(MountainCar, LoadsTheExample) {
   EXPECT_EQ(p->dt(), 1.0);
   EXPECT_EQ(p->term_names(), (std::vector<std::string>{"step"}));
   EXPECT_EQ(p->initial_action()[0], 0.0);
-  EXPECT_EQ(p->controller_names(), (std::vector<std::string>{"coast", "full-throttle"}));
+  EXPECT_EQ(p->controller_names(), (std::vector<std::string>{"coast", "full-throttle", "pump"}));
 }
 
 TEST_F(MountainCar, ScenarioSetsAreSeededFixedAndDistinct) {

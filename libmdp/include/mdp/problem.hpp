@@ -18,6 +18,7 @@
 #include "mdp/plant_variation.hpp"
 #include "mdp/plugin.hpp"
 #include "mdp/registry.hpp"
+#include "mdp/objective.hpp"
 #include "mdp/report_spec.hpp"
 #include "mdp/rng.hpp"
 #include "mdp/search_space.hpp"
@@ -178,6 +179,8 @@ class Problem {
   const ObservationSpec& observation() const { return observation_; }
   /// What reports of this problem show (the `report:` section, or defaults).
   const ReportSpec& report() const { return report_; }
+  /// The figure experiments optimise and rank by, and its direction (`objective:`, or defaults).
+  const Objective& objective() const { return objective_; }
 
   // --- episodes -----------------------------------------------------------------------------
   Episode make_episode(std::uint64_t seed = 0) const;
@@ -238,10 +241,12 @@ class Problem {
   std::vector<std::pair<std::string, ConfigNode>> controller_nodes_;
   std::optional<ConfigNode> solver_node_;
   ReportSpec report_;
+  Objective objective_;
   std::string solver_type_;  ///< empty: no solver section
   std::vector<SearchDim> solver_search_;
   void check_search_keys() const;
   void read_plant_variation_section(const ConfigNode& root);
+  void read_objective_and_report(const ConfigNode& root);
   std::vector<PlantVariation> plant_variation_;
   std::optional<FitSpec> fit_;
   void check_fit_keys() const;

@@ -46,7 +46,8 @@ struct FrontSpec {
 };
 
 struct ReportSpec {
-  /// Rows are sorted (worst first) and families' best rows chosen by this figure; higher is better.
+  /// The objective's figure (Problem::objective(), which reports and rankings read, with its
+  /// direction); `report.rank_by` is the name files from before the `objective:` section use.
   std::string rank_by = "mean_reward";
   /// KPI columns of the results table; empty: every figure as mean ± CI in a text table.
   std::vector<ReportFigure> table;

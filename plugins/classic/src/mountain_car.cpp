@@ -61,7 +61,10 @@ class StepCost final : public Reward {
 
 }  // namespace
 
+void register_energy_pumping(Registry& r);  // (energy_pumping.cpp)
+
 void register_plugins(Registry& r) {
+  register_energy_pumping(r);
   r.add_transition("mountain-car", "Sutton & Barto Example 10.1 dynamics",
                    [](const BuildContext& c, const ConfigNode& n) { return std::make_unique<MountainCar>(c, n); });
   r.add_reward("step-cost", "a constant reward per step (per_step, default -1)",

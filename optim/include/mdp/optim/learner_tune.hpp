@@ -3,8 +3,8 @@
 // Hyperband, Li et al. 2018) over the problem's `solver.tune` search space. The first rung trains
 // `first_rung` settings (the file's own settings and draws from the space) for a small episode
 // budget; each rung keeps the best 1/eta and trains them eta times longer, the last rung at the full
-// budget. Every training is scored by its greedy policy's mean of the report's rank_by figure (the
-// mean reward; Mountain Car's return) on training scenarios, and
+// budget. Every training is scored by its greedy policy's mean of the problem's objective figure
+// (Problem::objective, in its direction) on training scenarios, and
 // measures itself on them too (SolveOptions::eval_scenarios): no choice ever sees the test set.
 // A setting that diverges scores worst and the search goes on. Each setting trains with its own
 // seed (from the tuning seed and its index), so results do not depend on the thread count.
@@ -25,7 +25,9 @@ struct LearnerTrial {
   std::size_t setting = 0;  ///< index into LearnerTuneResult::settings
   int rung = 0;
   long episodes = 0;
-  double score = 0;  ///< greedy policy's mean rank_by figure on the training scenarios; -inf: diverged
+  /// The greedy policy's mean objective figure on the training scenarios, oriented so that higher is
+  /// better (Objective::score: a minimised figure negated); -inf: diverged.
+  double score = 0;
   bool diverged = false;
   std::string error;         ///< why it diverged
   long env_steps = 0;        ///< training and scoring
@@ -58,7 +60,7 @@ using ProblemLoader = std::function<std::shared_ptr<const Problem>(const std::ve
 
 struct LearnerTuneResult {
   std::string solver;
-  std::string score_figure;           ///< the problem report's rank_by (mean_reward; Mountain Car: return)
+  std::string score_figure;           ///< the problem's objective figure (Problem::objective)
   std::vector<SearchPoint> settings;  ///< [0]: the file's own settings
   std::vector<LearnerTrial> trials;   ///< rung by rung, in setting order within a rung
   std::size_t best = 0;               ///< the best setting of the last rung

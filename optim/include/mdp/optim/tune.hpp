@@ -1,6 +1,6 @@
 #pragma once
-// Derivative-free tuning of a controller's parameters with NLopt: maximise the mean per-step reward
-// over the problem's fixed TRAINING scenarios (never the test set). The defaults are evaluated first
+// Derivative-free tuning of a controller's parameters with NLopt: optimise the problem's objective
+// (Problem::objective: a figure and its direction) over its fixed TRAINING scenarios (never the test set). The defaults are evaluated first
 // and the best point seen is returned, so tuning never does worse than the defaults on the training
 // set. No global state: several tunings may run at once in different threads (NLopt's random
 // generator is thread-local in the Debian build and is seeded in the thread that runs each stage).
@@ -44,8 +44,9 @@ struct TuneResult {
   std::string controller;
   ParameterSet defaults;      ///< the starting parameters
   ParameterSet best;          ///< the best parameters seen (effective values, after clamping)
-  double train_before = 0.0;  ///< training objective (mean reward) at the defaults
-  double train_after = 0.0;   ///< at `best`; >= train_before
+  std::string figure;         ///< the problem's objective figure (Problem::objective)
+  double train_before = 0.0;  ///< its value on the training scenarios at the defaults
+  double train_after = 0.0;   ///< at `best`; never worse than train_before in the objective's direction
   long evals = 0;             ///< objective evaluations done
   long train_scenarios = 0;   ///< training scenarios each evaluation ran
   long env_steps = 0;         ///< environment steps simulated
