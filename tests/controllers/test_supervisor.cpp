@@ -109,7 +109,7 @@ TEST(SupervisedMountainCar, ThrottleRulesOverACoastingCarPumpItOutOfTheValley) {
   text.replace(text.find("\nsensors:\n"), 10, "\nsensors:\n  velocity: {type: state, variable: velocity}\n");
   text.replace(text.find("\ncontrollers:\n"), 14, R"(
 controllers:
-  pump:
+  pump-rules:
     type: supervisor
     controller: {type: constant, action: {throttle: 0}}
     rules:
@@ -120,7 +120,7 @@ controllers:
   register_all_plugins(r);
   const auto p = Problem::load_string(text, "mountaincar-test.yaml", r);
   const auto coast = evaluate(*p, *p->make_named_controller("coast"), "coast", p->test_scenarios(), 2);
-  const auto pump = evaluate(*p, *p->make_named_controller("pump"), "pump", p->test_scenarios(), 2);
+  const auto pump = evaluate(*p, *p->make_named_controller("pump-rules"), "pump-rules", p->test_scenarios(), 2);
   const auto steps = pump.index("steps");
   for (std::size_t i = 0; i < pump.scenarios.size(); ++i) {
     EXPECT_LT(pump.scenarios[i].values[steps], 200) << "scenario " << i;
