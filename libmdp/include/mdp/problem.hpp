@@ -13,12 +13,12 @@
 
 #include "mdp/config.hpp"
 #include "mdp/fit_spec.hpp"
+#include "mdp/objective.hpp"
 #include "mdp/observation.hpp"
 #include "mdp/planning_step.hpp"
 #include "mdp/plant_variation.hpp"
 #include "mdp/plugin.hpp"
 #include "mdp/registry.hpp"
-#include "mdp/objective.hpp"
 #include "mdp/report_spec.hpp"
 #include "mdp/rng.hpp"
 #include "mdp/search_space.hpp"

@@ -1,7 +1,7 @@
 #pragma once
 // Derivative-free tuning of a controller's parameters with NLopt: optimise the problem's objective
-// (Problem::objective: a figure and its direction) over its fixed TRAINING scenarios (never the test set). The defaults are evaluated first
-// and the best point seen is returned, so tuning never does worse than the defaults on the training
+// (Problem::objective: a figure and its direction) over its fixed TRAINING scenarios (never the test set). The defaults
+// are evaluated first and the best point seen is returned, so tuning never does worse than the defaults on the training
 // set. No global state: several tunings may run at once in different threads (NLopt's random
 // generator is thread-local in the Debian build and is seeded in the thread that runs each stage).
 #include <atomic>
