@@ -10,30 +10,17 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include "csv_cells.hpp"
 #include "mdp/io.hpp"
 #include "mdp/problem.hpp"
 
 namespace mdp {
 namespace {
 
+using csv::split_cells;
+using csv::trim;
+
 constexpr double kMissing = std::numeric_limits<double>::quiet_NaN();
-
-std::string_view trim(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
-  return s;
-}
-
-std::vector<std::string_view> split(std::string_view line) {
-  std::vector<std::string_view> cells;
-  std::size_t start = 0;
-  while (true) {
-    const auto comma = line.find(',', start);
-    cells.push_back(trim(line.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start)));
-    if (comma == std::string_view::npos) return cells;
-    start = comma + 1;
-  }
-}
 
 /// What a header column names.
 struct Binding {
@@ -60,7 +47,7 @@ struct Reader {
     for (const auto& n : actions.names()) known.push_back(n);
     for (const auto& n : problem.state_space().names()) known.push_back(n);
     for (const auto& n : problem.sensor_names()) known.push_back(n);
-    for (const auto cell : split(text)) {
+    for (const auto cell : split_cells(text)) {
       const std::string name(cell);
       if (name.empty()) fail(line, fmt::format("column {}: an empty column name", names.size() + 1));
       if (std::find(names.begin(), names.end(), name) != names.end())
@@ -101,7 +88,7 @@ struct Reader {
   }
 
   void row(std::string_view text, int line) {
-    const auto cells = split(text);
+    const auto cells = split_cells(text);
     if (cells.size() != columns.size())
       fail(line, fmt::format("{} cells, the header has {} columns", cells.size(), columns.size()));
     const std::size_t r = log.time.size();

@@ -9,29 +9,16 @@
 
 #include <fmt/format.h>
 
+#include "csv_cells.hpp"
 #include "mdp/error.hpp"
 
 namespace mdp {
 namespace {
 
+using csv::split_cells;
+using csv::trim;
+
 constexpr std::size_t kMaxRows = 10'000'000;  // bounds the memory a hostile file can take
-
-std::string_view trim(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
-  return s;
-}
-
-std::vector<std::string_view> split_cells(std::string_view line) {
-  std::vector<std::string_view> cells;
-  std::size_t start = 0;
-  while (true) {
-    const auto comma = line.find(',', start);
-    cells.push_back(trim(line.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start)));
-    if (comma == std::string_view::npos) return cells;
-    start = comma + 1;
-  }
-}
 
 /// The whole cell must be one finite number (from_chars accepts neither spaces nor "+").
 bool parse_finite(std::string_view cell, double& out) {
