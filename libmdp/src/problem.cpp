@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "mdp/error.hpp"
+#include "mdp/resolved_value.hpp"
 
 namespace mdp {
 namespace {
@@ -300,9 +301,6 @@ void Problem::check_search_keys() const {
                                     solver_node_->string("type"), d.key, did_you_mean(d.key, read)));
 }
 
-namespace {
-
-/// The value recorded at a full key path (`transition.nodes.1.capacity`) of the resolved tree.
 std::optional<double> resolved_number(const ConfigDocument& doc, const std::string& path) {
   YAML::Node cur = doc.resolved;
   std::size_t start = 0;
@@ -330,8 +328,6 @@ std::optional<double> resolved_number(const ConfigDocument& doc, const std::stri
     return std::nullopt;
   }
 }
-
-}  // namespace
 
 /// Each key must be a number the transition read (its nominal value, overrides applied).
 void Problem::read_plant_variation_section(const ConfigNode& root) {

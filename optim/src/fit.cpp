@@ -12,6 +12,7 @@
 #include <Eigen/Dense>
 
 #include "mdp/parallel.hpp"
+#include "mdp/resolved_value.hpp"
 #include "mdp/rng.hpp"
 
 namespace mdp::optim {
@@ -37,34 +38,6 @@ struct Coord {
 
 Coord coord_of(const SearchDim& d, std::string key, std::string log) {
   return {std::move(key), std::move(log), d.scale == SearchDim::Scale::log, d.min, d.max};
-}
-
-/// The number recorded at a full key path of a document's resolved tree.
-std::optional<double> resolved_value(const ConfigDocument& doc, const std::string& path) {
-  YAML::Node cur = doc.resolved;
-  std::size_t start = 0;
-  while (true) {
-    const auto dot = path.find('.', start);
-    const auto seg = path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
-    YAML::Node next;
-    if (cur.IsSequence()) {
-      if (seg.empty() || seg.find_first_not_of("0123456789") != std::string::npos) return std::nullopt;
-      const auto i = std::stoul(seg);
-      if (i >= cur.size()) return std::nullopt;
-      next = std::as_const(cur)[i];
-    } else if (cur.IsMap()) {
-      next = std::as_const(cur)[seg];
-    }
-    if (!next.IsDefined()) return std::nullopt;
-    cur.reset(next);
-    if (dot == std::string::npos) break;
-    start = dot + 1;
-  }
-  try {
-    return cur.IsScalar() ? std::optional<double>(cur.as<double>()) : std::nullopt;
-  } catch (const YAML::Exception&) {
-    return std::nullopt;
-  }
 }
 
 Override make_override(const std::string& key, double v) { return parse_override(fmt::format("{}={}", key, v)); }
@@ -117,7 +90,8 @@ class Objective {
   std::vector<double> start_point() const {
     std::vector<double> u(dims(), 0.5);
     for (std::size_t j = 0; j < model_dims_; ++j)
-      if (auto v = resolved_value(problem_.config(), coords_[j].key); v && *v >= coords_[j].min && *v <= coords_[j].max)
+      if (auto v = resolved_number(problem_.config(), coords_[j].key);
+          v && *v >= coords_[j].min && *v <= coords_[j].max)
         u[j] = std::clamp(coords_[j].to_unit(*v), 0.0, 1.0);
     return u;
   }
