@@ -2,7 +2,7 @@
 find_package(muparser REQUIRED)
 mdp_add_module(NAME mdp_rl EXPORT_NAME rl
   SOURCES register.cpp tile_coder.cpp q_function.cpp learning_config.cpp row_kernels.cpp trace_store.cpp td_learner.cpp
-          td_solver.cpp training.cpp schedule.cpp features.cpp
+          td_solver.cpp training.cpp schedule.cpp features.cpp tile_memory.cpp
   PUBLIC_DEPS mdp_core mdp_runs)  # (mdp_runs: the forwarding header rl/train.hpp)
 target_link_libraries(mdp_rl PRIVATE muparser::muparser)
 

@@ -41,7 +41,9 @@ GreedyPolicy::GreedyPolicy(std::shared_ptr<const QFunction> q)
       cached_sp_(q_->coder.tilings(), ~std::uint64_t{0}),
       stride_((q_->coder.actions() + 7) / 8 * 8),
       block_(q_->coder.tilings() * stride_, 0.0),
-      values_(stride_, 0.0) {}
+      values_(stride_, 0.0) {
+  if (!q_->memory.fits(q_->coder)) throw Error("tile-coded policy: its tile memory does not fit its tile coder");
+}
 
 std::size_t GreedyPolicy::act_state(std::span<const double> x) {
   if (!features_.empty()) throw Error("act_state: this policy tiles derived features; call act() with an observation");
@@ -53,6 +55,7 @@ std::size_t GreedyPolicy::act_inputs(std::span<const double> x) {
   const double* w = q_->weights.data();
   const std::size_t A = c.actions();
   c.state_part(x, sp_.data());
+  q_->memory.find(sp_.data());
   for (std::size_t t = 0; t < c.tilings(); ++t) {
     double* blk = block_.data() + t * stride_;
     if (c.tiling_hashed(t)) {
@@ -92,18 +95,25 @@ bool check_crc(std::string_view bytes, std::string_view& body) {
 std::string policy_bytes(const Problem& problem, const QFunction& q, const std::string& solver_description) {
   BinaryWriter w;
   w.bytes().append(policy_magic, 8);
-  w.put<std::uint32_t>(q.features.empty() ? 1 : 2);  // files without features are version 1, as before
+  // Files without features are version 1 and without memory groups at most 2, as before.
+  const bool memory = !q.coder.memory_layout().empty();
+  w.put<std::uint32_t>(memory ? 3 : q.features.empty() ? 1 : 2);
   w.put<std::uint64_t>(problem.space_hash());
   w.put_string(problem.name());
   w.put_string(solver_description);
   q.coder.write(w);
-  if (!q.features.empty()) {
+  if (memory || !q.features.empty()) {
     w.put<std::uint32_t>(static_cast<std::uint32_t>(q.features.size()));
     for (const auto& f : q.features) {
       w.put_string(f.name);
       w.put<std::uint8_t>(f.sensor ? 1 : 0);
       w.put_string(f.text);
     }
+  }
+  if (memory) {
+    w.put<std::uint32_t>(static_cast<std::uint32_t>(q.coder.groups().size()));
+    for (const auto& g : q.coder.groups()) w.put<std::uint64_t>(g.memory);
+    q.memory.write(w);
   }
   w.put_array<double>(q.weights);
   std::string bytes = std::move(w.bytes());
@@ -113,10 +123,10 @@ std::string policy_bytes(const Problem& problem, const QFunction& q, const std::
 
 namespace {
 
-std::vector<FeatureSpec> read_policy_features(BinaryReader& r) {
+std::vector<FeatureSpec> read_policy_features(BinaryReader& r, std::uint32_t version) {
   std::vector<FeatureSpec> out;
   const auto n = r.get<std::uint32_t>("feature count");
-  if (n < 1 || n > 256) r.fail("feature count", "out of range");
+  if ((version < 3 && n < 1) || n > 256) r.fail("feature count", "out of range");
   for (std::uint32_t i = 0; i < n; ++i) {
     FeatureSpec f;
     f.name = r.get_string("feature name", 256);
@@ -139,8 +149,8 @@ QFunction parse_policy(const Problem& problem, std::string_view bytes, const std
     throw Error(fmt::format("{}: corrupt policy file (checksum mismatch: truncated or modified)", file));
   BinaryReader r(body.substr(8), file);
   const auto version = r.get<std::uint32_t>("header version");
-  if (version != 1 && version != 2)
-    r.fail("header version", fmt::format("version {} is not supported (this program reads 1 and 2)", version));
+  if (version < 1 || version > 3)
+    r.fail("header version", fmt::format("version {} is not supported (this program reads 1 to 3)", version));
   const auto hash = r.get<std::uint64_t>("space hash");
   const auto name = r.get_string("problem name", 4096);
   r.get_string("solver description", 1 << 16);
@@ -151,7 +161,12 @@ QFunction parse_policy(const Problem& problem, std::string_view bytes, const std
                     file, name, problem.name(), hash, problem.space_hash()));
   auto groups = TileCoder::read(r);
   QFunction q;
-  if (version >= 2) q.features = read_policy_features(r);
+  if (version >= 2) q.features = read_policy_features(r, version);
+  if (version >= 3) {
+    if (r.get<std::uint32_t>("memory group count") != groups.size())
+      r.fail("memory group count", "does not match the tiling groups");
+    for (auto& g : groups) g.memory = r.get<std::uint64_t>("group memory");
+  }
   q.scope = FeatureScope::of(problem);
   try {
     q.coder = TileCoder(std::move(groups), problem.state_space(), problem.actions(), feature_names(q.features));
@@ -160,6 +175,8 @@ QFunction parse_policy(const Problem& problem, std::string_view bytes, const std
     throw Error(
         fmt::format("{}: the policy's tile coder does not fit problem '{}': {}", file, problem.name(), e.what()));
   }
+  if (version >= 3) q.memory = TileMemory::read(r, q.coder);
+  if (!q.memory.fits(q.coder)) r.fail("tile memory", "the tile coder has memory groups but the file no memory");
   q.weights = r.get_array<double>("weights", TileCoder::max_features);
   if (q.weights.size() != q.coder.size())
     r.fail("weights", fmt::format("{} weights, the tile coder needs {}", q.weights.size(), q.coder.size()));

@@ -47,6 +47,7 @@ TdLearner::TdLearner(const Problem& problem, TileCoder coder, const TdSettings& 
       beta_(settings.gamma * settings.lambda),
       store_(std::move(coder), settings.init, static_cast<std::uint64_t>(problem.horizon() + 1),
              algorithm == TdAlgorithm::true_online_sarsa),
+      memory_(store_.coder()),
       sp_(store_.coder().tilings()),
       sp_prev_(store_.coder().tilings()),
       f_(store_.coder().tilings()),
@@ -72,9 +73,15 @@ void TdLearner::encode_features(Episode& ep) {
   coder().state_part(xa_, sp_.data());
 }
 
+void TdLearner::set_memory(TileMemory m) {
+  if (!m.fits(coder())) throw Error("tile-coded learner: the tile memory does not fit the tile coder");
+  memory_ = std::move(m);
+}
+
 void TdLearner::values(std::span<const double> x, std::span<double> q) const {
   std::vector<std::uint64_t> sp(coder().tilings());
   coder().state_part(x, sp.data());
+  memory_.find(sp.data());
   action_values(coder(), sp.data(), weights().data(), q.data());
 }
 

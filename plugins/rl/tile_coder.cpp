@@ -83,6 +83,12 @@ std::vector<TilingGroup> read_tiling_groups(const ConfigNode& node, std::string_
                                                                                           : Offsets::asymmetric;
     t.hash = static_cast<std::uint64_t>(g.integer("hash", 0, Range{0, static_cast<double>(TileCoder::max_features)}));
     // Read only when present, so files without it resolve (and fingerprint their checkpoints) as before.
+    if (g.has("memory")) {
+      if (t.hash) g.fail("memory", "give either hash: (a fixed mixer) or memory: (an index table), not both");
+      t.memory =
+          static_cast<std::uint64_t>(g.integer("memory", Range{1, static_cast<double>(TileCoder::max_features)}));
+    }
+    // Read only when present, so files without it resolve (and fingerprint their checkpoints) as before.
     if (g.has("alpha_scale")) t.alpha_scale = g.number("alpha_scale", Range::positive());
     const auto vars = g.child("variables");
     const auto names = vars.keys();
@@ -112,18 +118,23 @@ std::vector<TilingGroup> read_tiling_groups(const ConfigNode& node, std::string_
       v.intervals = static_cast<std::uint32_t>(spec.integer("intervals", Range{1, 1e6}));
       spec.finish();
       cells *= v.intervals + 1;
-      if (cells > TileCoder::max_features && t.hash == 0)
+      if (cells > TileCoder::max_features && t.hash == 0 && t.memory == 0)
         g.fail("variables", fmt::format("group '{}' has more than {} cells per tiling: give it 'hash: N'", t.name,
                                         TileCoder::max_features));
       if (cells > (std::uint64_t{1} << 40)) g.fail("variables", "too many cells per tiling even for hashing");
       t.variables.push_back(v);
     }
     vars.finish();
-    if (t.hash == 0 && cells * t.tilings > TileCoder::max_features)
+    if (t.hash == 0 && t.memory == 0 && cells * t.tilings > TileCoder::max_features)
       g.fail("tilings", fmt::format("group '{}' needs {} weights (more than {}): give it 'hash: N'", t.name,
                                     cells * t.tilings, TileCoder::max_features));
     if (t.hash == 1) g.fail("hash", "hash into at least 2 cells (0 means dense)");
-    total += t.hash ? t.hash : cells * t.tilings;
+    const std::uint64_t row = action_cells(t);
+    const std::uint64_t least = std::max<std::uint64_t>(2, t.tilings) * row;  // a row per tiling
+    if (t.memory && t.memory < least)
+      g.fail("memory", fmt::format("group '{}' needs a memory of at least {} weights ({} rows of {} action cells)",
+                                   t.name, least, least / row, row));
+    total += t.hash ? t.hash : t.memory ? t.memory / row * row : cells * t.tilings;
     if (total > TileCoder::max_features)
       g.fail("tilings", fmt::format("the tile coder needs more than {} weights in all", TileCoder::max_features));
     for (const auto& o : out)
@@ -173,7 +184,12 @@ TileCoder::TileCoder(std::vector<TilingGroup> groups, const StateSpace& state, c
         if (cells > (std::uint64_t{1} << 40)) throw Error(fmt::format("tiling group '{}': too many cells", g.name));
       }
     const bool hashed = g.hash != 0;
-    if (!hashed && cells * g.tilings > max_features)
+    const bool memory = g.memory != 0;
+    if (hashed && memory) throw Error(fmt::format("tiling group '{}': hash and memory both given", g.name));
+    const std::uint64_t row = action_cells(g);
+    if (memory && (g.memory < std::max<std::uint64_t>(2, g.tilings) * row || g.memory > max_features))
+      throw Error(fmt::format("tiling group '{}': bad memory size", g.name));
+    if (!hashed && !memory && cells * g.tilings > max_features)
       throw Error(fmt::format("tiling group '{}' is too large to store densely", g.name));
     if (hashed && (g.hash < 2 || g.hash > max_features))
       throw Error(fmt::format("tiling group '{}': bad hash size", g.name));
@@ -186,9 +202,10 @@ TileCoder::TileCoder(std::vector<TilingGroup> groups, const StateSpace& state, c
       for (std::uint32_t k = 0; k < g.tilings; ++k) G.offsets.push_back(tiling_offset(g.offsets, k, g.tilings, i));
     }
     g_.push_back(std::move(G));
+    if (memory) memory_.push_back(MemoryLayout{gi, n_, g.tilings, base, row, g.memory / row});
     for (std::uint32_t k = 0; k < g.tilings; ++k) {
       ++n_;
-      sbase_.push_back(hashed ? k * cells : base + k * cells);
+      sbase_.push_back(hashed || memory ? k * cells : base + k * cells);
       hash_mod_.push_back(hashed ? g.hash : 0);
       hash_base_.push_back(hashed ? base : 0);
       hash_salt_.push_back(hashed ? derive_seed(0x7469'6c65ULL, gi) : 0);
@@ -204,11 +221,18 @@ TileCoder::TileCoder(std::vector<TilingGroup> groups, const StateSpace& state, c
         aoff_.push_back(off);
       }
     }
-    base += hashed ? g.hash : cells * g.tilings;
+    base += hashed ? g.hash : memory ? g.memory / row * row : cells * g.tilings;
     if (hashed) any_hashed_ = true;
   }
   if (base > max_features) throw Error(fmt::format("the tile coder needs {} weights (at most {})", base, max_features));
   size_ = base;
+}
+
+std::uint64_t action_cells(const TilingGroup& g) {
+  std::uint64_t row = 1;
+  for (const auto& v : g.variables)
+    if (v.action) row *= v.intervals + 1;
+  return row;
 }
 
 void TileCoder::state_part(std::span<const double> x, std::uint64_t* sp) const noexcept {

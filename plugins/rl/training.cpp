@@ -28,7 +28,9 @@ double thread_cpu_seconds() noexcept {
 // --- checkpoints ----------------------------------------------------------------------------------
 
 std::string checkpoint_bytes(const Checkpoint& c, std::uint32_t version) {
-  if (version != 1 && version != 2) throw Error(fmt::format("checkpoint version {} cannot be written", version));
+  if (version == 0) version = c.memory.empty() ? checkpoint_version : checkpoint_memory_version;
+  if (version < 1 || version > 3 || (version < 3 && !c.memory.empty()))
+    throw Error(fmt::format("checkpoint version {} cannot be written", version));
   BinaryWriter w;
   w.bytes().append(checkpoint_magic, 8);
   w.put<std::uint32_t>(version);
@@ -49,6 +51,7 @@ std::string checkpoint_bytes(const Checkpoint& c, std::uint32_t version) {
     w.put<double>(c.wall_seconds);
   }
   w.put_array<double>(c.weights);
+  if (version >= 3) w.put_string(c.memory);
   std::string bytes = std::move(w.bytes());
   append_crc(bytes);
   return bytes;
@@ -63,7 +66,7 @@ Checkpoint parse_checkpoint(std::string_view bytes, const std::string& file, std
   BinaryReader r(body.substr(8), file);
   Checkpoint c;
   c.version = r.get<std::uint32_t>("version");
-  if (c.version != 1 && c.version != 2) r.fail("version", "unsupported checkpoint version");
+  if (c.version < 1 || c.version > 3) r.fail("version", "unsupported checkpoint version");
   c.space_hash = r.get<std::uint64_t>("space hash");
   c.fingerprint = r.get<std::uint64_t>("fingerprint");
   c.episodes = r.get<std::int64_t>("episodes");
@@ -86,6 +89,7 @@ Checkpoint parse_checkpoint(std::string_view bytes, const std::string& file, std
   c.weights = r.get_array<double>("weights", TileCoder::max_features);
   if (c.weights.size() != expected_weights)
     r.fail("weights", fmt::format("{} weights, this configuration needs {}", c.weights.size(), expected_weights));
+  if (c.version >= 3) c.memory = r.get_string("tile memory", std::size_t{1} << 36);
   if (r.remaining() != 0) r.fail("end", "unexpected bytes after the weights");
   for (double v : c.weights)
     if (!std::isfinite(v)) r.fail("weights", "non-finite weight");
@@ -113,6 +117,37 @@ std::vector<std::shared_ptr<const Problem>> randomised_plants(const Problem& p, 
 }
 
 constexpr const char* timing_header = "episode,env_steps,cpu_seconds,wall_seconds\n";
+constexpr const char* memory_header = "episode,env_steps,group,memory,rows,stored,lookups,collisions\n";
+
+// The rows of tile_memory.csv for the learner's `memory:` groups at this point of the run.
+std::string memory_rows(long episode, const TdLearner& l) {
+  std::string out;
+  for (const auto& c : l.memory().counts())
+    out += fmt::format("{},{},{},{},{},{},{},{}\n", episode, l.stats().steps, c.group, c.memory, c.rows, c.stored,
+                       c.lookups, c.collisions);
+  return out;
+}
+
+// The header and the rows of a CSV text whose first column (the episode) is at most `episode`: a
+// resumed run keeps the rows up to its checkpoint, as the learning curve does.
+std::string rows_up_to(const std::string& csv, long episode) {
+  std::string out;
+  std::size_t at = 0;
+  for (bool header = true; at < csv.size(); header = false) {
+    const auto end = std::min(csv.find('\n', at), csv.size());
+    const std::string line = csv.substr(at, end - at);
+    if (header || std::atol(line.c_str()) <= episode) out += line + "\n";
+    at = end + 1;
+  }
+  return out;
+}
+
+std::string memory_bytes(const TileMemory& m) {
+  if (m.empty()) return {};
+  BinaryWriter w;
+  m.write(w);
+  return std::move(w.bytes());
+}
 
 }  // namespace
 
@@ -131,12 +166,12 @@ SolveResult train_learner(const Problem& p, const SolveOptions& o, const SolveHo
                                                : std::max(1L, total / 50);
   const bool write = !o.out_dir.empty();
   const auto ckpt_file = o.out_dir / "checkpoint.bin", curve_file = o.out_dir / "learning_curve.csv",
-             timing_file = o.out_dir / "timing.csv";
+             timing_file = o.out_dir / "timing.csv", memory_file = o.out_dir / "tile_memory.csv";
 
   long done = 0;
   double ret_sum = 0.0;
   long ret_count = 0;
-  std::string curve = curve_header(p), timing = timing_header;
+  std::string curve = curve_header(p), timing = timing_header, memory_csv = memory_header;
   double cpu_before = 0.0, wall_before = 0.0;  // recorded by the resumed checkpoint
   std::error_code ec;
   if (o.resume && write && std::filesystem::exists(ckpt_file, ec)) {
@@ -152,6 +187,14 @@ SolveResult train_learner(const Problem& p, const SolveOptions& o, const SolveHo
                       ckpt_file.string()));
     if (c.episodes > total) throw Error(fmt::format("{}: checkpoint is past the end of this run", ckpt_file.string()));
     learner.set_weights(c.weights);
+    if (!learner.memory().empty()) {
+      if (c.memory.empty())
+        throw Error(fmt::format("{}: this checkpoint has no tile memory (an older file?); use another --out",
+                                ckpt_file.string()));
+      BinaryReader mr(c.memory, ckpt_file.string());
+      learner.set_memory(TileMemory::read(mr, learner.coder()));
+      if (std::filesystem::exists(memory_file, ec)) memory_csv = rows_up_to(read_file(memory_file), c.episodes);
+    }
     learner.set_stats(c.stats);
     starts.set_state(c.rngs[0]);
     explore.set_state(c.rngs[1]);
@@ -184,11 +227,12 @@ SolveResult train_learner(const Problem& p, const SolveOptions& o, const SolveHo
     c.cpu_seconds = cpu_now();
     c.wall_seconds = wall_now();
     c.weights = learner.weights();
+    c.memory = memory_bytes(learner.memory());
     write_atomic(ckpt_file, checkpoint_bytes(c));
   };
   auto snapshot = [&] {
     return std::make_shared<const QFunction>(
-        QFunction{learner.coder(), learner.weights(), learner.features(), FeatureScope::of(p)});
+        QFunction{learner.coder(), learner.weights(), learner.features(), FeatureScope::of(p), learner.memory()});
   };
 
   std::string status;
@@ -226,9 +270,11 @@ SolveResult train_learner(const Problem& p, const SolveOptions& o, const SolveHo
       const auto &mr = s.at("mean_reward"), &rt = s.at("return");
       status = fmt::format("eval@{}: mean_reward {:.4g} ±{:.2g}, return {:.4g} ±{:.2g}", done, mr.mean, mr.ci95,
                            rt.mean, rt.ci95);
+      if (!learner.memory().empty()) memory_csv += memory_rows(done, learner);
       if (write) {
         write_atomic(curve_file, curve);
         write_atomic(timing_file, timing);
+        if (!learner.memory().empty()) write_atomic(memory_file, memory_csv);
       }
     }
     if (o.checkpoint_every > 0 && done % o.checkpoint_every == 0 && done < total) save_checkpoint();

@@ -79,5 +79,19 @@ TEST(NoAllocation, DerivedFeaturesAndGroupScales) {
   }
 }
 
+TEST(NoAllocation, TileMemoryGroups) {
+  // An index table of 50 rows for 648 cells: insertions, then the full table's hashed rows.
+  auto p =
+      test::mountain_car({"solver.tiles=[{tilings: 8, memory: 150, variables: {position: {intervals: 8}, "
+                          "velocity: {intervals: 8}, throttle: {intervals: 2}}}]"});
+  const auto solver = p->make_solver();
+  const auto& cfg = dynamic_cast<const TdSolver&>(*solver).config();
+  for (auto a : {TdAlgorithm::sarsa, TdAlgorithm::true_online_sarsa}) {
+    TdLearner l(*p, cfg.coder(*p), cfg.settings, a);
+    EXPECT_EQ(allocations_in_episodes(*p, l, 0.2), 0) << algorithm_name(a);
+    EXPECT_GT(l.memory().counts().at(0).collisions, 0u);
+  }
+}
+
 }  // namespace
 }  // namespace mdp::rl

@@ -19,7 +19,7 @@ namespace {
 class NaiveTd {
  public:
   NaiveTd(const Problem& p, const TileCoder& c, const TdSettings& s, TdAlgorithm a)
-      : p_(p), c_(c), s_(s), a_(a), w(c.size(), s.init), z_(c.size(), 0.0) {}
+      : p_(p), c_(c), s_(s), a_(a), memory_(c), w(c.size(), s.init), z_(c.size(), 0.0) {}
 
   double run_episode(Episode& ep, std::span<const double> x0, double eps, Rng& rng) {
     p_.reset(ep, x0);
@@ -69,16 +69,21 @@ class NaiveTd {
   std::vector<double> q(std::span<const double> x) const {
     std::vector<std::uint64_t> sp(c_.tilings());
     c_.state_part(x, sp.data());
+    memory_.find(sp.data());
+    return q_at(sp.data());
+  }
+
+ private:
+  std::vector<double> q_at(const std::uint64_t* sp) const {
     std::vector<double> out(c_.actions(), 0.0);
     std::vector<TileCoder::Index> f(c_.tilings());
     for (std::size_t a = 0; a < c_.actions(); ++a) {
-      c_.features(sp.data(), a, f.data());
+      c_.features(sp, a, f.data());
       for (auto i : f) out[a] += w[i];
     }
     return out;
   }
 
- private:
   struct Pick {
     std::size_t a;
     double q, target;
@@ -87,7 +92,8 @@ class NaiveTd {
   Pick select(std::span<const double> x, double eps, Rng& rng, std::vector<TileCoder::Index>& f) {
     std::vector<std::uint64_t> sp(c_.tilings());
     c_.state_part(x, sp.data());
-    const auto v = q(x);
+    memory_.assign(sp.data());  // (memory: groups) once per state, as the learner does
+    const auto v = q_at(sp.data());
     const double best = *std::max_element(v.begin(), v.end());
     const double floor = best - tie_tolerance * (1.0 + std::fabs(best));
     std::vector<std::size_t> ties;
@@ -117,6 +123,7 @@ class NaiveTd {
   const TileCoder& c_;
   TdSettings s_;
   TdAlgorithm a_;
+  TileMemory memory_;
 
  public:
   std::vector<double> w;
@@ -241,6 +248,41 @@ TEST(LazyTdVsNaiveHashed, CollidingCellsWithinOneStep) {
         ASSERT_EQ(lazy.run_episode(e1, x0, 0.1, r1), naive.run_episode(e2, x0, 0.1, r2))
             << algorithm_name(algo) << " episode " << k;
       }
+      const double worst = max_diff(lazy.weights(), naive.w), scale = max_abs(naive.w);
+      EXPECT_GT(scale, 1.0);
+      EXPECT_LE(worst, 1e-12 * scale) << algorithm_name(algo) << (acc ? " accumulating" : " replacing");
+    }
+}
+
+TEST(LazyTdVsNaiveMemory, FullIndexTable) {
+  // A `memory:` group of 40 rows for 648 state cells: the table fills in the first episode, after
+  // which cells share rows (within their tiling); every learner must still be the textbook one.
+  auto p = test::mountain_car({"horizon=400",
+                               "solver.tiles=[{tilings: 8, memory: 120, variables: {position: {intervals: 8}, "
+                               "velocity: {intervals: 8}, throttle: {intervals: 2}}}]"});
+  const auto solver = p->make_solver();
+  const auto& cfg = dynamic_cast<const TdSolver&>(*solver).config();
+  TileCoder coder(cfg.tiles, p->state_space(), p->actions());
+  ASSERT_EQ(coder.memory_layout().size(), 1u);
+  for (auto algo : {Q, E, T, TdAlgorithm::sarsa})
+    for (bool acc : {false, true}) {
+      if (acc && algo == T) continue;
+      TdSettings s;
+      s.alpha = 0.1 / 8;
+      s.gamma = 1.0;
+      s.lambda = 0.9;
+      s.accumulating = acc;
+      TdLearner lazy(*p, coder, s, algo);
+      NaiveTd naive(*p, coder, s, algo);
+      Rng starts(7), r1(8), r2(8);
+      Episode e1 = p->make_episode(9), e2 = p->make_episode(9);
+      std::vector<double> x0(2);
+      for (int k = 0; k < 8; ++k) {
+        p->sample_start(starts, x0);
+        ASSERT_EQ(lazy.run_episode(e1, x0, 0.1, r1), naive.run_episode(e2, x0, 0.1, r2))
+            << algorithm_name(algo) << " episode " << k;
+      }
+      EXPECT_GT(lazy.memory().counts()[0].collisions, 1000u);
       const double worst = max_diff(lazy.weights(), naive.w), scale = max_abs(naive.w);
       EXPECT_GT(scale, 1.0);
       EXPECT_LE(worst, 1e-12 * scale) << algorithm_name(algo) << (acc ? " accumulating" : " replacing");

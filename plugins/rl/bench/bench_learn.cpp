@@ -98,6 +98,7 @@ int main(int argc, char** argv) {
     for (long r = 0; r < reps; ++r)
       for (const auto& x : visited) {
         coder.state_part(x, sp.data());
+        learner.memory().find(sp.data());
         sink += static_cast<double>(sp[0]);
       }
     const double n = static_cast<double>(reps * static_cast<long>(visited.size()));
@@ -106,6 +107,7 @@ int main(int argc, char** argv) {
     for (long r = 0; r < reps; ++r)
       for (const auto& x : visited) {
         coder.state_part(x, sp.data());
+        learner.memory().find(sp.data());
         rl::action_values(coder, sp.data(), learner.weights().data(), q.data());
         sink += q[rl::argmax_first(q.data(), q.size())];
       }
@@ -114,6 +116,7 @@ int main(int argc, char** argv) {
     for (long r = 0; r < reps; ++r)
       for (std::size_t i = 0; i < visited.size(); ++i) {
         coder.state_part(visited[i], sp.data());
+        learner.memory().find(sp.data());
         coder.features(sp.data(), i % coder.actions(), f.data());
         sink += f[0];
       }

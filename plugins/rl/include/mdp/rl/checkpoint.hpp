@@ -8,8 +8,11 @@
 //   f64 training-return sum and i64 count since the last curve row,
 //   string learning-curve text so far,
 //   [version 2 only: string timing.csv text so far, f64 training-thread CPU seconds, f64 wall seconds],
-//   u64 weight count + float64 weights, u32 CRC-32.
-// Version 1 files (no timing) are still read: their times are 0 and their timing text empty.
+//   u64 weight count + float64 weights,
+//   [version 3 only: string tile memory (TileMemory::write; empty when the coder has no memory groups)],
+//   u32 CRC-32.
+// Version 1 files (no timing) are still read: their times are 0 and their timing text empty; version 2
+// files (no tile memory) resume coders without memory groups.
 #include <array>
 #include <cstdint>
 #include <filesystem>
@@ -21,7 +24,8 @@
 namespace mdp::rl {
 
 inline constexpr char checkpoint_magic[] = "MDPCK001";
-inline constexpr std::uint32_t checkpoint_version = 2;
+inline constexpr std::uint32_t checkpoint_version = 2;         ///< written without a tile memory
+inline constexpr std::uint32_t checkpoint_memory_version = 3;  ///< written with one
 
 struct Checkpoint {
   std::uint64_t space_hash = 0;
@@ -35,12 +39,14 @@ struct Checkpoint {
   std::string timing;                          ///< timing.csv text so far (empty from a version-1 file)
   double cpu_seconds = 0.0;                    ///< training-thread CPU time of all run segments up to this checkpoint
   double wall_seconds = 0.0;                   ///< wall time, likewise
-  std::uint32_t version = checkpoint_version;  ///< as read (checkpoint_bytes always writes the current one)
+  std::uint32_t version = checkpoint_version;  ///< as read (checkpoint_bytes writes the current one)
   std::vector<double> weights;
+  std::string memory;  ///< the learner's TileMemory as bytes (empty: none, or a version 1-2 file)
 };
 
-/// The file bytes; `version` 1 (no timing) only for tests of the reader.
-std::string checkpoint_bytes(const Checkpoint& c, std::uint32_t version = checkpoint_version);
+/// The file bytes; `version` 0: the current one for the content (3 with a tile memory, else 2); 1 (no
+/// timing) only for tests of the reader.
+std::string checkpoint_bytes(const Checkpoint& c, std::uint32_t version = 0);
 /// Checks magic, CRC and structure; throws Error naming `file` (never crashes on any input).
 Checkpoint parse_checkpoint(std::string_view bytes, const std::string& file, std::size_t expected_weights);
 

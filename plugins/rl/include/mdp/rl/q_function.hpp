@@ -4,12 +4,14 @@
 //
 // Policy file (little-endian, as written by this program):
 //   "MDPTQ001"                       8 magic bytes (format and version)
-//   u32 header version (1; 2 when the coder tiles derived features)
+//   u32 header version (1; 2 when the coder tiles derived features; 3 when it has `memory:` groups)
 //   u64 space hash of the problem (mdp::space_hash of its state and action spaces)
 //   string problem name, string solver description (informational)
 //   tile coder configuration (TileCoder::write)
-//   version 2 only: u32 feature count, then per feature: string name, u8 kind (0 expression, 1 sensor),
-//                   string text (the expression or the sensor's name)
+//   version 2 and 3: u32 feature count (version 3: may be 0), then per feature: string name, u8 kind
+//                   (0 expression, 1 sensor), string text (the expression or the sensor's name)
+//   version 3 only:  u32 group count, u64 memory per group (0: none), then the tile memory
+//                    (TileMemory::write: per memory group u64 rows, lookups, collisions, stored keys)
 //   u64 weight count, then that many float64 weights
 //   u32 CRC-32 (IEEE) of every byte before it
 #include <cstddef>
@@ -23,12 +25,14 @@
 #include "mdp/problem.hpp"
 #include "mdp/rl/features.hpp"
 #include "mdp/rl/tile_coder.hpp"
+#include "mdp/rl/tile_memory.hpp"
 
 namespace mdp::rl {
 
 inline constexpr char policy_magic[] = "MDPTQ001";
 
-/// Q values of every action at a state whose per-tiling state parts are `sp`: q[a] = sum_t w[f_t(a)],
+/// Q values of every action at a state whose per-tiling state parts are `sp` (memory tilings' rows, as
+/// TileMemory gives them): q[a] = sum_t w[f_t(a)],
 /// summed over tilings in order (the order every caller uses, so results are reproducible).
 void action_values(const TileCoder& coder, const std::uint64_t* sp, const double* w, double* q) noexcept;
 /// Lowest index of the largest value (the deterministic greedy rule of policies).
@@ -39,6 +43,7 @@ struct QFunction {
   std::vector<double> weights;        ///< coder.size() values
   std::vector<FeatureSpec> features;  ///< the derived features the coder tiles (coder.feature_names())
   FeatureScope scope;                 ///< the names their expressions use (the problem's)
+  TileMemory memory;                  ///< the rows of the coder's `memory:` groups (empty without them)
 };
 
 /// The greedy policy of a Q-function: argmax_a Q(x, a), ties to the lowest action index. Reads the

@@ -33,6 +33,7 @@
 #include "mdp/rl/features.hpp"
 #include "mdp/rl/learning_config.hpp"
 #include "mdp/rl/tile_coder.hpp"
+#include "mdp/rl/tile_memory.hpp"
 #include "mdp/rl/trace_store.hpp"
 
 namespace mdp::rl {
@@ -62,6 +63,9 @@ class TdLearner {
 
   const TileCoder& coder() const { return store_.coder(); }
   const std::vector<double>& weights() const { return store_.weights(); }  ///< between episodes
+  /// The index table of the coder's `memory:` groups (empty without them): which state cells have rows.
+  const TileMemory& memory() const { return memory_; }
+  void set_memory(TileMemory m);  ///< (checkpoint restore) must fit the coder
   void set_weights(std::span<const double> w) { store_.set_weights(w); }
   const TdSettings& settings() const { return s_; }
   /// The step size per weight from the next episode on (schedules set it before each episode).
@@ -107,8 +111,11 @@ class TdLearner {
   void cut();
   [[noreturn]] void diverged(const char* what, double v) const;
   void encode(Episode& ep) {  // sp_ = the state parts of ep's state (and features)
-    if (features_.empty()) return coder().state_part(ep.x, sp_.data());
-    encode_features(ep);
+    if (features_.empty())
+      coder().state_part(ep.x, sp_.data());
+    else
+      encode_features(ep);
+    if (!memory_.empty()) memory_.assign(sp_.data());
   }
   void encode_features(Episode& ep);
 
@@ -117,6 +124,7 @@ class TdLearner {
   TdAlgorithm algo_;
   double beta_;
   TraceStore store_;
+  TileMemory memory_;
   std::vector<std::uint64_t> sp_, sp_prev_;  // state parts of S' and S
   std::vector<TileCoder::Index> f_, f_next_;
   std::vector<double> qv_;  // Q(S', a) for every action, when computed

@@ -13,6 +13,9 @@
 // innermost (so the weights of all actions for one state and tiling share a few cache lines), then
 // state variables, both in the group's order with the last one fastest. A group with `hash: N`
 // maps its virtual cell index (tiling * cells + cell) into N cells with a fixed 64-bit mixer.
+// A group with `memory: N` is tiles3's index hash table (tile_memory.hpp): each tiling's state cell
+// gets a row of the action cells on first visit; its state part is the virtual key until
+// TileMemory turns it into the row's start, after which the tiling is addressed like a dense one.
 //
 // The feature index of tiling t is split as state part + action part; the action part is
 // precomputed per (tiling, action), so greedy selection over all actions computes the state part
@@ -48,6 +51,7 @@ struct TilingGroup {
   std::uint64_t hash = 0;  ///< 0: dense; else the number of cells the group is hashed into
   std::vector<TileVariable> variables;
   double alpha_scale = 1.0;  ///< the learners' step for this group's weights is alpha * alpha_scale (not in policies)
+  std::uint64_t memory = 0;  ///< 0: none; else the weights of the group's index table (tile_memory.hpp)
   friend bool operator==(const TilingGroup&, const TilingGroup&) = default;
 };
 
@@ -79,7 +83,16 @@ class TileCoder {
   /// The length of the vector state_part() reads: state variables plus features.
   std::size_t inputs() const { return inputs_; }
 
-  /// State part of every tiling's index (n = tilings() values).
+  /// A `memory:` group's layout: tilings [first, first + count), rows of `row` cells (one per
+  /// combination of the action tiles) from weight `base` on.
+  struct MemoryLayout {
+    std::size_t group = 0, first = 0, count = 0;
+    std::uint64_t base = 0, row = 1, rows = 0;
+  };
+  const std::vector<MemoryLayout>& memory_layout() const { return memory_; }
+
+  /// State part of every tiling's index (n = tilings() values). For the tilings of `memory:` groups
+  /// it is a key that TileMemory::assign or find must turn into a row start before features() reads it.
   void state_part(std::span<const double> x, std::uint64_t* sp) const noexcept;
   /// Feature index of tiling t for action a, given that tiling's state part.
   Index feature(std::size_t t, std::uint64_t sp_t, std::size_t a) const noexcept {
@@ -134,7 +147,12 @@ class TileCoder {
   std::vector<std::uint64_t> sbase_;                             // per tiling: constant part of the state part
   std::vector<std::uint64_t> aoff_;                              // [t * n_actions + a]
   std::vector<std::uint64_t> hash_mod_, hash_base_, hash_salt_;  // per tiling; mod 0 = dense
+  std::vector<MemoryLayout> memory_;
 };
+
+/// The cells of one tiling of a group for one state: the product of (intervals + 1) over its action
+/// dimensions (the row a `memory:` group gives each visited state cell).
+std::uint64_t action_cells(const TilingGroup& g);
 
 /// Tile coordinate of one variable (exposed for tests): floor(u + offset) clamped to [0, intervals].
 std::uint32_t tile_coordinate(double v, double min, double max, std::uint32_t intervals, double offset) noexcept;
