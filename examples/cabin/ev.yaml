@@ -116,5 +116,139 @@ metrics:
   time_to_comfort_s: {type: first_time, signal: comfort, unit: s}
   mean_speed_mps: {type: mean, signal: v_car, unit: m/s}
 
+# The baselines (issue 27): the paper's four laws x three comfort sensors drive v_i, T_i and A_r, each
+# under the defog supervisor every production climate controller has: while the fog margin is below
+# the on-threshold (2 K) the windscreen heater is on, the air fresh and the coil dehumidifies, until
+# the margin rises above the off-threshold (4 K). The thresholds are tunable parameters
+# (defog.below, defog.off within [0, 10] K) beside the law's own. u_def and dehum stay off (the
+# initial action) while the rule is off.
 controllers:
   off: {type: constant, action: {v_i: 1, T_i: 20.25, A_r: 1, u_def: 0, dehum: 0}}
+  bang-bang-air:
+    type: supervisor
+    family: bang-bang
+    controller: {type: bang-bang, sensor: air}
+    rules: &defog {defog: {sensor: fog_margin, below: 2, off: 4, set: {u_def: 1, A_r: 0, dehum: 1}, range: [0, 10]}}
+  bang-bang-avg:
+    type: supervisor
+    family: bang-bang
+    controller: {type: bang-bang, sensor: avg}
+    rules: *defog
+  bang-bang-et:
+    type: supervisor
+    family: bang-bang
+    controller: {type: bang-bang, sensor: et}
+    rules: *defog
+  proportional-air:
+    type: supervisor
+    family: proportional
+    controller: {type: proportional, sensor: air}
+    rules: *defog
+  proportional-avg:
+    type: supervisor
+    family: proportional
+    controller: {type: proportional, sensor: avg}
+    rules: *defog
+  proportional-et:
+    type: supervisor
+    family: proportional
+    controller: {type: proportional, sensor: et}
+    rules: *defog
+  commercial-air:
+    type: supervisor
+    family: commercial
+    controller: {type: commercial, sensor: air}
+    rules: *defog
+  commercial-avg:
+    type: supervisor
+    family: commercial
+    controller: {type: commercial, sensor: avg}
+    rules: *defog
+  commercial-et:
+    type: supervisor
+    family: commercial
+    controller: {type: commercial, sensor: et}
+    rules: *defog
+  fuzzy-air:
+    type: supervisor
+    family: fuzzy
+    controller: {type: fuzzy, sensor: air, rules: fuzzy.fll}
+    rules: *defog
+  fuzzy-avg:
+    type: supervisor
+    family: fuzzy
+    controller: {type: fuzzy, sensor: avg, rules: fuzzy.fll}
+    rules: *defog
+  fuzzy-et:
+    type: supervisor
+    family: fuzzy
+    controller: {type: fuzzy, sensor: et, rules: fuzzy.fll}
+    rules: *defog
+
+# The learner: Sarsa(lambda) with 30 tilings over the nine inputs (the state's eight and the speed
+# signal) and three sensors. A dense table over all of them would need ~10^11 weights, so the first
+# group is a tiles3-style index table (`memory:`, docs/rl.md): 20,000 rows of its 60 action cells
+# (v_i x T_i x A_r) handed out as the learner visits state cells, collisions counted in
+# tile_memory.csv. The comfort and fog groups are small enough to be dense.
+solver:
+  type: sarsa-lambda
+  episodes: 20000
+  alpha: 0.01
+  alpha_per_tiling: false
+  gamma: 0.99
+  lambda: 0.98
+  epsilon: 0.16
+  epsilon_until: 0.95
+  epsilon_after: 0
+  traces: replacing
+  eval_every: 1000
+  tune:
+    alpha: {range: [0.002, 0.05], scale: log}
+    lambda: [0.6, 0.99]
+    gamma: [0.95, 0.999]
+    epsilon: {range: [0.01, 0.25], scale: log}
+    epsilon_until: [0.5, 0.95]
+    initial_weight: [-2, 0]
+    tiles.1.tilings: {choices: [5, 10, 20]}
+    tiles.2.variables.fog_margin.intervals: {range: [8, 30], integer: true}
+  features:
+    et: {sensor: et}
+    fog_margin: {sensor: fog_margin}
+    v_car: {sensor: v_car}
+  tiles:
+    - name: all
+      tilings: 10
+      offsets: asymmetric
+      memory: 1200000
+      variables:
+        T_c: {min: -10, max: 50, intervals: 12}
+        T_m: {min: -10, max: 50, intervals: 4}
+        T_g: {min: -20, max: 50, intervals: 4}
+        W_c: {min: 0, max: 20, intervals: 3}
+        T_amb: {min: -20, max: 40, intervals: 6}
+        RH_amb: {min: 0, max: 1, intervals: 2}
+        I_sol: {min: 0, max: 800, intervals: 2}
+        n_occ: {min: 1, max: 4, intervals: 1}
+        v_car: {min: 0, max: 40, intervals: 2}
+        v_i: {min: 1, max: 100, intervals: 3}
+        T_i: {min: 7, max: 60, intervals: 4}
+        A_r: {min: 0, max: 1, intervals: 2}
+    - name: comfort
+      tilings: 10
+      offsets: asymmetric
+      variables:
+        et: {min: 0, max: 50, intervals: 26}
+        T_amb: {min: -20, max: 40, intervals: 6}
+        v_i: {min: 1, max: 100, intervals: 3}
+        T_i: {min: 7, max: 60, intervals: 4}
+        A_r: {min: 0, max: 1, intervals: 2}
+    - name: fog
+      tilings: 10
+      offsets: asymmetric
+      variables:
+        fog_margin: {min: -10, max: 20, intervals: 15}
+        v_car: {min: 0, max: 40, intervals: 4}
+        T_amb: {min: -20, max: 40, intervals: 4}
+        A_r: {min: 0, max: 1, intervals: 2}
+        u_def: {min: 0, max: 1, intervals: 1}
+        dehum: {min: 0, max: 1, intervals: 1}

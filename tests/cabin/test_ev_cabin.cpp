@@ -307,19 +307,20 @@ namespace {
 // A learner tiles the speed signal through a sensor feature (the tilings see what the observation
 // shows) and trains on starts that carry their own cycle draws.
 TEST(EvCabin, LearnerTilesTheSpeedSignal) {
-  const std::string text = read_text(example("cabin/ev.yaml")) +
-                           "solver:\n"
-                           "  type: sarsa-lambda\n"
-                           "  episodes: 3\n"
-                           "  eval_every: 1000\n"
-                           "  features: {speed: {sensor: v_car}}\n"
-                           "  tiles:\n"
-                           "    - name: cabin-and-speed\n"
-                           "      tilings: 4\n"
-                           "      variables:\n"
-                           "        T_c: {min: -30, max: 90, intervals: 12}\n"
-                           "        speed: {min: 0, max: 40, intervals: 4}\n"
-                           "        T_i: {min: 0, max: 60, intervals: 3}\n";
+  std::string text = read_text(example("cabin/ev.yaml"));
+  text = text.substr(0, text.find("\nsolver:\n") + 1) +  // the file's own solver (its last section) replaced
+         "solver:\n"
+         "  type: sarsa-lambda\n"
+         "  episodes: 3\n"
+         "  eval_every: 1000\n"
+         "  features: {speed: {sensor: v_car}}\n"
+         "  tiles:\n"
+         "    - name: cabin-and-speed\n"
+         "      tilings: 4\n"
+         "      variables:\n"
+         "        T_c: {min: -30, max: 90, intervals: 12}\n"
+         "        speed: {min: 0, max: 40, intervals: 4}\n"
+         "        T_i: {min: 0, max: 60, intervals: 3}\n";
   mdp::Registry reg;
   mdp::register_all_plugins(reg);
   const auto p = mdp::Problem::load_string(text, "ev-rl.yaml", reg, {}, example("cabin"));
