@@ -54,7 +54,24 @@ json parameter_json(const optim::FitParameter& p) {
          {"sd", num(p.sd)},
          {"bounds", {p.min, p.max}},
          {"at_bound", p.at_bound}};
+  if (std::isfinite(p.boot_lo)) j["ci95_bootstrap"] = {p.boot_lo, p.boot_hi};
   if (!p.log.empty()) j["log"] = p.log;
+  return j;
+}
+
+/// How the ci95_bootstrap intervals were made (null: --bootstrap not asked for).
+json bootstrap_json(const optim::FitBootstrap& b) {
+  if (b.method.empty() && b.reason.empty()) return nullptr;
+  if (b.method.empty()) return {{"method", nullptr}, {"reason", b.reason}};
+  json j{{"method", b.method},
+         {"replicates", b.replicates},
+         {"failed", b.failed},
+         {"seconds", b.seconds},
+         {"interval", "2.5 and 97.5 percentiles of the refits' estimates"}};
+  if (b.method == "logs")
+    j["logs"] = b.blocks;
+  else
+    j["block_length"] = b.block_length, j["fewest_blocks"] = b.blocks;
   return j;
 }
 
@@ -94,7 +111,8 @@ json result_json(const optim::FitResult& r) {
           {"failed_evaluations", r.failed_evals},
           {"cost_history", history},
           {"seconds", r.seconds},
-          {"status", std::string(to_string(r.status))}};
+          {"status", std::string(to_string(r.status))},
+          {"bootstrap", bootstrap_json(r.bootstrap)}};
 }
 
 /// Sets the node at `segments` of `tree` (which exists) to `value`.
@@ -111,8 +129,10 @@ void set_at(YAML::Node tree, const std::vector<std::string>& segments, const std
 }
 
 /// The fitted problem as one file that loads from any folder: its resolved configuration (every
-/// value used, the estimates in) with every file name it reads made absolute.
-std::string fitted_yaml(const Problem& fitted, const std::vector<std::string>& logs) {
+/// value used, the estimates in) with every file name it reads made absolute, its plants drawn
+/// from the fit (`plant_variation: {from_fit: FIT_JSON}`, for `mdp compare --mismatch`).
+std::string fitted_yaml(const Problem& fitted, const std::vector<std::string>& logs, const fs::path& fit_json,
+                        bool plants_from_fit) {
   const auto& doc = fitted.config();
   YAML::Node tree = YAML::Clone(doc.resolved);
   const fs::path base = fs::absolute(doc.base_dir);
@@ -136,10 +156,16 @@ std::string fitted_yaml(const Problem& fitted, const std::vector<std::string>& l
       const fs::path p(tree["plugins"][i].as<std::string>());
       if (p.is_relative()) tree["plugins"][i] = (base / p).lexically_normal().string();
     }
+  if (plants_from_fit) {
+    tree.remove("plant_variation");
+    tree["plant_variation"]["from_fit"] = fit_json.string();
+  }
   YAML::Emitter out;
   out << tree;
-  std::string head = fmt::format("# Fitted by `mdp fit {}` to {} (estimates and intervals: fit.json beside).\n",
-                                 fs::absolute(fitted.source_file()).string(), fmt::join(logs, ", "));
+  std::string head = fmt::format(
+      "# Fitted by `mdp fit {}` to {} (estimates and intervals: fit.json beside; plants under `mdp compare "
+      "--mismatch L` drawn from its covariance at L standard deviations).\n",
+      fs::absolute(fitted.source_file()).string(), fmt::join(logs, ", "));
   return head + out.c_str() + "\n";
 }
 
@@ -196,12 +222,20 @@ void print_errors(const std::string& what, const std::vector<optim::OutputError>
 void print_result(const optim::FitResult& r) {
   for (const auto& p : r.parameters) {
     const std::string who = p.log.empty() ? p.key : fmt::format("{} ({})", p.key, p.log);
-    if (p.determined)
+    if (p.determined && std::isfinite(p.boot_lo))
+      fmt::print("  {} = {:.6g}  95 % [{:.6g}, {:.6g}], bootstrap [{:.6g}, {:.6g}]\n", who, p.estimate, p.ci_lo,
+                 p.ci_hi, p.boot_lo, p.boot_hi);
+    else if (p.determined)
       fmt::print("  {} = {:.6g}  95 % [{:.6g}, {:.6g}]\n", who, p.estimate, p.ci_lo, p.ci_hi);
     else
       fmt::print("  {} = {:.6g}  not determined by these runs\n", who, p.estimate);
   }
   for (const auto& w : r.warnings) fmt::print("  warning: {}\n", w);
+  const auto& b = r.bootstrap;
+  if (!b.method.empty())
+    fmt::print("  bootstrap over {}: {} refits ({} failed), {:.2f} s\n", b.method, b.replicates, b.failed, b.seconds);
+  else if (!b.reason.empty())
+    fmt::print("  no bootstrap: {}\n", b.reason);
   print_errors("fit", r.errors);
   fmt::print("  cost {:.6g} over {} values (residual variance {:.4g}), {} evaluations ({} failed), {:.2f} s\n", r.cost,
              r.residuals, r.residual_variance, r.evals, r.failed_evals, r.seconds);
@@ -263,6 +297,7 @@ void run_fit(Context& ctx, const FitOpts& o) {
         if (k != i) rest.push_back(logs[k]);
       auto f = o.fit;
       f.stop = opts.stop;
+      f.bootstrap = 0;
       const auto fold = optim::fit_logs(*problem, rest, f);
       auto v = o.fit;
       v.model = false;
@@ -277,8 +312,16 @@ void run_fit(Context& ctx, const FitOpts& o) {
     doc["cross_validation"] = folds;
   }
 
-  write_atomic(o.out, fitted_yaml(*fitted, o.logs));
   write_atomic(dir / "fit.json", doc.dump(2) + "\n");
+  bool plants_from_fit = true;  // (fit.json must give a distribution: transition keys, all determined)
+  try {
+    fitted_plant_variation(dir / "fit.json", "");
+  } catch (const Error& e) {
+    plants_from_fit = false;
+    fmt::print("note: {}'s plant_variation stays the problem's: no plants can be drawn from this fit ({})\n", o.out,
+               e.what());
+  }
+  write_atomic(o.out, fitted_yaml(*fitted, o.logs, dir / "fit.json", plants_from_fit));
   fmt::print("wrote {} and {}{}\n", o.out, (dir / "fit.json").string(), o.no_plots ? "" : ", plots/");
 }
 
@@ -303,6 +346,10 @@ void add_fit_command(CLI::App& app, Context& ctx) {
   cmd->add_option("--threads", o->fit.threads, "logs simulated side by side (0: all cores)")
       ->default_val(o->fit.threads)
       ->transform(thread_count());
+  cmd->add_option("--bootstrap", o->fit.bootstrap,
+                  "bootstrap replicates for ci95_bootstrap (refits on resampled logs or residual blocks; 0: none)")
+      ->default_val(o->fit.bootstrap)
+      ->transform(whole_number(0, 100000));
   cmd->add_flag("--no-plots", o->no_plots, "write no plots");
   cmd->add_flag("--quiet", o->quiet, "no progress bar");
   cmd->callback([&ctx, o] { run_fit(ctx, *o); });

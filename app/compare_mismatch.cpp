@@ -56,18 +56,24 @@ std::string summary_md(const ComparePlan& plan, const std::vector<std::string>& 
   const auto& P = *plan.problem;
   std::string md = fmt::format("# {} — {} under plant mismatch\n\n", P.name(), figure);
   md += fmt::format(
-      "Each test scenario runs on its own plant: the `plant_variation` keys ({}) scaled by relative factors within "
-      "±level, drawn from the scenario's seed. Controllers keep the nominal model (an MPC plans on it, learners and "
-      "tunings were trained on it); the oracle is re-solved on each plant, so the score stays relative to the best "
-      "achievable on that plant. Mean and 95 % bootstrap interval over the test scenarios (and seeds).\n\n",
+      "Each test scenario runs on its own plant: the `plant_variation` keys ({}) {}, drawn from the scenario's seed. "
+      "Controllers keep the nominal model (an MPC plans on it, learners and tunings were trained on it); the oracle "
+      "is re-solved on each plant, so the score stays relative to the best achievable on that plant. Mean and 95 % "
+      "bootstrap interval over the test scenarios (and seeds).\n\n",
       [&] {
         std::string k;
         for (const auto& v : P.plant_variation()) k += (k.empty() ? "" : ", ") + v.key;
         return k;
-      }());
+      }(),
+      drawn_from_fit(P.plant_variation())
+          ? "drawn from the fit's multivariate normal (fit.json: estimates and covariance), its standard deviations "
+            "times the level"
+          : "scaled by relative factors within ±level");
   std::string head = "| row |", rule = "|---|";
   for (const auto& l : levels)
-    head += l.level == 0 && &l == &levels.front() ? " nominal |" : fmt::format(" ±{:g} % |", 100 * l.level),
+    head += l.level == 0 && &l == &levels.front()
+                ? " nominal |"
+                : fmt::format(" {} |", plant_level_text(P.plant_variation(), l.level)),
         rule += "---|";
   md += head + "\n" + rule + "\n";
   for (const auto& r : rows) {
@@ -90,8 +96,10 @@ void summary_plot(const ComparePlan& plan, const std::vector<std::string>& rows,
   std::string dat = "# level";
   for (const auto& r : rows) dat += fmt::format(" {0} {0}_lo {0}_hi", r);
   dat += "\n";
+  const bool fit = drawn_from_fit(plan.problem->plant_variation());
+  const double unit = fit ? 1.0 : 100.0;  // a fit's levels are standard deviations, the others ± %
   for (const auto& l : levels) {
-    dat += fmt::format("{}", 100 * l.level);
+    dat += fmt::format("{}", unit * l.level);
     for (const auto& r : rows) {
       const auto& i = l.score.at(r);
       dat += fmt::format(" {} {} {}", i.estimate, i.lo, i.hi);
@@ -100,12 +108,13 @@ void summary_plot(const ComparePlan& plan, const std::vector<std::string>& rows,
   }
   write_atomic(plots / "mismatch.dat", dat);
   std::string body = fmt::format(
-      "set title {} noenhanced\nset xlabel 'plant mismatch (± %)'\nset ylabel {} noenhanced\nset key outside right\n"
+      "set title {} noenhanced\nset xlabel '{}'\nset ylabel {} noenhanced\nset key outside right\n"
       "set grid\n"
       "set xtics ({})\nplot ",
-      gp_quote(plan.problem->name() + ": each family's score on perturbed plants"), gp_quote(figure), [&] {
+      gp_quote(plan.problem->name() + ": each family's score on perturbed plants"),
+      fit ? "plants drawn from the fit (standard deviations)" : "plant mismatch (± %)", gp_quote(figure), [&] {
         std::string t;
-        for (const auto& l : levels) t += fmt::format("{}{:g}", t.empty() ? "" : ", ", 100 * l.level);
+        for (const auto& l : levels) t += fmt::format("{}{:g}", t.empty() ? "" : ", ", unit * l.level);
         return t;
       }());
   for (std::size_t k = 0; k < rows.size(); ++k)

@@ -54,11 +54,14 @@ std::pair<std::string, nlohmann::json> improvement(const ComparePlan& plan, cons
 /// What a perturbed level's rows ran on: the relative width and the keys with their families.
 nlohmann::json plant_json(const Problem& p, double level) {
   nlohmann::json keys = nlohmann::json::array();
-  for (const auto& v : p.plant_variation())
-    keys.push_back({{"key", "transition." + v.key},
-                    {"family", v.family == PlantVariation::Family::normal ? "normal" : "uniform"},
-                    {"nominal", v.nominal}});
+  static const char* const families[] = {"uniform", "normal", "fitted"};
+  for (const auto& v : p.plant_variation()) {
+    keys.push_back(
+        {{"key", "transition." + v.key}, {"family", families[static_cast<int>(v.family)]}, {"nominal", v.nominal}});
+    if (v.family == PlantVariation::Family::fitted) keys.back()["sd"] = v.sd();
+  }
   return {{"mismatch", level},
+          {"level", plant_level_text(p.plant_variation(), level)},
           {"plants", "one per test scenario, drawn from the scenario's seed"},
           {"variation", keys},
           {"oracle", "re-solved on each plant"}};
@@ -130,9 +133,9 @@ std::string table_md(const ComparePlan& plan, const RunOutputs& run, const Compa
   md += ":\n\n" + improvement(plan, res).first;
   if (run.oracle && plan.plant_level) {
     md += fmt::format(
-        "\nEvery row ran on perturbed plants (±{:g} %, one per test scenario); `optimal` is the dynamic-programming "
+        "\nEvery row ran on perturbed plants ({}, one per test scenario); `optimal` is the dynamic-programming "
         "oracle re-solved on each scenario's plant.",
-        100 * *plan.plant_level);
+        plant_level_text(plan.problem->plant_variation(), *plan.plant_level));
     if (score.defined)
       md += fmt::format(" Normalised score: (R − R_worst)/(R_optimal − R_worst), R_worst = {:.4f}.", score.worst);
     md += "\n";

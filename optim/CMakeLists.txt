@@ -3,7 +3,7 @@
 if(NOT TARGET Eigen3::Eigen)
   find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 endif()
-mdp_add_module(NAME mdp_optim EXPORT_NAME optim SOURCES src/tune.cpp src/solver.cpp src/learner_tune.cpp src/fit.cpp
+mdp_add_module(NAME mdp_optim EXPORT_NAME optim SOURCES src/tune.cpp src/solver.cpp src/learner_tune.cpp src/fit.cpp src/fit_bootstrap.cpp
   PUBLIC_DEPS mdp_core PRIVATE_DEPS NLopt::nlopt_cxx Eigen3::Eigen)
 if(MDP_BUILD_BENCH)
   # mdp-fit-bench: CPU time of one calibration on one core (docs/calibration.md).

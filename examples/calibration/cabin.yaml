@@ -102,6 +102,39 @@ metrics:
   mean_energy_w: {type: mean, signal: energy, unit: W}
 
 
+# The paper's learner (examples/cabin/paper.yaml), so that `mdp compare` on the fitted file
+# benchmarks it beside the controllers (docs/calibration.md, "Into the benchmark").
+solver:
+  type: sarsa-lambda
+  episodes: 200000
+  alpha: 0.01
+  gamma: 0.99
+  lambda: 0.98
+  epsilon: 0.16
+  epsilon_until: 0.95
+  epsilon_after: 0
+  traces: replacing
+  eval_every: 4000
+  tiles:
+    - name: all
+      tilings: 10
+      offsets: asymmetric
+      variables:
+        T_c: {min: 0, max: 50, intervals: 26}
+        T_m: {min: 10, max: 40, intervals: 7}
+        T_amb: {min: 0, max: 40, intervals: 7}
+        T_i: {min: 0, max: 60, intervals: 3}
+        v_i: {min: 1, max: 100, intervals: 3}
+        A_r: {min: 0, max: 1, intervals: 3}
+    - name: cabin-and-vent
+      tilings: 20
+      offsets: asymmetric
+      variables:
+        T_c: {min: 0, max: 50, intervals: 26}
+        T_i: {min: 0, max: 60, intervals: 3}
+        v_i: {min: 1, max: 100, intervals: 3}
+        A_r: {min: 0, max: 1, intervals: 3}
+
 controllers:
   bang-bang-avg: {type: bang-bang, sensor: avg}
   proportional-avg: {type: proportional, sensor: avg}

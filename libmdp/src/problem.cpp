@@ -344,7 +344,7 @@ void Problem::read_plant_variation_section(const ConfigNode& root) {
     if (!value)
       throw ConfigError(fmt::format("{}: plant_variation.{}: the transition has no numeric setting '{}'{}", v.where,
                                     v.key, v.key, did_you_mean(v.key, read)));
-    if (*value == 0)
+    if (*value == 0 && v.family != PlantVariation::Family::fitted)
       throw ConfigError(fmt::format("{}: plant_variation.{}: its value is 0, which a relative variation leaves at 0",
                                     v.where, v.key));
     v.nominal = *value;

@@ -89,6 +89,10 @@ class Objective {
   /// The file's values (model parameters, within bounds) and the middle of each start state's range.
   std::vector<double> start_point() const {
     std::vector<double> u(dims(), 0.5);
+    if (options_.start.size() == dims()) {  // (a bootstrap refit: from the estimate)
+      for (std::size_t j = 0; j < dims(); ++j) u[j] = std::clamp(coords_[j].to_unit(options_.start[j]), 0.0, 1.0);
+      return u;
+    }
     for (std::size_t j = 0; j < model_dims_; ++j)
       if (auto v = resolved_number(problem_.config(), coords_[j].key);
           v && *v >= coords_[j].min && *v <= coords_[j].max)
@@ -488,6 +492,7 @@ FitResult fit_logs(const Problem& problem, const std::vector<RunLog>& logs, cons
   uncertainty(J, res);
   f.cost(best);  // predictions at the estimate again (the Jacobian moved them)
   output_errors(f, problem, res);
+  if (options.bootstrap > 0 && options.model && !options.stop()) bootstrap_intervals(problem, logs, options, res);
   res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return res;
 }

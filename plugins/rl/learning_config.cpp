@@ -81,7 +81,7 @@ std::string describe_extras(const LearningConfig& c) {
 void read_plant_variation(LearningConfig& c, const Problem& p, const ConfigNode& n) {
   if (!n.has("plant_variation")) return;
   const auto v = n.child("plant_variation");
-  c.plant_level = v.number("level", Range{0, kMaxMismatch});
+  c.plant_level = v.number("level", Range{0, max_plant_level(p.plant_variation())});  // (a fit's: in sd)
   c.plant_count = static_cast<long>(v.integer("plants", 32, Range{1, 10000}));
   v.finish();
   if (p.plant_variation().empty())

@@ -1,6 +1,7 @@
 // The calibration example end to end, as a user runs it: `mdp fit` on every CSV of
 // examples/calibration/ recovers the constants generate.py used (truth.json, from an independent
-// RK4 simulation) within their 95 % intervals, and the fitted problem loads from another folder.
+// RK4 simulation) within their 95 % intervals, the fitted problem loads from another folder, and
+// `mdp compare --mismatch` on it evaluates every row on plants drawn from the fit.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -47,11 +48,39 @@ TEST(Calibration, TheExampleFitCoversTheTruthAndTheFittedFileTravels) {
     EXPECT_LE(lo, v) << key;
     EXPECT_GE(hi, v) << key;
   }
-  // On its own in another folder it still loads (the fuzzy rules' file name is absolute).
+  // On its own in another folder it still loads (the fuzzy rules' and fit.json's names are absolute).
   const auto moved = tmp.path() / "elsewhere.yaml";
   fs::copy_file(fitted, moved);
   const auto v = run_mdp("validate " + quote(moved));
   EXPECT_EQ(v.status, 0) << v.output;
+
+  // Into the benchmark: the fitted file's plants are drawn from fit.json; at level 0 every row is
+  // its nominal row scenario by scenario, at 1 (standard deviation) the plants differ.
+  const auto out = tmp.path() / "compare";
+  const auto c = run_mdp(
+      fmt::format("compare {} --out {} --quick --mismatch 0,1 --threads 2 --no-optimal --no-alpha --tune-evals 2 "
+                  "--set solver.episodes=60 --set scenarios.test.count=6 --set scenarios.train.count=3",
+                  quote(fitted), quote(out)));
+  ASSERT_EQ(c.status, 0) << c.output;
+  const auto nominal = read_json(out / "results.json"), at0 = read_json(out / "mismatch/0/results.json"),
+             at1 = read_json(out / "mismatch/1/results.json");
+  ASSERT_EQ(at1["plant"]["variation"].size(), fit["parameters"].size());
+  for (std::size_t k = 0; k < fit["parameters"].size(); ++k) {
+    const auto& var = at1["plant"]["variation"][k];
+    EXPECT_EQ(var["family"], "fitted");
+    EXPECT_EQ(var["key"], fit["parameters"][k]["key"]);
+    EXPECT_EQ(var["nominal"].get<double>(), fit["parameters"][k]["estimate"].get<double>());
+    EXPECT_NEAR(var["sd"].get<double>(), fit["parameters"][k]["sd"].get<double>(),
+                1e-9 * fit["parameters"][k]["sd"].get<double>());
+  }
+  EXPECT_EQ(at1["plant"]["level"], "1 σ of the fit");
+  ASSERT_EQ(at0["controllers"].size(), nominal["controllers"].size());
+  ASSERT_EQ(at1["controllers"].size(), nominal["controllers"].size());
+  const auto scenarios = [&](const fs::path& f) { return slurp(f); };
+  EXPECT_EQ(scenarios(out / "mismatch/0/scenarios.csv"), scenarios(out / "scenarios.csv"));
+  EXPECT_NE(scenarios(out / "mismatch/1/scenarios.csv"), scenarios(out / "scenarios.csv"));
+  EXPECT_NE(slurp(out / "mismatch.md").find("| row | nominal | 0 σ of the fit | 1 σ of the fit |"), std::string::npos)
+      << slurp(out / "mismatch.md");
 }
 
 }  // namespace

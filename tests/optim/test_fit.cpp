@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 
 #include <fmt/format.h>
@@ -239,6 +240,98 @@ TEST_F(FitTest, IntervalsCoverTheTruthAtTheirRate) {
     EXPECT_GE(covered[j], 44) << "parameter " << j;
     EXPECT_LE(covered[j], 50) << "parameter " << j;
   }
+}
+
+/// `sigma`-noise of an AR(1) process with coefficient `phi` added to a noise-free T_c (row 0 kept).
+std::vector<double> with_ar1_noise(std::vector<double> tc, double sigma, double phi, std::uint64_t seed) {
+  Rng rng(seed);
+  double e = 0;
+  for (std::size_t r = 1; r < tc.size(); ++r) {  // stationary: innovations of sd sigma sqrt(1 - phi^2)
+    const double u1 = 1.0 - rng.uniform(), u2 = rng.uniform();
+    const double z = std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
+    e = r == 1 ? sigma * z : phi * e + sigma * std::sqrt(1 - phi * phi) * z;
+    tc[r] += e;
+  }
+  return tc;
+}
+
+TEST_F(FitTest, BootstrapIntervalsAgreeOnWhiteNoiseAndWidenOnCorrelatedNoise) {
+  // Residual blocks (one 300 s log: 149 compared rows, blocks of 5): with independent noise the
+  // bootstrap and the Gauss-Newton intervals estimate the same spread; with AR(1) noise (phi 0.9)
+  // the Gauss-Newton interval, which assumes independent residuals, is too narrow and the blocks,
+  // which keep the neighbours' correlation, give a wider one.
+  const auto truth = load(kFit3, {parse_override("transition.nodes.0.capacity_factor=11.3"),
+                                  parse_override("transition.conductances.0.conductance=31.5"),
+                                  parse_override("transition.heat_sources.0.power=222")});
+  const auto p = load(kFit3);
+  const std::string drive = drive_csv(150, 2.0, {}, 5);
+  const auto clean = simulate_tc(*truth, drive, 0.0, 0);
+  optim::FitOptions o;
+  o.starts = 1;
+  o.max_evals = 400;
+  o.bootstrap = 30;
+  o.threads = 2;
+  const auto fit = [&](const std::vector<double>& tc, int threads) {
+    auto q = o;
+    q.threads = threads;
+    return optim::fit_logs(*p, {parse_run_log(drive_csv(150, 2.0, tc, 5), "warm.csv", *p)}, q);
+  };
+  const auto white = fit(with_ar1_noise(clean, 0.2, 0.0, 5), 2);
+  EXPECT_EQ(white.bootstrap.method, "residual blocks");
+  EXPECT_EQ(white.bootstrap.block_length, 5);
+  EXPECT_EQ(white.bootstrap.replicates + white.bootstrap.failed, 30);
+  EXPECT_GE(white.bootstrap.replicates, 28);
+  const auto correlated = fit(with_ar1_noise(clean, 0.2, 0.9, 5), 2);
+  for (std::size_t j = 0; j < 3; ++j) {
+    const auto& w = white.parameters[j];
+    const double ratio = (w.boot_hi - w.boot_lo) / (w.ci_hi - w.ci_lo);
+    std::printf("%s: bootstrap/GN width %.3f white, %.3f AR(1)\n", w.key.c_str(), ratio,
+                (correlated.parameters[j].boot_hi - correlated.parameters[j].boot_lo) /
+                    (correlated.parameters[j].ci_hi - correlated.parameters[j].ci_lo));
+    EXPECT_GT(ratio, 0.5) << w.key;
+    EXPECT_LT(ratio, 1.6) << w.key;
+    EXPECT_LT(w.boot_lo, w.estimate);
+    EXPECT_GT(w.boot_hi, w.estimate);
+    const auto& c = correlated.parameters[j];
+    EXPECT_GT((c.boot_hi - c.boot_lo) / (c.ci_hi - c.ci_lo), 1.25) << c.key;
+  }
+}
+
+TEST_F(FitTest, BootstrapResamplesLogsWhenThereAreEnoughAndSaysWhyNot) {
+  const auto truth = load(kFit3, {parse_override("transition.nodes.0.capacity_factor=11.3"),
+                                  parse_override("transition.conductances.0.conductance=31.5"),
+                                  parse_override("transition.heat_sources.0.power=222")});
+  const auto p = load(kFit3);
+  std::vector<RunLog> logs;
+  for (int k = 0; k < 10; ++k) {  // ten 80 s runs at ambients 5-32 degC: 39 compared rows each, blocks of 3
+    const double amb = 5 + 3 * k;
+    const auto tc = simulate_tc(*truth, drive_csv(40, 2.0, {}, amb), 0.2, 40 + k);
+    logs.push_back(parse_run_log(drive_csv(40, 2.0, tc, amb), fmt::format("run{}.csv", k), *p));
+  }
+  optim::FitOptions o;
+  o.starts = 1;
+  o.max_evals = 300;
+  o.bootstrap = 12;
+  o.threads = 2;
+  const auto r = optim::fit_logs(*p, logs, o);
+  EXPECT_EQ(r.bootstrap.method, "logs");
+  EXPECT_EQ(r.bootstrap.blocks, 10);
+  EXPECT_GE(r.bootstrap.replicates, 11);
+  for (const auto& q : r.parameters) {
+    EXPECT_TRUE(std::isfinite(q.boot_lo)) << q.key;
+    EXPECT_LE(q.boot_lo, q.boot_hi) << q.key;
+  }
+  // Replicates run side by side, each from its own seed: one thread gives the same intervals.
+  o.threads = 1;
+  const auto serial = optim::fit_logs(*p, logs, o);
+  for (std::size_t j = 0; j < r.parameters.size(); ++j) {
+    EXPECT_EQ(serial.parameters[j].boot_lo, r.parameters[j].boot_lo);
+    EXPECT_EQ(serial.parameters[j].boot_hi, r.parameters[j].boot_hi);
+  }
+  const auto few = optim::fit_logs(*p, {logs[0], logs[1]}, o);  // 2 logs of 13 blocks: neither
+  EXPECT_TRUE(few.bootstrap.method.empty());
+  EXPECT_NE(few.bootstrap.reason.find("too little data: 2 logs"), std::string::npos) << few.bootstrap.reason;
+  EXPECT_TRUE(std::isnan(few.parameters[0].boot_lo));
 }
 
 }  // namespace

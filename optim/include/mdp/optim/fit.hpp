@@ -6,6 +6,7 @@
 // outputs and start-state rules all come from the problem file (mdp/fit_spec.hpp).
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,8 @@
 
 namespace mdp::optim {
 
+inline constexpr double kNoValue = std::numeric_limits<double>::quiet_NaN();
+
 struct FitOptions {
   int starts = 6;                   ///< the global stage's local searches (the file's values first)
   long max_evals = 4000;            ///< model simulations (of every log) in all
@@ -25,6 +28,10 @@ struct FitOptions {
   int threads = 1;                  ///< logs simulated side by side (0: all cores)
   bool model = true;                ///< false: only the per-log start states (validation runs)
   std::vector<Override> fixed;      ///< extra overrides every simulation gets (e.g. a fit's estimates)
+  /// The first search's start, natural values of every coordinate (model parameters, then each
+  /// log's start states); empty: the file's values and the middle of each start state's range.
+  std::vector<double> start;
+  int bootstrap = 0;  ///< bootstrap replicates (0: none; fit_bootstrap.cpp)
   std::function<void(long evals, long max_evals, double best)> progress;
   StopCondition stop;
 };
@@ -39,6 +46,17 @@ struct FitParameter {
   double ci_lo = 0.0, ci_hi = 0.0;  ///< 95 % interval (NaN when undetermined)
   bool determined = true;
   bool at_bound = false;  ///< the estimate sits on a declared bound (the interval then says little)
+  double boot_lo = kNoValue, boot_hi = kNoValue;  ///< the bootstrap's 95 % percentile interval (NaN: none)
+};
+
+/// How the bootstrap intervals were made (FitOptions::bootstrap).
+struct FitBootstrap {
+  std::string method;  ///< "residual blocks" or "logs"; empty: not run (`reason` says why)
+  std::string reason;
+  int replicates = 0, failed = 0;  ///< refits made, and those that failed (left out)
+  long block_length = 0;           ///< residual blocks: rows per block
+  long blocks = 0;                 ///< residual blocks: the fewest of any log and output; logs: the logs
+  double seconds = 0.0;
 };
 
 /// The errors of one output in one log at the estimate (output units).
@@ -61,9 +79,18 @@ struct FitResult {
   long failed_evals = 0;  ///< simulations that diverged or could not be built (scored worst)
   double seconds = 0.0;
   SolveStatus status = SolveStatus::completed;
+  FitBootstrap bootstrap;
   /// The model parameters' estimates as `--set` overrides (shortest round-trip text).
   std::vector<Override> overrides() const;
 };
+
+/// Bootstrap intervals of `result` (fit_logs's on `logs`): `options.bootstrap` refits from the
+/// estimate on resampled data, the logs themselves when there are at least 10 of them, else the
+/// residuals at the estimate in moving blocks of about n^(1/3) rows within each log and output
+/// (they keep the residuals' autocorrelation) when each has at least 20 blocks; the 2.5 and 97.5
+/// percentiles of the refits' estimates. Called by fit_logs.
+void bootstrap_intervals(const Problem& problem, const std::vector<RunLog>& logs, const FitOptions& options,
+                         FitResult& result);
 
 /// Fits `problem`'s `fit:` parameters (and each log's estimated start states) to `logs`.
 FitResult fit_logs(const Problem& problem, const std::vector<RunLog>& logs, const FitOptions& options);
