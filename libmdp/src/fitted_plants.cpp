@@ -104,7 +104,10 @@ std::vector<PlantVariation> fitted_plant_variation(const std::filesystem::path& 
     for (Eigen::Index b = 0; b < n; ++b)
       c(a, b) = f.number(row[static_cast<std::size_t>(b)], fmt::format("covariance.{}.{}", a, b));
   }
-  if (!c.isApprox(c.transpose(), 1e-9)) f.fail(cov, "covariance", "is not symmetric");
+  for (Eigen::Index a = 0; a < n; ++a)
+    for (Eigen::Index b = 0; b < a; ++b)
+      if (std::abs(c(a, b) - c(b, a)) > 1e-9 * std::sqrt(std::abs(c(a, a) * c(b, b))))
+        f.fail(cov, fmt::format("covariance.{}.{}", a, b), "is not symmetric");
   const Eigen::LLT<Eigen::MatrixXd> llt(c);
   if (llt.info() != Eigen::Success)
     f.fail(cov, "covariance", "is not positive definite (the fit cannot separate some parameters: see its warnings)");
