@@ -16,6 +16,8 @@
 #include "mdp/progress.hpp"
 #include "mdp/run_log.hpp"
 #include "plot.hpp"
+#include "report_html.hpp"
+#include "run_record.hpp"
 
 namespace mdp::app {
 namespace {
@@ -322,7 +324,9 @@ void run_fit(Context& ctx, const FitOpts& o) {
                e.what());
   }
   write_atomic(o.out, fitted_yaml(*fitted, o.logs, dir / "fit.json", plants_from_fit));
-  fmt::print("wrote {} and {}{}\n", o.out, (dir / "fit.json").string(), o.no_plots ? "" : ", plots/");
+  write_run_record(dir / "run.json", ctx.start, {{"fit", result.seconds}});
+  fmt::print("wrote {}, {}{} and {}\n", o.out, (dir / "fit.json").string(), o.no_plots ? "" : ", plots/",
+             write_report(dir).string());
 }
 
 }  // namespace

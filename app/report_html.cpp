@@ -53,6 +53,22 @@ std::string data_uri(std::string_view mime, std::string_view bytes) {
   return fmt::format("data:{};base64,{}", mime, b64);
 }
 
+nlohmann::json read_json(const std::filesystem::path& file) {
+  auto j = nlohmann::json::parse(read_file(file), nullptr, false);
+  if (j.is_discarded()) throw Error(fmt::format("{}: not valid JSON", file.string()));
+  return j;
+}
+
+std::string heat_colour(double p) {
+  if (!std::isfinite(p)) return "#eee";
+  const double t = std::clamp(2 * (p - 0.5), -1.0, 1.0);
+  const auto mix = [](double from, double to, double w) {
+    return static_cast<int>(std::lround(from + (to - from) * w));
+  };
+  return t >= 0 ? fmt::format("rgb(255,{},{})", mix(255, 120, t), mix(255, 100, t))
+                : fmt::format("rgb({},{},255)", mix(255, 100, -t), mix(255, 150, -t));
+}
+
 std::string num(double v, int digits) { return std::isfinite(v) ? fmt::format("{:.{}g}", v, digits) : "—"; }
 
 namespace {
@@ -186,10 +202,12 @@ std::filesystem::path write_report(const std::filesystem::path& dir) {
     write_atomic(page, compare_page(dir));
   else if (std::filesystem::exists(dir / "sweep.json"))
     write_atomic(page, sweep_page(dir));
+  else if (std::filesystem::exists(dir / "fit.json"))
+    write_atomic(page, fit_page(dir));
   else
     throw Error(
-        fmt::format("{}: neither a compare run (results.json) nor a sweep (sweep.json), nor a tuning's "
-                    "parameter file",
+        fmt::format("{}: neither a compare run (results.json), a sweep (sweep.json) nor a fit (fit.json), nor a "
+                    "tuning's parameter file",
                     dir.string()));
   return page;
 }

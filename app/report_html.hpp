@@ -1,6 +1,6 @@
 #pragma once
-// report.html (issue 30): the page a person opens for a run folder of `mdp compare`, `mdp sweep` or
-// `mdp tune`, built from that folder's files only, so `mdp report DIR` rebuilds it byte for byte.
+// report.html (issue 30): the page a person opens for a run folder of `mdp compare`, `mdp sweep`,
+// `mdp tune` or `mdp fit`, built from that folder's files only, so `mdp report DIR` rebuilds it byte for byte.
 // Charts are gnuplot's SVGs (as images) and Chart.js, vendored into `mdp` at build time
 // (cmake/MdpChartJs.cmake); the data are embedded once, as JSON, for the page's small script.
 #include <filesystem>
@@ -47,6 +47,10 @@ bool have_charts();
 
 /// A number for a table cell: `digits` significant digits, "—" for NaN.
 std::string num(double v, int digits = 4);
+/// A JSON file of the folder (mdp::Error naming it when it is not valid JSON).
+nlohmann::json read_json(const std::filesystem::path& file);
+/// A value in [0, 1] as a heat-map colour: blue below ½, white at ½, red above; grey for NaN.
+std::string heat_colour(double p);
 
 }  // namespace html
 
@@ -54,6 +58,8 @@ std::string num(double v, int digits = 4);
 std::string compare_page(const std::filesystem::path& dir);
 std::string sweep_page(const std::filesystem::path& dir);
 std::string tune_page(const std::filesystem::path& parameter_file);
+/// The page of an `mdp fit` folder (fit.json's; report_html_fit.cpp).
+std::string fit_page(const std::filesystem::path& dir);
 /// Two sections of the compare page (report_html_compare_views.cpp): the per-scenario view (its
 /// data for report.js into `data`) and the tuned rows' parameters and costs.
 std::string per_scenario_section(const std::filesystem::path& dir, const nlohmann::json& results, nlohmann::json& data);

@@ -16,14 +16,10 @@ namespace mdp::app {
 namespace {
 
 using html::escape;
+using html::heat_colour;
 using html::num;
+using html::read_json;
 using nlohmann::json;
-
-json read_json(const std::filesystem::path& file) {
-  auto j = json::parse(read_file(file), nullptr, false);
-  if (j.is_discarded()) throw Error(fmt::format("{}: not valid JSON", file.string()));
-  return j;
-}
 
 double number_or_nan(const json& j, const std::string& key) {
   return j.contains(key) && j[key].is_number() ? j[key].get<double>() : std::nan("");
@@ -103,17 +99,6 @@ std::string interval_table(const json& res) {
     out += "</tr>\n";
   }
   return out + "</tbody></table>\n";
-}
-
-/// A probability as a colour: blue below ½, white at ½, red above.
-std::string heat_colour(double p) {
-  if (!std::isfinite(p)) return "#eee";
-  const double t = std::clamp(2 * (p - 0.5), -1.0, 1.0);
-  const auto mix = [](double from, double to, double w) {
-    return static_cast<int>(std::lround(from + (to - from) * w));
-  };
-  return t >= 0 ? fmt::format("rgb(255,{},{})", mix(255, 120, t), mix(255, 100, t))
-                : fmt::format("rgb({},{},255)", mix(255, 100, -t), mix(255, 150, -t));
 }
 
 /// P(row > column) for every pair of rows but the single seeds (their mean rows stand for them).

@@ -179,9 +179,22 @@
         y: { title: { display: true, text: data.score_figure || 'score' } } } } });
   }
 
+  // --- fit: the best cost after each evaluation ------------------------------------------------
+  function fitChart() {
+    const h = data.cost_history;
+    if (!h || !h.length || !document.getElementById('fit-cost-chart')) return;
+    const positive = h.every(function (c) { return c > 0; });
+    chart('fit-cost-chart', { type: 'line', data: { labels: h.map(function (c, i) { return i + 1; }),
+      datasets: [{ label: 'best cost', data: h, borderColor: colours[0], pointRadius: 0, borderWidth: 2 }] },
+      options: { animation: false, plugins: { legend: { display: false } }, scales: {
+        x: { title: { display: true, text: 'evaluation' }, ticks: { maxTicksLimit: 12 } },
+        y: { type: positive ? 'logarithmic' : 'linear', title: { display: true, text: 'best cost so far' } } } } });
+  }
+
   perScenario();
   sweepChart();
   tuneChart();
+  fitChart();
   document.body.dataset.readyMs = String(performance.now());  // (for tests/report/report_pages.py measure)
   document.body.dataset.ready = 'true';
 })();

@@ -1,5 +1,5 @@
 # report.html (issue 30), end to end: one --quick compare of the paper cabin and one of Mountain Car
-# (ctest fixtures, shared by the checks), a small sweep and a tuning; each page's structure and its
+# (ctest fixtures, shared by the checks), a small sweep, a tuning and a calibration (mdp fit); each page's structure and its
 # byte-for-byte rebuild by `mdp report`, then headless Chromium on the pages (report_pages.py; skipped
 # with one line naming the Debian packages where they are missing, required by .ci/run).
 # Release trees only: the sanitizer, TSan and fuzz trees leave these out.
@@ -32,10 +32,12 @@ report_fixture(sweep sweep sweep ${src}/mountaincar/mountaincar.yaml --grid solv
                --set solver.episodes=30 --set scenarios.test.count=3 --threads 2)
 report_fixture(tune tune.yaml tune ${src}/cabin/paper.yaml --controller bang-bang-avg --max-evals 4 --train-scenarios 3 --no-test
                --quiet)
+report_fixture(fit fit/cabin.yaml fit ${src}/calibration/cabin.yaml --logs ${src}/calibration/warmup.csv
+               --validate ${src}/calibration/cooldown.csv --max-evals 400 --starts 2 --bootstrap 4 --threads 2 --quiet)
 report_fixture(tune_solver tune-solver.yaml tune ${src}/cabin/paper.yaml --solver sarsa-lambda --first-rung 3 --rungs 2
                --episodes 60 --train-scenarios 3 --quiet)
 
-foreach(name cabin mc)
+foreach(name cabin mc fit)
   add_test(NAME report.${name}_static COMMAND ${py} ${script} static $<TARGET_FILE:mdp> ${w}/${name})
   set_tests_properties(report.${name}_static PROPERTIES FIXTURES_REQUIRED report_${name} SKIP_RETURN_CODE 77
                                                         LABELS report)
@@ -44,6 +46,7 @@ add_test(NAME report.cabin_browser COMMAND ${py} ${script} browser ${w}/cabin)
 set_tests_properties(report.cabin_browser PROPERTIES FIXTURES_REQUIRED report_cabin SKIP_RETURN_CODE 77 TIMEOUT 120
                                                      LABELS report)
 add_test(NAME report.mc_browser COMMAND ${py} ${script} browser ${w}/mc ${w}/sweep/report.html ${w}/tune.html
-                                         ${w}/tune-solver.html)
-set_tests_properties(report.mc_browser PROPERTIES FIXTURES_REQUIRED "report_mc;report_sweep;report_tune;report_tune_solver"
+                                         ${w}/tune-solver.html ${w}/fit)
+set_tests_properties(report.mc_browser PROPERTIES FIXTURES_REQUIRED
+                                                  "report_mc;report_sweep;report_tune;report_tune_solver;report_fit"
                                                   SKIP_RETURN_CODE 77 TIMEOUT 120 LABELS report)

@@ -3,7 +3,9 @@
 
   report_pages.py run MDP OUT -- ARGS...   the fixture: a fresh OUT, then `MDP ARGS --out OUT`
   report_pages.py static MDP DIR           the page's structure; `mdp report DIR` rebuilds it byte for byte
-  report_pages.py browser DIR [PAGE...]    headless Chromium loads DIR/report.html from file:// and uses it
+                                           (DIR: a compare's folder, or a fit's: its parameters table)
+  report_pages.py browser DIR [PAGE...]    headless Chromium loads DIR/report.html from file:// and uses it; then
+                                           each PAGE (a fit's folder: its parameters table and cost chart)
   report_pages.py measure PAGE [N]         a benchmark, not a test: the page's size and, over N loads in
                                            one Chromium, the time from navigation to its script's end and
                                            to the load event (docs/report.md)
@@ -33,10 +35,11 @@ def fail(msg):
 
 
 class Tables(html.parser.HTMLParser):
-    """The results table's rows (first cells) and every src/href value of a page."""
+    """The rows (first cells) of the table with id `table` and every src/href value of a page."""
 
-    def __init__(self):
+    def __init__(self, table="results-table"):
         super().__init__()
+        self.table = table
         self.tables, self.links, self.rows = 0, [], []
         self._in_results = self._in_body = self._first = False
         self._cell = None
@@ -48,7 +51,7 @@ class Tables(html.parser.HTMLParser):
                 self.links.append(a[k])
         if tag == "table":
             self.tables += 1
-            self._in_results = a.get("id") == "results-table"
+            self._in_results = a.get("id") == self.table
         elif self._in_results and tag == "tbody":
             self._in_body = True
         elif self._in_body and tag == "tr":
@@ -68,15 +71,22 @@ class Tables(html.parser.HTMLParser):
             self._cell += data
 
 
+def page_of(args, out):
+    """Where a run's page is: a fit's folder, a tuning's FILE.html, a compare's or sweep's folder."""
+    if args[0] == "fit":
+        return os.path.join(os.path.dirname(out), "report.html")
+    return out[:-len(".yaml")] + ".html" if out.endswith(".yaml") else os.path.join(out, "report.html")
+
+
 def run(mdp, out, args):
-    shutil.rmtree(out, ignore_errors=True)
+    shutil.rmtree(os.path.dirname(out) if args[0] == "fit" else out, ignore_errors=True)
     for f in (out, out[:-len(".yaml")] + ".html"):
         if f.endswith((".yaml", ".html")) and os.path.exists(f):
             os.remove(f)
     r = subprocess.run([mdp] + args + ["--out", out], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     if r.returncode != 0:
         fail("{} exited {}:\n{}".format(" ".join(args), r.returncode, r.stdout[-4000:]))
-    page = out[:-len(".yaml")] + ".html" if out.endswith(".yaml") else os.path.join(out, "report.html")
+    page = page_of(args, out)
     if not os.path.exists(page):
         fail("no " + page)
     print("wrote " + out)
@@ -86,11 +96,17 @@ def static(mdp, d):
     page = os.path.join(d, "report.html")
     with open(page, "rb") as f:
         first = f.read()
-    parser = Tables()
+    fit = os.path.exists(os.path.join(d, "fit.json"))
+    parser = Tables("fit-parameters" if fit else "results-table")
     parser.feed(first.decode("utf-8"))
-    names = [c["name"] for c in json.load(open(os.path.join(d, "results.json")))["controllers"]]
-    if parser.rows != names:
-        fail("results table rows {} != results.json rows {}".format(parser.rows, names))
+    if fit:
+        names = [p["key"] for p in json.load(open(os.path.join(d, "fit.json")))["parameters"]]
+        if parser.rows != names:
+            fail("parameters table rows {} != fit.json parameters {}".format(parser.rows, names))
+    else:
+        names = [c["name"] for c in json.load(open(os.path.join(d, "results.json")))["controllers"]]
+        if parser.rows != names:
+            fail("results table rows {} != results.json rows {}".format(parser.rows, names))
     bad = [u for u in parser.links if re.match(r"\s*(https?:)?//", u, re.I)]
     if bad:
         fail("src/href to the network: {}".format(bad[:5]))
@@ -106,7 +122,8 @@ def static(mdp, d):
                 fail("mdp report of a copy of {} wrote other bytes than compare".format(d))
         # A folder that is no run's, and a broken results.json: a message naming it, no page.
         os.remove(os.path.join(copy, "report.html"))
-        for what, damage in (("results.json", "{\"controllers\": [1"), ("", None)):
+        damaged = ("fit.json", "{\"parameters\": [1") if fit else ("results.json", "{\"controllers\": [1")
+        for what, damage in (damaged, ("", None)):
             if damage is None:
                 shutil.rmtree(copy)
                 os.mkdir(copy)
@@ -224,6 +241,29 @@ def check_other(b, page):
     print(page + ": loaded, no console error")
 
 
+def check_fit(b, d):
+    """An `mdp fit` folder's page: it loads without console errors, its parameters table has one row per
+    fit.json parameter, the cost chart is drawn, the screenshot is not blank."""
+    page = os.path.join(d, "report.html")
+    b.get("file://" + os.path.abspath(page))
+    if b.execute_script("return document.body.dataset.ready") != "true":
+        fail(page + ": the page's script did not finish")
+    errors = console_errors(b)
+    if errors:
+        fail("{}: console errors: {}".format(page, errors))
+    params = json.load(open(os.path.join(d, "fit.json")))["parameters"]
+    rows = b.execute_script("return Array.from(document.querySelectorAll('#fit-parameters tbody tr'))"
+                            ".map(function (r) { return r.cells[0].textContent; })")
+    if rows != [p["key"] for p in params]:
+        fail("{}: parameters table rows {} != fit.json's {}".format(page, rows, [p["key"] for p in params]))
+    if b.execute_script("return !!document.getElementById('fit-cost-chart') && "
+                        "!(window.mdpReport && window.mdpReport.charts['fit-cost-chart'])"):
+        fail(page + ": the cost chart was not drawn")
+    colours, share = not_blank(b.get_screenshot_as_png())
+    print("{}: {} parameter rows, no console error, screenshot {} colours ({:.0%} the commonest)".format(
+        page, len(rows), colours, share))
+
+
 def browser_cpu_seconds(root):
     """CPU seconds (user + system) of process `root` and every process under it (chromedriver, Chromium)."""
     children, total = {}, 0.0
@@ -298,7 +338,10 @@ def main():
         try:
             check_compare(b, sys.argv[2])
             for p in sys.argv[3:]:
-                check_other(b, p)
+                if os.path.exists(os.path.join(p, "fit.json")):
+                    check_fit(b, p)
+                else:
+                    check_other(b, p)
         finally:
             b.quit()
     elif cmd == "screenshot":
