@@ -372,6 +372,10 @@ class StepReplay final : public Replay {
   void advance(std::span<const double> x, std::span<const double> inputs, double, std::span<double> x_next) override {
     t_.step(x, inputs, x_next, info_, rng_);
   }
+  void advance_with_signals(std::span<const double> x, std::span<const double> inputs, std::span<const double> signals,
+                            double, std::span<double> x_next) override {
+    t_.step_with_signals(x, inputs, signals, x_next, info_, rng_);  // (as Problem::step drives it)
+  }
 
  private:
   const Transition& t_;
@@ -398,7 +402,7 @@ std::unique_ptr<Transition> Problem::make_transition(const std::vector<Override>
     else
       mine.push_back(o);
   }
-  BuildContext ctx{state_, actions_, dt_, {}, nullptr};
+  BuildContext ctx{state_, actions_, dt_, {}, nullptr, signals_.names(), &signals_};  // (as build() does)
   return registry_->make_transition(ctx, root.child("transition"));
 }
 

@@ -8,7 +8,6 @@
 #include <sstream>
 
 #include <fmt/format.h>
-#include <fmt/ranges.h>
 
 #include "csv_cells.hpp"
 #include "mdp/io.hpp"
@@ -24,8 +23,8 @@ constexpr double kMissing = std::numeric_limits<double>::quiet_NaN();
 
 /// What a header column names.
 struct Binding {
-  enum class Kind { time, input, measured } kind = Kind::time;
-  std::size_t index = 0;  ///< action dimension, or position in RunLog::measured
+  enum class Kind { time, input, signal, measured } kind = Kind::time;
+  std::size_t index = 0;  ///< action dimension, signal, or position in RunLog::measured
 };
 
 struct Reader {
@@ -40,11 +39,14 @@ struct Reader {
 
   void header(std::string_view text, int line) {
     const auto& actions = problem.actions();
+    const auto& signals = problem.signals().names();
     log.input_dims = actions.dim_count();
-    std::vector<bool> have_input(actions.dim_count(), false);
+    log.signal_dims = signals.size();
+    std::vector<bool> have_input(actions.dim_count(), false), have_signal(signals.size(), false);
     bool have_time = false;
     std::vector<std::string> known{"time"};
     for (const auto& n : actions.names()) known.push_back(n);
+    for (const auto& n : signals) known.push_back(n);
     for (const auto& n : problem.state_space().names()) known.push_back(n);
     for (const auto& n : problem.sensor_names()) known.push_back(n);
     for (const auto cell : split_cells(text)) {
@@ -59,6 +61,9 @@ struct Reader {
       } else if (auto d = actions.find_dim(name)) {
         b = {Binding::Kind::input, *d};
         have_input[*d] = true;
+      } else if (auto g = std::find(signals.begin(), signals.end(), name); g != signals.end()) {
+        b = {Binding::Kind::signal, static_cast<std::size_t>(g - signals.begin())};  // (before a sensor of its name)
+        have_signal[b.index] = true;
       } else if (auto s = problem.state_space().find(name)) {
         b = {Binding::Kind::measured, log.measured.size()};
         log.measured.push_back({name, true, *s, {}});
@@ -66,8 +71,8 @@ struct Reader {
         b = {Binding::Kind::measured, log.measured.size()};
         log.measured.push_back({name, false, *z, {}});
       } else {
-        fail(line, fmt::format("column '{}' names nothing in the problem (time, an action dimension, a state "
-                               "variable or a sensor){}",
+        fail(line, fmt::format("column '{}' names nothing in the problem (time, an action dimension, a signal, a "
+                               "state variable or a sensor){}",
                                name, did_you_mean(name, known)));
       }
       columns.push_back(b);
@@ -76,6 +81,10 @@ struct Reader {
     for (std::size_t d = 0; d < have_input.size(); ++d)
       if (!have_input[d])
         fail(line, fmt::format("no column for the input '{}' (every action dimension is logged)", actions.dim(d).name));
+    for (std::size_t g = 0; g < have_signal.size(); ++g)
+      if (!have_signal[g])
+        fail(line, fmt::format("no column for the exogenous signal '{}' (every signal the problem declares is logged)",
+                               signals[g]));
   }
 
   double number(std::string_view cell, std::size_t c, int line) const {
@@ -94,6 +103,7 @@ struct Reader {
     const std::size_t r = log.time.size();
     log.line.push_back(line);
     log.inputs.resize((r + 1) * log.input_dims, kMissing);
+    log.signals.resize((r + 1) * log.signal_dims, kMissing);
     for (auto& m : log.measured) m.values.push_back(kMissing);
     bool have_time = false;
     for (std::size_t c = 0; c < cells.size(); ++c) {
@@ -114,6 +124,12 @@ struct Reader {
           fail(line,
                fmt::format("column '{}': {} is outside the problem's declared bounds [{}, {}]", names[c], v, *lo, *hi));
         log.inputs[r * log.input_dims + b.index] = v;
+      } else if (b.kind == Binding::Kind::signal) {
+        const auto& set = problem.signals();
+        if (v < set.min(b.index) || v > set.max(b.index))
+          fail(line, fmt::format("column '{}': {} is outside the signal's declared bounds [{}, {}]", names[c], v,
+                                 set.min(b.index), set.max(b.index)));
+        log.signals[r * log.signal_dims + b.index] = v;
       } else {
         log.measured[b.index].values.back() = v;
       }
@@ -126,6 +142,14 @@ struct Reader {
         fail(line, fmt::format("column '{}': the first row needs a value (later empty inputs are held)",
                                problem.actions().dim(d).name));
       v = log.inputs[(r - 1) * log.input_dims + d];  // held, as a logger holds its last sample
+    }
+    for (std::size_t g = 0; g < log.signal_dims; ++g) {
+      double& v = log.signals[r * log.signal_dims + g];
+      if (!std::isnan(v)) continue;
+      if (r == 0)
+        fail(line, fmt::format("column '{}': the first row needs a value (later empty signals are held)",
+                               problem.signals().names()[g]));
+      v = log.signals[(r - 1) * log.signal_dims + g];
     }
   }
 };
@@ -171,11 +195,6 @@ RunLog read_run_log(const std::filesystem::path& file, const Problem& problem) {
 }
 
 void check_replayable(const Problem& problem, const RunLog& log) {
-  // Exogenous signals would have to come from the log's own columns: not replayed yet (issue 26
-  // landed them after this reader), so refuse rather than replay without them.
-  if (!problem.signals().empty())
-    throw Error(fmt::format("{}: the problem declares exogenous signals ({}), which logged runs cannot drive yet",
-                            log.where(log.rows()), fmt::join(problem.signals().names(), ", ")));
   if (problem.transition().make_replay()) return;
   for (std::size_t r = 0; r < log.rows(); ++r) {
     if (!problem.actions().find(log.inputs_at(r)))
@@ -199,15 +218,17 @@ bool replay_log(const Problem& problem, Replay& replay, const RunLog& log, std::
   std::fill(predictions.begin(), predictions.end(), kMissing);
   for (std::size_t r = 0; r < log.rows(); ++r) {
     if (r > 0) {
-      replay.advance(std::span<const double>(x, n), log.inputs_at(r - 1), log.time[r] - log.time[r - 1],
-                     std::span<double>(next, n));
+      replay.advance_with_signals(std::span<const double>(x, n), log.inputs_at(r - 1), log.signals_at(r - 1),
+                                  log.time[r] - log.time[r - 1], std::span<double>(next, n));
       std::swap(x, next);
     }
     const auto last = log.inputs_at(r > 0 ? r - 1 : 0);
     bool finite = true;
     for (std::size_t k = 0; k < no; ++k) {
       const auto& o = outputs[k];
-      const double v = o.source == FitOutput::Source::state ? x[o.index] : problem.sensor(o.index).read({x, n}, last);
+      const double v = o.source == FitOutput::Source::state
+                           ? x[o.index]
+                           : problem.sensor(o.index).read_with_signals({x, n}, last, log.signals_at(r));
       predictions[r * no + k] = v;
       finite = finite && std::isfinite(v);
     }

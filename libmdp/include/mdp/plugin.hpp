@@ -31,6 +31,12 @@ class Replay {
   /// dimension, within its bounds). x_next may not alias x.
   virtual void advance(std::span<const double> x, std::span<const double> inputs, double duration,
                        std::span<double> x_next) = 0;
+  /// The same with the exogenous signals held over the interval (BuildContext::signals order, as
+  /// logged at its start). The default ignores them: for transitions that read no signal.
+  virtual void advance_with_signals(std::span<const double> x, std::span<const double> inputs,
+                                    std::span<const double> /*signals*/, double duration, std::span<double> x_next) {
+    advance(x, inputs, duration, x_next);
+  }
 };
 
 /// The model: x' = T(x, a). Immutable; any randomness comes from the generator passed in.

@@ -8,7 +8,8 @@
 //
 // Columns: `time` (strictly increasing, not necessarily uniform), every action dimension (the
 // inputs applied from that row's time to the next one's, within the dimension's declared values'
-// bounds, not necessarily one of them), and measured state variables or sensors. Lines starting
+// bounds, not necessarily one of them), every exogenous signal the problem declares (held in the
+// same way, within its declared bounds), and measured state variables or sensors. Lines starting
 // with `#` are comments. Every bad cell, row or header is an mdp::Error naming FILE:LINE.
 #include <cstddef>
 #include <filesystem>
@@ -38,9 +39,14 @@ struct RunLog {
   std::vector<double> inputs;  ///< rows x action dimensions, missing cells filled with the held value
   std::size_t input_dims = 0;
   std::vector<Column> measured;  ///< state-variable and sensor columns, in file order
+  std::vector<double> signals;   ///< rows x the problem's signals (its order), held like the inputs
+  std::size_t signal_dims = 0;
 
   std::size_t rows() const { return time.size(); }
   std::span<const double> inputs_at(std::size_t row) const { return {inputs.data() + row * input_dims, input_dims}; }
+  std::span<const double> signals_at(std::size_t row) const {
+    return {signals.data() + row * signal_dims, signal_dims};
+  }
   const Column* column(std::string_view name) const;
   /// "FILE:LINE" of a row (row == rows(): the header).
   std::string where(std::size_t row) const;
@@ -56,8 +62,9 @@ RunLog parse_run_log(const std::string& text, const std::string& display_name, c
 void check_replayable(const Problem& problem, const RunLog& log);
 
 /// Simulates `log` from x0 with each row's inputs held until the next row's time and writes
-/// `outputs` at every row into `predictions` (rows x outputs, row 0 read at x0). Sensors see the
-/// previous row's inputs as the last action. Returns false, leaving the rest NaN, where the state
+/// `outputs` at every row into `predictions` (rows x outputs, row 0 read at x0); each interval
+/// holds its first row's signals too. Sensors see the previous row's inputs as the last action and
+/// the row's own signals. Returns false, leaving the rest NaN, where the state
 /// stops being finite. `work` is resized once (reuse it across calls).
 bool replay_log(const Problem& problem, Replay& replay, const RunLog& log, std::span<const double> x0,
                 std::span<const FitOutput> outputs, std::span<double> predictions, std::vector<double>& work);
