@@ -36,6 +36,12 @@ class FitTest : public ::testing::Test {
   std::shared_ptr<const Problem> load(const std::string& fit, std::vector<Override> ov = {}) {
     return Problem::load_string(fit_problem(fit), "fit.yaml", registry, std::move(ov));
   }
+  /// The small case's "true" plant: capacity factor 11.3, shell conductance 31.5 W/K, solar gain 222 W.
+  std::shared_ptr<const Problem> load_truth() {
+    return load(kFit3, {parse_override("transition.nodes.0.capacity_factor=11.3"),
+                        parse_override("transition.conductances.0.conductance=31.5"),
+                        parse_override("transition.heat_sources.0.power=222")});
+  }
   Registry registry;
 };
 
@@ -136,9 +142,7 @@ reward: {type: step-cost}
 }
 
 TEST_F(FitTest, RecoversExactConstantsFromNoiseFreeLogs) {
-  const auto truth = load(kFit3, {parse_override("transition.nodes.0.capacity_factor=11.3"),
-                                  parse_override("transition.conductances.0.conductance=31.5"),
-                                  parse_override("transition.heat_sources.0.power=222")});
+  const auto truth = load_truth();
   const auto p = load(kFit3);
   const std::string warm = drive_csv(150, 2.0, {}, 5);
   const auto tc = simulate_tc(*truth, warm, 0.0, 1);
@@ -214,9 +218,7 @@ TEST_F(FitTest, IntervalsCoverTheTruthAtTheirRate) {
   // (binomial(50, 0.95) falls below 44 with probability 1.2 %). 50 fits: too slow under
   // the sanitizers, which the other tests here cover.
   if (const char* v = std::getenv("MDP_SANITIZED"); v && std::string(v) == "1") GTEST_SKIP() << "sanitized tree";
-  const auto truth = load(kFit3, {parse_override("transition.nodes.0.capacity_factor=11.3"),
-                                  parse_override("transition.conductances.0.conductance=31.5"),
-                                  parse_override("transition.heat_sources.0.power=222")});
+  const auto truth = load_truth();
   const double true_values[3] = {11.3, 31.5, 222};
   const auto p = load(kFit3);
   const std::string drive = drive_csv(150, 2.0, {}, 5);
@@ -260,9 +262,7 @@ TEST_F(FitTest, BootstrapIntervalsAgreeOnWhiteNoiseAndWidenOnCorrelatedNoise) {
   // bootstrap and the Gauss-Newton intervals estimate the same spread; with AR(1) noise (phi 0.9)
   // the Gauss-Newton interval, which assumes independent residuals, is too narrow and the blocks,
   // which keep the neighbours' correlation, give a wider one.
-  const auto truth = load(kFit3, {parse_override("transition.nodes.0.capacity_factor=11.3"),
-                                  parse_override("transition.conductances.0.conductance=31.5"),
-                                  parse_override("transition.heat_sources.0.power=222")});
+  const auto truth = load_truth();
   const auto p = load(kFit3);
   const std::string drive = drive_csv(150, 2.0, {}, 5);
   const auto clean = simulate_tc(*truth, drive, 0.0, 0);
@@ -298,9 +298,7 @@ TEST_F(FitTest, BootstrapIntervalsAgreeOnWhiteNoiseAndWidenOnCorrelatedNoise) {
 }
 
 TEST_F(FitTest, BootstrapResamplesLogsWhenThereAreEnoughAndSaysWhyNot) {
-  const auto truth = load(kFit3, {parse_override("transition.nodes.0.capacity_factor=11.3"),
-                                  parse_override("transition.conductances.0.conductance=31.5"),
-                                  parse_override("transition.heat_sources.0.power=222")});
+  const auto truth = load_truth();
   const auto p = load(kFit3);
   std::vector<RunLog> logs;
   for (int k = 0; k < 10; ++k) {  // ten 80 s runs at ambients 5-32 degC: 39 compared rows each, blocks of 3

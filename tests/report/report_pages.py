@@ -230,13 +230,18 @@ def check_compare(b, d):
         d, len(rows), n, colours, share))
 
 
-def check_other(b, page):
+def load_clean(b, page):
+    """Loads `page` from file://: its script finishes and the console has no error."""
     b.get("file://" + os.path.abspath(page))
     if b.execute_script("return document.body.dataset.ready") != "true":
         fail(page + ": the page's script did not finish")
     errors = console_errors(b)
     if errors:
         fail("{}: console errors: {}".format(page, errors))
+
+
+def check_other(b, page):
+    load_clean(b, page)
     not_blank(b.get_screenshot_as_png())
     print(page + ": loaded, no console error")
 
@@ -245,12 +250,7 @@ def check_fit(b, d):
     """An `mdp fit` folder's page: it loads without console errors, its parameters table has one row per
     fit.json parameter, the cost chart is drawn, the screenshot is not blank."""
     page = os.path.join(d, "report.html")
-    b.get("file://" + os.path.abspath(page))
-    if b.execute_script("return document.body.dataset.ready") != "true":
-        fail(page + ": the page's script did not finish")
-    errors = console_errors(b)
-    if errors:
-        fail("{}: console errors: {}".format(page, errors))
+    load_clean(b, page)
     params = json.load(open(os.path.join(d, "fit.json")))["parameters"]
     rows = b.execute_script("return Array.from(document.querySelectorAll('#fit-parameters tbody tr'))"
                             ".map(function (r) { return r.cells[0].textContent; })")
