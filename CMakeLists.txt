@@ -75,6 +75,7 @@ if(MDP_BUILD_EXAMPLES)
   # examples/cabin/fan-noise.yaml loads build/libmdp_fan_noise.so: every example works after `make build`.
   set(MDP_EXAMPLE_PLUGIN_DIR ${CMAKE_BINARY_DIR})
   add_subdirectory(examples/plugins/fan_noise)
+  add_subdirectory(examples/plugins/hill_climb)  # (examples/mountaincar/hill-climb.yaml)
 endif()
 if(MDP_BUILD_TESTS)
   enable_testing()

@@ -11,7 +11,6 @@
 
 #include "app.hpp"
 #include "mdp/problem.hpp"
-#include "mdp/rl/td_solver.hpp"
 
 namespace mdp::app {
 namespace {
@@ -96,26 +95,24 @@ BenchRun problem_loop(const BenchConfig& c, bool random) {
   return {c.steps, cpu_seconds() - t0.cpu, std::chrono::duration<double>(Clock::now() - t0.wall).count(), sum};
 }
 
-/// Sarsa(lambda) learning steps (act + learn + simulate) with the problem's sarsa-lambda settings and
-/// its exploration rate, whole episodes from the solver's start distribution; no evaluation.
-/// Skipped (0 steps) when the problem's solver is not sarsa-lambda.
-BenchRun sarsa_loop(const BenchConfig& c) {
+/// The problem's learning solver's steps (act + learn + simulate) at its settings and initial
+/// exploration rate, whole episodes from the solver's start distribution; no evaluation. Skipped
+/// (0 steps) when the problem's solver has no learning loop to time (Solver::learning_loop).
+BenchRun learning_loop(const BenchConfig& c) {
   const Problem& p = c.problem;
-  if (p.solver_type() != "sarsa-lambda") return {};
-  const auto solver = p.make_solver();
-  const auto& cfg = dynamic_cast<const rl::TdSolver&>(*solver).config();
-  rl::TdLearner learner(p, cfg.coder(p), cfg.settings, rl::TdAlgorithm::sarsa, cfg.features);
+  if (p.solver_type().empty()) return {};
+  const auto loop = p.make_solver()->learning_loop(p);
+  if (!loop) return {};
   Rng starts(c.seed), explore(c.seed + 1);
   Episode ep = p.make_episode(c.seed + 2);
   std::vector<double> x0(p.scenario_size());
   double sum = 0.0;
   const Timer t0;
-  while (learner.stats().steps < c.steps) {
+  while (loop->steps() < c.steps) {
     p.sample_start(starts, x0);
-    sum += learner.run_episode(ep, x0, cfg.epsilon_at(0), explore);
+    sum += loop->run_episode(ep, x0, explore);
   }
-  return {learner.stats().steps, cpu_seconds() - t0.cpu, std::chrono::duration<double>(Clock::now() - t0.wall).count(),
-          sum};
+  return {loop->steps(), cpu_seconds() - t0.cpu, std::chrono::duration<double>(Clock::now() - t0.wall).count(), sum};
 }
 
 std::vector<BenchSection> bench_sections() {
@@ -128,7 +125,8 @@ std::vector<BenchSection> bench_sections() {
        [](const BenchConfig& c) { return problem_loop(c, false); }},
       {"problem-random", "Problem::step, uniform random actions",
        [](const BenchConfig& c) { return problem_loop(c, true); }},
-      {"sarsa-learn", "sarsa-lambda learning step (act + learn + simulate), the solver's epsilon", sarsa_loop},
+      // (named for the paper's learner; it times whichever learning solver the problem names)
+      {"sarsa-learn", "the solver's learning step (act + learn + simulate), its initial epsilon", learning_loop},
   };
 }
 

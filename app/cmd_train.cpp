@@ -109,7 +109,11 @@ void add_train_command(CLI::App& app, Context& ctx) {
     }
     fmt::print(stderr, "trained {} episodes ({} steps) in {:.1f} s wall ({:.3g} steps/s); {}\n", result.episodes,
                result.env_steps, result.seconds, rate, last_status);
-    fmt::print("{}\n", result.policy_file.string());
+    if (result.policy_file.empty())  // (a solver returning its policy in memory only, e.g. a plugin's)
+      fmt::print(stderr, "solver '{}' wrote no policy file: `mdp compare` evaluates its policy in the same run\n",
+                 p->solver_type());
+    else
+      fmt::print("{}\n", result.policy_file.string());
   });
 }
 

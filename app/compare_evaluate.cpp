@@ -8,6 +8,7 @@
 #include "compare_stages.hpp"
 #include "mdp/controller_spec.hpp"
 #include "mdp/evaluate.hpp"
+#include "mdp/registry.hpp"
 
 namespace mdp::app {
 namespace {
@@ -72,8 +73,15 @@ struct RowEvaluator {
     const auto t0 = Clock::now();
     auto c = make_controller(p, spec);
     const auto base = spec.substr(0, spec.find('@'));
+    const bool timed = spec.rfind("policy:", 0) != 0 && p.controller_traits(base).model_predictive;
+    return run(p, std::move(c), name, info, timed, t0);
+  }
+
+  /// The same for a built controller (a learner's policy); `timed`: per decision too.
+  EvalSummary run(const Problem& p, NamedController c, const std::string& name, RowInfo& info, bool timed = false,
+                  Clock::time_point t0 = Clock::now()) const {
     std::shared_ptr<TimedController::Totals> totals;
-    if (spec.rfind("policy:", 0) != 0 && p.controller_traits(base).model_predictive) {
+    if (timed) {
       totals = std::make_shared<TimedController::Totals>();
       c.controller = std::make_unique<TimedController>(std::move(c.controller), totals);
     }
@@ -97,7 +105,7 @@ struct RowEvaluator {
     const auto t0 = Clock::now();
     const auto& plants = plant.problems;
     const ScenarioController solve_on_plant = [&](std::size_t i) {
-      return dp::make_policy(*plants[i], *plan.oracle, 1);
+      return plants[i]->registry().make_controller(*plants[i], plan.oracle->node());
     };
     auto s = evaluate_on_plants(plants, solve_on_plant, "optimal", plan.problem->test_scenarios(), plan.threads);
     out.add(std::move(s), {RowKind::oracle, {}, {}, seconds_since(t0)});
@@ -105,7 +113,7 @@ struct RowEvaluator {
 };
 
 /// A learner's seed rows, then its mean row first: `rl`, rl-seed1, ... (the order the table had).
-void add_learner(const RowEvaluator& ev, const LearnerEntry& l, const Problem& problem,
+void add_learner(const RowEvaluator& ev, const RunOutputs& run, const LearnerEntry& l, const Problem& problem,
                  const std::vector<EvalSummary>* shared, CompareResults& out) {
   std::vector<EvalSummary> seeds;
   std::vector<double> cost;
@@ -118,7 +126,7 @@ void add_learner(const RowEvaluator& ev, const LearnerEntry& l, const Problem& p
       continue;
     }
     RowInfo info;
-    seeds.push_back(ev.run(problem, "policy:" + (l.dirs[k] / "policy.bin").string(), label, info));
+    seeds.push_back(ev.run(problem, run.policy_of(problem, l.dirs[k]), label, info));
     cost.push_back(info.eval_seconds);
   }
   double total = 0;
@@ -132,12 +140,12 @@ CompareResults evaluate_rows(const ComparePlan& plan, const RunOutputs& run, con
   const auto& P = *plan.problem;
   const RowEvaluator ev{plan, plant};
   CompareResults out;
-  add_learner(ev, plan.learners.front(), P, nullptr, out);
+  add_learner(ev, run, plan.learners.front(), P, nullptr, out);
   std::vector<EvalSummary> rl_seeds(out.rows.begin() + 1, out.rows.end());
   for (std::size_t i = 1; i < plan.learners.size(); ++i) {
     const auto& l = plan.learners[i];
     const Problem& lp = l.source == LearnerEntry::Source::tuned ? *run.tuned_learner : *l.problem;
-    add_learner(ev, l, lp, l.trains ? nullptr : &rl_seeds, out);
+    add_learner(ev, run, l, lp, l.trains ? nullptr : &rl_seeds, out);
   }
   ev.add_oracle(run, out);
   const auto add = [&](const std::string& spec, const std::string& name, RowKind kind, const std::string& family) {

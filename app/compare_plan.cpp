@@ -9,6 +9,7 @@
 #include "mdp/io.hpp"
 #include "mdp/optim/learner_tune.hpp"
 #include "mdp/parallel.hpp"
+#include "mdp/registry.hpp"
 
 namespace mdp::app {
 namespace {
@@ -36,8 +37,8 @@ long solver_episodes(const Problem& p) {
   const YAML::Node& resolved = p.config().resolved;
   const YAML::Node solver = resolved["solver"];
   if (!solver.IsMap()) return -1;
-  const YAML::Node episodes = solver["episodes"];
-  return episodes.IsScalar() ? episodes.as<long>() : -1;
+  const YAML::Node episodes = solver["episodes"];  // (undefined for a solver without that key)
+  return episodes.IsDefined() && episodes.IsScalar() ? episodes.as<long>() : -1;
 }
 
 /// State variables that move under a constant action (the ones a DP grid must cover); the rest
@@ -311,12 +312,11 @@ void plan_oracle(ComparePlan& plan) {
     plan.no_oracle = "no dynamic-programming solver is registered";
     return;
   }
-  dp::DpOptions d;
   const int points = o.quick ? 26 : 51;
   double cells = static_cast<double>(P.actions().size());
-  std::vector<std::string> axes;
+  std::vector<std::string> axes, grid;
   for (const auto& v : moving_variables(P)) {
-    d.grid.push_back({v, points});
+    grid.push_back(fmt::format("{}: {}", v, points));
     cells *= static_cast<double>(points);
     axes.push_back(fmt::format("{}×{}", v, points));
   }
@@ -329,8 +329,9 @@ void plan_oracle(ComparePlan& plan) {
     fmt::print(stderr, "compare: no optimal row: {}\n", plan.no_oracle);
     return;
   }
-  d.hold = 10;
-  plan.oracle = d;
+  plan.oracle = OracleSpec{fmt::format("{{type: dynamic-programming, hold: 10, grid: {{{}}}}}", fmt::join(grid, ", ")),
+                           fmt::format("{}", fmt::join(axes, ", "))};
+  (void)P.registry().make_solver(P, plan.oracle->node());  // its options checked now, before any training
 }
 
 }  // namespace
@@ -380,8 +381,10 @@ ComparePlan make_plan(Context& ctx, const CompareOptions& o) {
   plan.sets = o.sets;
   plan.problem = load_checked(ctx, o.problem_file, plan.sets);
   const long episodes = solver_episodes(*plan.problem);
-  if (o.quick && !has_set(plan.sets, "solver.episodes") && (episodes < 0 || episodes > 3000)) {
-    put_set(plan.sets, "solver.episodes=3000");  // small budgets: at most 3000 episodes (the file's when fewer)
+  // Small budgets: at most 3000 episodes (the file's when fewer); a solver that reads no `episodes`
+  // (a plugin's own budget keys) keeps its file's budget.
+  if (o.quick && !has_set(plan.sets, "solver.episodes") && episodes > 3000) {
+    put_set(plan.sets, "solver.episodes=3000");
     plan.problem = load_checked(ctx, o.problem_file, plan.sets);
   }
   quick_mpc_sets(ctx, plan);

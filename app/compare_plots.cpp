@@ -8,14 +8,13 @@
 #include "compare_stages.hpp"
 #include "mdp/controller_spec.hpp"
 #include "mdp/io.hpp"
-#include "numeric_csv.hpp"
 #include "plot.hpp"
 
 namespace mdp::app {
 namespace {
 
 /// plots/learning_curve.dat: per curve row, each panel's seeds, mean and mean ± 1.96 sd over seeds.
-std::string curve_data(const std::vector<NumericCsv>& curves, const std::vector<ReportFigure>& panels) {
+std::string curve_data(const std::vector<const LearningCurve*>& curves, const std::vector<ReportFigure>& panels) {
   std::string dat = "# episode";
   for (const auto& p : panels) {
     const auto col = p.figure + "_mean";
@@ -23,13 +22,13 @@ std::string curve_data(const std::vector<NumericCsv>& curves, const std::vector<
     dat += fmt::format(" {}_mean {}_lo {}_hi", col, col, col);
   }
   dat += "\n";
-  const auto& c0 = curves.front();
-  for (std::size_t r = 0; r < c0.rows.size(); ++r) {
-    dat += fmt::format("{}", c0.rows[r][0]);
+  const auto& c0 = *curves.front();
+  for (std::size_t r = 0; r < c0.size(); ++r) {
+    dat += fmt::format("{}", c0.episode(r));
     for (const auto& p : panels) {
       std::vector<double> v;
-      for (const auto& c : curves)
-        if (r < c.rows.size()) v.push_back(c.rows[r][static_cast<std::size_t>(c.col(p.figure + "_mean"))]);
+      for (const auto* c : curves)
+        if (r < c->size()) v.push_back(c->value(r, static_cast<std::size_t>(c->column(p.figure + "_mean"))));
       for (double x : v) dat += fmt::format(" {}", x);
       const auto a = aggregate(v);
       dat += fmt::format(" {} {} {}", a.mean, a.mean - 1.96 * a.stddev, a.mean + 1.96 * a.stddev);
@@ -39,20 +38,33 @@ std::string curve_data(const std::vector<NumericCsv>& curves, const std::vector<
   return dat;
 }
 
-void learning_curve(const ComparePlan& plan, const std::filesystem::path& plots) {
+/// The learning curves the solvers of `l`'s trainings returned (RunOutputs::logs), one per seed.
+std::vector<const LearningCurve*> curves_of(const LearnerEntry& l, const RunOutputs& run) {
+  std::vector<const LearningCurve*> curves;
+  for (const auto& d : l.dirs) curves.push_back(&run.training(d).log.curve);
+  return curves;
+}
+
+/// The problem's solver's curve (its seeds, mean and band), rl@tuned's mean beside. A solver that
+/// reports no curve (its log is empty) gets no plot, said on the terminal.
+void learning_curve(const ComparePlan& plan, const RunOutputs& run, const std::filesystem::path& plots) {
   const auto& rl = plan.learners.front();
   const auto& panels = plan.problem->report().learning_curve;
-  std::vector<NumericCsv> curves;
-  for (const auto& d : rl.dirs) curves.push_back(read_numeric_csv(d / "learning_curve.csv"));
-  const auto& c0 = curves.front();
+  const auto curves = curves_of(rl, run);
+  const auto& c0 = *curves.front();
+  if (c0.empty()) {
+    fmt::print(stderr, "compare: no learning-curve plot: solver '{}' reported no learning curve\n",
+               rl.problem->solver_type());
+    return;
+  }
   for (const auto& p : panels)
-    if (c0.col(p.figure + "_mean") < 0)
-      throw Error(fmt::format("report.learning_curve: no column {}_mean in {}", p.figure,
-                              (rl.dirs.front() / "learning_curve.csv").string()));
+    if (c0.column(p.figure + "_mean") < 0)
+      throw Error(fmt::format("report.learning_curve: no column {}_mean in the learning curve of solver '{}' ({})",
+                              p.figure, rl.problem->solver_type(), rl.dirs.front().string()));
   write_atomic(plots / "learning_curve.dat", curve_data(curves, panels));
   // The solver's schedule events, each where it takes effect, when the curve spans it.
   std::string marks;
-  const double first = c0.rows.empty() ? 0 : c0.rows.front()[0], last = c0.rows.empty() ? -1 : c0.rows.back()[0];
+  const auto first = static_cast<double>(c0.episode(0)), last = static_cast<double>(c0.episode(c0.size() - 1));
   int n = 0;
   for (const auto& e : rl.schedule) {
     const auto at = static_cast<double>(e.episode);
@@ -64,10 +76,10 @@ void learning_curve(const ComparePlan& plan, const std::filesystem::path& plots)
         n, at, gp_quote(e.label));
   }
   // The tuned learner's mean curve beside (its own file: its evaluations may fall on other episodes).
-  std::vector<NumericCsv> tuned;
+  std::vector<const LearningCurve*> tuned;
   for (const auto& l : plan.learners)
     if (l.source == LearnerEntry::Source::tuned)
-      for (const auto& d : l.dirs) tuned.push_back(read_numeric_csv(d / "learning_curve.csv"));
+      for (const auto* c : curves_of(l, run)) tuned.push_back(c);
   if (!tuned.empty()) write_atomic(plots / "learning_curve_tuned.dat", curve_data(tuned, panels));
   const int tseeds = static_cast<int>(tuned.size());
   const int seeds = static_cast<int>(curves.size());
@@ -143,8 +155,12 @@ std::string fill_title(const Problem& p, std::string title, std::span<const doub
   return title;
 }
 
-/// Who a trajectory plot shows: RL's best seed, each family's best row, as (label, controller spec).
-std::vector<std::pair<std::string, std::string>> plotted_rows(const ComparePlan& plan, const CompareResults& res) {
+/// Who a trajectory plot shows: RL's best seed (its folder), each family's best row (its spec).
+struct PlottedRow {
+  std::string label, spec;
+  std::filesystem::path learned;  ///< a learner's training: its policy (RunOutputs::policy_of)
+};
+std::vector<PlottedRow> plotted_rows(const ComparePlan& plan, const CompareResults& res) {
   const auto& objective = plan.problem->objective();
   const auto& by = objective.figure;
   const auto& rl = plan.learners.front();
@@ -153,9 +169,8 @@ std::vector<std::pair<std::string, std::string>> plotted_rows(const ComparePlan&
     if (objective.better(res.find(fmt::format("rl-seed{}", k + 1))->at(by).mean,
                          res.find(fmt::format("rl-seed{}", best_seed + 1))->at(by).mean))
       best_seed = k;
-  std::vector<std::pair<std::string, std::string>> who;
-  who.emplace_back(fmt::format("rl (seed {})", best_seed + 1),
-                   "policy:" + (rl.dirs[best_seed] / "policy.bin").string());
+  std::vector<PlottedRow> who;
+  who.push_back({fmt::format("rl (seed {})", best_seed + 1), {}, rl.dirs[best_seed]});
   for (const auto& b : family_bests(plan, res)) {
     const EvalSummary* e = b.untuned;
     if (b.tuned && (!e || objective.better(b.tuned->at(by).mean, e->at(by).mean))) e = b.tuned;
@@ -164,7 +179,7 @@ std::vector<std::pair<std::string, std::string>> plotted_rows(const ComparePlan&
     std::string spec = base;
     for (const auto& t : plan.tunings)
       if (e == b.tuned && t.controller == base) spec = base + "@" + t.file.string();
-    who.emplace_back(e->controller, spec);
+    who.push_back({e->controller, spec, {}});
   }
   return who;
 }
@@ -174,9 +189,9 @@ void trajectory_plot(const ComparePlan& plan, const RunOutputs& run, const Compa
   const auto& P = *plan.problem;
   const std::vector<double> x0 = plot.start.empty() ? P.test_scenarios().front() : plot.start;
   std::vector<Trajectory> trs;
-  for (const auto& [name, spec] : plotted_rows(plan, res)) {
-    auto c = make_controller(P, spec);
-    trs.push_back(trace(P, *c.controller, name, plot, x0));
+  for (const auto& r : plotted_rows(plan, res)) {
+    auto c = r.learned.empty() ? make_controller(P, r.spec) : run.policy_of(P, r.learned);
+    trs.push_back(trace(P, *c.controller, r.label, plot, x0));
   }
   if (run.oracle) trs.push_back(trace(P, *run.oracle->controller, "optimal (DP)", plot, x0));
   const char* axis = plot.time == TrajectoryPlot::TimeAxis::steps     ? "steps"
@@ -268,7 +283,7 @@ void write_plots(const ComparePlan& plan, const RunOutputs& run, const CompareRe
                  const CompareStatistics& st) {
   const auto plots = plan.options.out / "plots";
   std::filesystem::create_directories(plots);
-  learning_curve(plan, plots);
+  learning_curve(plan, run, plots);
   profiles_plot(plan, results, st, plots);
   for (const auto& t : plan.problem->report().trajectories) trajectory_plot(plan, run, results, t, plots);
 }

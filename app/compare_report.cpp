@@ -238,7 +238,8 @@ std::string statistics_md(const ComparePlan& plan, const CompareResults& res, co
 /// Sums costs, where an unknown (negative) count makes the sum unknown.
 double add_count(double sum, double c) { return c >= 0 && sum >= 0 ? sum + c : -1; }
 
-BenchEntry learning_entry(const LearnerEntry& l, const CompareResults& res, const std::string& figure) {
+BenchEntry learning_entry(const LearnerEntry& l, const RunOutputs& run, const CompareResults& res,
+                          const std::string& figure) {
   BenchEntry e;
   e.row = l.name;
   e.summary = res.find(l.name);
@@ -246,7 +247,7 @@ BenchEntry learning_entry(const LearnerEntry& l, const CompareResults& res, cons
   e.cost.env_steps = e.total.env_steps = e.cost.episodes = e.total.episodes = 0;
   for (std::size_t k = 0; k < l.dirs.size(); ++k) {
     e.seed_rewards.push_back(res.find(fmt::format("{}-seed{}", l.name, k + 1))->at(figure).mean);
-    e.runs.push_back(read_training(l.dirs[k], figure));
+    e.runs.push_back(read_training(run.training(l.dirs[k]).log, read_cost(l.dirs[k] / "train_cost.json"), figure));
     const auto& t = e.runs.back().total;
     e.total.wall_seconds += t.wall_seconds;  // NaN when a seed's cost is unknown: the sum is unknown
     e.total.cpu_seconds += t.cpu_seconds;
@@ -296,7 +297,7 @@ std::vector<BenchEntry> bench_entries(const ComparePlan& plan, const RunOutputs&
   for (const auto& b : plan.bench) {
     BenchEntry e;
     if (b.kind == BenchItem::Kind::learning) {
-      e = learning_entry(plan.learners[b.learner], res, plan.problem->objective().figure);
+      e = learning_entry(plan.learners[b.learner], run, res, plan.problem->objective().figure);
     } else if (b.kind == BenchItem::Kind::tuning) {
       e = tuning_entry(plan, res);
     } else {

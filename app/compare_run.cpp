@@ -20,6 +20,7 @@
 #include "mdp/optim/tune.hpp"
 #include "mdp/parallel.hpp"
 #include "mdp/progress.hpp"
+#include "mdp/registry.hpp"
 #include "mdp/runs/train.hpp"
 
 namespace mdp::app {
@@ -40,11 +41,17 @@ struct Job {
 /// Seed k's training of `l` (on `problem`) into its folder (skipped when done); what it cost goes
 /// to DIR/train_cost.json (this thread's CPU time: the training and its evaluations run on it).
 /// `problem` is read when the job runs (rl@tuned's is loaded by the learner tuning job it waits for).
+/// What it gives goes to `out` (the job's own slot of RunOutputs::trainings). A finished training
+/// is read back when its solver wrote its policy file; one whose policy lived only in memory (a
+/// solver that writes no files) trains again, to the same result.
 Job training(Context& ctx, const ComparePlan& plan, const LearnerEntry& l,
-             const std::shared_ptr<const Problem>& problem, int k) {
+             const std::shared_ptr<const Problem>& problem, int k, TrainedRun& out) {
   const auto dir = l.dirs[static_cast<std::size_t>(k)];
-  return {fmt::format("{}-seed{}", l.name, k + 1), [&ctx, &plan, &problem, dir, k](ProgressFn progress) {
-            if (std::filesystem::exists(dir / "done")) return;
+  return {fmt::format("{}-seed{}", l.name, k + 1), [&ctx, &plan, &problem, dir, k, &out](ProgressFn progress) {
+            if (std::filesystem::exists(dir / "done") && std::filesystem::exists(dir / "policy.bin")) {
+              out.log = runs::read_training_log(dir);
+              return;
+            }
             runs::TrainOptions t;
             t.seed = static_cast<std::uint64_t>(k + 1);
             t.resume = true;
@@ -54,8 +61,10 @@ Job training(Context& ctx, const ComparePlan& plan, const LearnerEntry& l,
             t.stop = StopCondition(&ctx.stop);
             t.progress = [progress](long d, long n, const std::string&) { progress(d, n); };
             const double cpu0 = thread_cpu_seconds();
-            const auto r = runs::train_to_dir(*problem, dir, t);
+            auto r = runs::train_to_dir(*problem, dir, t);
             if (is_interrupted(r.status)) interrupted();
+            out.log = std::move(r.log);
+            out.policy = std::move(r.policy);
             RunCost c;
             c.wall_seconds = r.seconds;
             c.cpu_seconds = thread_cpu_seconds() - cpu0;
@@ -229,20 +238,25 @@ void run_pool(std::vector<Job>& jobs, int threads, Clock::time_point t0, const s
   bar.finish(fmt::format("{:.0f} s", seconds_since(t0)));
 }
 
+/// The oracle's solver, through the registry, told to measure itself on the test scenarios: its
+/// rollout there is the `optimal` row (evaluated here when the solver made none).
 OracleRun solve_oracle(const ComparePlan& plan) {
-  const auto& d = *plan.oracle;
-  std::string grid;
-  for (const auto& a : d.grid) grid += fmt::format("{}{}×{}", grid.empty() ? "" : ", ", a.variable, a.points);
-  fmt::print(stderr, "compare: solving the dynamic-programming oracle on {} ...\n", grid);
+  const auto& P = *plan.problem;
+  fmt::print(stderr, "compare: solving the dynamic-programming oracle on {} ...\n", plan.oracle->grid);
   const double cpu0 = process_cpu_seconds();  // nothing else runs now: the oracle's threads
-  auto r = dp::solve_optimal(*plan.problem, d, plan.threads);
+  const auto t0 = Clock::now();
+  SolveOptions so;
+  so.threads = plan.threads;
+  so.eval_scenarios = &P.test_scenarios();
+  auto r = P.registry().make_solver(P, plan.oracle->node())->solve(P, so, SolveHooks{});
   OracleRun o;
+  o.rollout = r.evaluation ? *r.evaluation : evaluate(P, *r.policy, "optimal", P.test_scenarios(), plan.threads);
   o.cpu_seconds = process_cpu_seconds() - cpu0;
-  o.wall_seconds = r.seconds;
-  o.grid_estimate = r.grid_estimate_mean.mean;
-  o.rollout = std::move(r.rollout);
+  o.wall_seconds = seconds_since(t0);
+  const auto estimate = r.estimates.find("grid_estimate");
+  o.grid_estimate = estimate != r.estimates.end() ? estimate->second : std::nan("");
   o.rollout.controller = "optimal";
-  o.controller = std::move(r.controller);
+  o.controller = std::move(r.policy);
   return o;
 }
 
@@ -259,6 +273,21 @@ Job parity_tuning(Context& ctx, const ComparePlan& plan, std::size_t k, std::onc
 }
 
 }  // namespace
+
+const TrainedRun& RunOutputs::training(const std::filesystem::path& dir) const {
+  const auto it = trainings.find(dir);
+  if (it == trainings.end()) throw Error(fmt::format("compare: no training in {}", dir.string()));
+  return it->second;
+}
+
+NamedController RunOutputs::policy_of(const Problem& p, const std::filesystem::path& dir) const {
+  const auto file = dir / "policy.bin";
+  if (std::filesystem::exists(file)) return make_controller(p, "policy:" + file.string());
+  const auto& t = training(dir);
+  if (!t.policy)
+    throw Error(fmt::format("{}: the training left no policy (no policy.bin, none returned)", dir.string()));
+  return {"policy", t.policy->clone()};
+}
 
 RunOutputs run_plan(Context& ctx, const ComparePlan& plan) {
   const auto t0 = Clock::now();
@@ -282,14 +311,17 @@ RunOutputs run_plan(Context& ctx, const ComparePlan& plan) {
     jobs.push_back(parity_tuning(ctx, plan, k, parity_once, out.parity));
     jobs.back().after = first;
   }
+  for (const auto& l : plan.learners)  // each training's slot, before the jobs that fill them run
+    for (const auto& d : l.dirs) out.trainings[d];
   for (const auto& l : plan.learners)
     for (int k = 0; l.source == LearnerEntry::Source::tuned && k < plan.options.seeds; ++k) {
-      jobs.push_back(training(ctx, plan, l, out.tuned_learner, k));
+      jobs.push_back(training(ctx, plan, l, out.tuned_learner, k, out.trainings[l.dirs[static_cast<std::size_t>(k)]]));
       jobs.back().after = {0};  // (the learner tuning)
     }
   for (const auto& l : plan.learners)
     if (l.trains && l.source == LearnerEntry::Source::trained)
-      for (int k = 0; k < plan.options.seeds; ++k) jobs.push_back(training(ctx, plan, l, l.problem, k));
+      for (int k = 0; k < plan.options.seeds; ++k)
+        jobs.push_back(training(ctx, plan, l, l.problem, k, out.trainings[l.dirs[static_cast<std::size_t>(k)]]));
   run_pool(jobs, plan.threads, t0, "train+tune");
   out.train_seconds = seconds_since(t0);
   if (plan.oracle) out.oracle = solve_oracle(plan);

@@ -9,7 +9,7 @@
 #include <fmt/format.h>
 
 #include "mdp/io.hpp"
-#include "numeric_csv.hpp"
+#include "mdp/runs/train.hpp"
 #include "plot.hpp"
 
 namespace mdp::app {
@@ -19,12 +19,6 @@ double clock_seconds(clockid_t id) {
   timespec ts{};
   ::clock_gettime(id, &ts);
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
-
-/// A training's CSV file, or an empty table when the training did not write it.
-NumericCsv read_csv_if_present(const std::filesystem::path& file) {
-  std::error_code ec;
-  return std::filesystem::exists(file, ec) ? read_numeric_csv(file) : NumericCsv{};
 }
 
 nlohmann::json num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
@@ -86,49 +80,46 @@ RunCost read_cost(const std::filesystem::path& file) {
   return c;
 }
 
-TrainRecord read_training(const std::filesystem::path& dir, const std::string& figure) {
+TrainRecord read_training(const TrainingLog& log, const RunCost& saved, const std::string& figure) {
   TrainRecord t;
-  const auto curve = read_csv_if_present(dir / "learning_curve.csv");
-  const auto timing = read_csv_if_present(dir / "timing.csv");
-  const int ce = curve.col("episode"), cr = curve.col(figure + "_mean");
-  if (ce < 0 || cr < 0) return t;
-  const int te = timing.col("episode"), ts = timing.col("env_steps"), tc = timing.col("cpu_seconds"),
-            tw = timing.col("wall_seconds");
-  t.measured = te >= 0 && ts >= 0 && tc >= 0 && tw >= 0 && !timing.rows.empty();
-  const RunCost saved = read_cost(dir / "train_cost.json");
+  const auto& curve = log.curve;
+  const int cr = curve.column(figure + "_mean");
+  if (cr < 0) return t;
+  const auto& timing = log.timing;
+  t.measured = !timing.empty();
+  t.total = saved;
   if (t.measured) {
-    const auto& last = timing.rows.back();
-    t.total = saved;
-    t.total.episodes = last[te];
-    t.total.env_steps = last[ts];
-    t.total.cpu_seconds = last[tc];
-    t.total.wall_seconds = last[tw];
-  } else {
-    t.total = saved;
+    const auto& last = timing.back();
+    t.total.episodes = static_cast<double>(last.episode);
+    t.total.env_steps = static_cast<double>(last.env_steps);
+    t.total.cpu_seconds = last.cpu_seconds;
+    t.total.wall_seconds = last.wall_seconds;
   }
-  const double episodes = t.total.episodes > 0 ? t.total.episodes : (curve.rows.empty() ? 0 : curve.rows.back()[ce]);
-  for (const auto& r : curve.rows) {
+  const double episodes = t.total.episodes > 0 ? t.total.episodes
+                          : curve.empty()      ? 0
+                                               : static_cast<double>(curve.episode(curve.size() - 1));
+  for (std::size_t r = 0; r < curve.size(); ++r) {
     CurvePoint p;
-    p.episode = r[ce];
-    p.value = r[cr];
-    bool found = false;
-    if (t.measured)
-      for (const auto& q : timing.rows)
-        if (q[te] == p.episode) {
-          p.env_steps = q[ts], p.cpu_seconds = q[tc], p.wall_seconds = q[tw];
-          found = true;
-          break;
-        }
-    if (!found) {  // pro rata: every episode costs the same (an estimate, said so in the report)
+    p.episode = static_cast<double>(curve.episode(r));
+    p.value = curve.value(r, static_cast<std::size_t>(cr));
+    const auto q =
+        std::find_if(timing.begin(), timing.end(), [&](const TimingRow& q) { return q.episode == curve.episode(r); });
+    if (t.measured && q != timing.end()) {
+      p.env_steps = static_cast<double>(q->env_steps), p.cpu_seconds = q->cpu_seconds, p.wall_seconds = q->wall_seconds;
+    } else {  // pro rata: every episode costs the same (an estimate, said so in the report)
       const double f = episodes > 0 ? p.episode / episodes : std::nan("");
       p.env_steps = t.total.env_steps >= 0 ? f * t.total.env_steps : std::nan("");
       p.cpu_seconds = f * t.total.cpu_seconds;
       p.wall_seconds = f * t.total.wall_seconds;
-      if (t.measured) t.measured = false;  // a row without its timing: the file does not match the curve
+      t.measured = false;  // a row without its timing: the timings do not match the curve
     }
     t.curve.push_back(p);
   }
   return t;
+}
+
+TrainRecord read_training(const std::filesystem::path& dir, const std::string& figure) {
+  return read_training(runs::read_training_log(dir), read_cost(dir / "train_cost.json"), figure);
 }
 
 nlohmann::json bench_json(const std::vector<BenchEntry>& entries, const BenchFigures& figures) {

@@ -12,6 +12,7 @@
 
 #include "mdp/evaluate.hpp"
 #include "mdp/report_spec.hpp"
+#include "mdp/training_log.hpp"
 
 namespace mdp::app {
 
@@ -40,11 +41,13 @@ struct CurvePoint {
 struct TrainRecord {
   std::vector<CurvePoint> curve;
   RunCost total;
-  bool measured = false;  ///< true: DIR/timing.csv; false: costs pro rata to episodes from DIR/train_cost.json
+  bool measured = false;  ///< true: the solver's timings; false: costs pro rata to episodes from the run's total
 };
-/// Reads DIR/learning_curve.csv (column FIGURE_mean) and DIR/timing.csv (episode,env_steps,
-/// cpu_seconds,wall_seconds, one row per curve row); without timing.csv each row's cost is the
-/// run's total (DIR/train_cost.json) in proportion to its episode.
+/// A training's curve (column FIGURE_mean) with its cost at each row: the solver's timings where it
+/// measured one per curve row; otherwise each row's cost is the run's total (`saved`, what compare
+/// measured around the training) in proportion to its episode.
+TrainRecord read_training(const TrainingLog& log, const RunCost& saved, const std::string& figure);
+/// The same from a training folder (its learning_curve.csv, timing.csv and train_cost.json).
 TrainRecord read_training(const std::filesystem::path& dir, const std::string& figure);
 
 /// One benchmark entry: a learning solver over seeds, the tuned baselines, or the oracle.

@@ -5,9 +5,11 @@
 //   evaluate every row on the test scenarios of each plant;
 //   report   table.md, results.json, scenarios.csv, solvers.md, the plots and the studies.
 // The problem's KPIs, plots and start states come from its report spec and the figure it is optimised
-// and ranked by from its objective (Problem::objective). Not yet all of its names: the `mpc`
-// controller type, families parsed from LAW-SENSOR names and a few labels are still named here.
+// and ranked by from its objective (Problem::objective). Plugins are reached through the registry and
+// the core's interfaces only: the trainings' curves, timings and policies are what their solvers
+// return (TrainedRun), the oracle is a solver section built by type (OracleSpec).
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -17,12 +19,14 @@
 
 #include "app.hpp"
 #include "compare.hpp"
-#include "mdp/dp/oracle.hpp"
+#include "mdp/config.hpp"
+#include "mdp/controller_spec.hpp"
 #include "mdp/evaluate.hpp"
 #include "mdp/optim/learner_tune.hpp"
 #include "mdp/optim/tune.hpp"
 #include "mdp/plugin.hpp"
 #include "mdp/stats.hpp"
+#include "mdp/training_log.hpp"
 
 namespace mdp::app {
 
@@ -85,6 +89,16 @@ struct PlantEntry {
   std::vector<std::shared_ptr<const Problem>> problems;  ///< per test scenario (perturbed only)
 };
 
+/// The reference row's solver (`optimal`): a solver section built through the registry like any
+/// other, solved on the nominal model with SolveOptions::eval_scenarios at the test scenarios (its
+/// rollout there is the row), and built as the controller of the same type on each perturbed plant.
+struct OracleSpec {
+  std::string section;  ///< YAML: {type: dynamic-programming, hold: 10, grid: {T_c: 26, T_m: 26}}
+  std::string grid;     ///< `T_c×26, T_m×26`, for messages
+  /// The section as a node (a solver's and its controller's: the same keys).
+  ConfigNode node() const { return ConfigNode::load_string(section, "compare's oracle"); }
+};
+
 /// One entry of the solver benchmark (--solvers).
 struct BenchItem {
   enum class Kind { learning, tuning, oracle };
@@ -104,9 +118,9 @@ struct ComparePlan {
   std::vector<std::string> controllers;         ///< the problem's named controllers, in file order
   std::vector<TuneEntry> tunings;               ///< those with parameters, when tuning
   std::optional<LearnerTuning> learner_tuning;  ///< when tuning and the solver declares solver.tune
-  int parity = 0;                       ///< re-tune this many best tuned controllers at the learner tuning's budget
-  std::optional<dp::DpOptions> oracle;  ///< the DP oracle's grid, when it runs
-  std::string no_oracle;                ///< why there is no oracle row (empty: there is, or --no-optimal)
+  int parity = 0;                    ///< re-tune this many best tuned controllers at the learner tuning's budget
+  std::optional<OracleSpec> oracle;  ///< the oracle's solver, when it runs
+  std::string no_oracle;             ///< why there is no oracle row (empty: there is, or --no-optimal)
   std::vector<ImportEntry> imports;
   std::vector<PlantEntry> plants{PlantEntry{}};  ///< [0] the nominal model, then each --mismatch level
   bool mpc = false;                              ///< the mpc controllers are rows (--mpc, --mismatch)
@@ -141,8 +155,21 @@ struct ParityEntry {
   double train_objective = 0;  ///< the first tuning's training-scenario objective (why chosen)
 };
 
+/// What a learner's training gave, as data (a solver of any plugin: it need write no file).
+struct TrainedRun {
+  TrainingLog log;                           ///< its learning curve and timings
+  std::shared_ptr<const Controller> policy;  ///< null when read back: DIR/policy.bin is the policy
+};
+
 struct RunOutputs {
   double train_seconds = 0;  ///< the train+tune pools' wall time
+  /// Every learner training by its folder: its results as its solver returned them, or read back
+  /// from the folder when an earlier run had finished it.
+  std::map<std::filesystem::path, TrainedRun> trainings;
+  /// The training in `dir` (mdp::Error when the run has none).
+  const TrainedRun& training(const std::filesystem::path& dir) const;
+  /// Its policy on `p`: DIR/policy.bin where the solver wrote one, else the policy it returned.
+  NamedController policy_of(const Problem& p, const std::filesystem::path& dir) const;
   std::optional<OracleRun> oracle;
   std::shared_ptr<const Problem> tuned_learner;  ///< the problem with the tuned settings (rl@tuned)
   std::vector<ParityEntry> parity;               ///< the budget-parity re-tunes, best first

@@ -8,7 +8,7 @@
 
 #include "compare_stages.hpp"
 #include "mdp/io.hpp"
-#include "numeric_csv.hpp"
+#include "mdp/runs/train.hpp"
 #include "plot.hpp"
 #include "report.hpp"
 #include "sweep.hpp"
@@ -32,13 +32,12 @@ void run_alpha_study(Context& ctx, const ComparePlan& plan) {
   std::map<std::string, std::vector<double>> per_alpha;
   for (const auto& r : run_sweep(ctx, s)) {
     if (r.diverged) continue;
-    const auto c = read_numeric_csv(r.dir / "learning_curve.csv");
-    const int col = c.col(by + "_mean");
-    if (col < 0) throw Error(fmt::format("{}: no column {}_mean", (r.dir / "learning_curve.csv").string(), by));
+    const auto c = runs::read_training_log(r.dir).curve;  // (what the core wrote from the solver's log)
+    const int col = c.column(by + "_mean");
+    if (col < 0) throw Error(fmt::format("{}: the learning curve has no column {}_mean", r.dir.string(), by));
     std::vector<double> v;
-    for (const auto& row : c.rows)
-      if (row[0] >= static_cast<double>(E / 2) && row[0] <= static_cast<double>(E))
-        v.push_back(row[static_cast<std::size_t>(col)]);
+    for (std::size_t i = 0; i < c.size(); ++i)
+      if (c.episode(i) >= E / 2 && c.episode(i) <= E) v.push_back(c.value(i, static_cast<std::size_t>(col)));
     per_alpha[r.settings.at("solver.alpha")].push_back(aggregate(v).mean);
   }
   std::string dat = "# alpha mean ci95\n";

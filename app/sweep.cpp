@@ -10,6 +10,7 @@
 #include "mdp/io.hpp"
 #include "mdp/parallel.hpp"
 #include "mdp/progress.hpp"
+#include "mdp/runs/train.hpp"
 #include "mpi_runner.hpp"
 
 namespace mdp::app {
@@ -184,9 +185,11 @@ JobResult run_job(Context& ctx, const SweepSpec& spec, const Job& job, int solve
   SolveHooks hooks;
   hooks.stop = StopCondition(&ctx.stop);
   if (progress) hooks.progress = [&progress](long d, long t, const std::string&) { progress(d, t); };
+  hooks.on_evaluation = [&job](const TrainingLog& log) { runs::write_training_log(job.dir, log); };
   SolveResult res;
   try {
     res = solver->solve(*problem, opt, hooks);
+    runs::write_training_log(job.dir, res.log);
   } catch (const NumericError& e) {
     // A diverging setting is a result of the sweep (e.g. too large a learning rate), not a crash.
     r.diverged = true;

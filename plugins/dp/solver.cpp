@@ -28,6 +28,7 @@ class DpSolver final : public Solver {
   }
 
   SolveResult solve(const Problem& problem, const SolveOptions& so, const SolveHooks& hooks) override {
+    if (so.eval_scenarios) return solve_and_roll_out(problem, so);
     const auto t0 = std::chrono::steady_clock::now();
     SolveResult res;
     auto data = build_policy_data(problem, options_, so.threads, &hooks);
@@ -54,19 +55,40 @@ class DpSolver final : public Solver {
     res.policy = std::make_unique<DpController>(data);
     res.env_steps = steps;
     res.seconds = seconds_since(t0);
-    if (!so.out_dir.empty()) {
-      res.policy_file = so.out_dir / "policy.bin";
-      write_policy_file(res.policy_file, problem, options_);
-      std::string info = options_yaml(options_);
-      info += fmt::format("stages: {}\ngrid_points: {}\nmodel_steps: {}\nseconds: {:.3f}\n", data->layout.stages(),
-                          data->layout.grid_size(), steps, res.seconds);
-      if (slice_seconds > 0) info += fmt::format("seconds_per_episode_slice: {:.3f}\n", slice_seconds);
-      write_atomic(so.out_dir / "dp.yaml", info);
-    }
+    write_files(problem, so, res, data->layout, steps, slice_seconds);
     return res;
   }
 
  private:
+  /// Told where to measure itself (SolveOptions::eval_scenarios): its final rollout there, which in
+  /// `episode` mode is what solves each episode's slice, and the grid's estimate of the mean reward
+  /// beside it (`mdp compare`'s `optimal` row). Nothing is solved before: the rollout is the check.
+  SolveResult solve_and_roll_out(const Problem& problem, const SolveOptions& so) const {
+    auto r = solve_optimal(problem, options_, *so.eval_scenarios, so.threads);
+    SolveResult res;
+    res.policy = std::move(r.controller);
+    res.evaluation = std::make_shared<const EvalSummary>(std::move(r.rollout));
+    res.estimates["grid_estimate"] = r.grid_estimate_mean.mean;
+    res.seconds = r.seconds;
+    if (!so.out_dir.empty()) {
+      res.policy_file = so.out_dir / "policy.bin";
+      write_policy_file(res.policy_file, problem, options_);
+    }
+    return res;
+  }
+
+  void write_files(const Problem& problem, const SolveOptions& so, SolveResult& res, const Layout& layout, long steps,
+                   double slice_seconds) const {
+    if (so.out_dir.empty()) return;
+    res.policy_file = so.out_dir / "policy.bin";
+    write_policy_file(res.policy_file, problem, options_);
+    std::string info = options_yaml(options_);
+    info += fmt::format("stages: {}\ngrid_points: {}\nmodel_steps: {}\nseconds: {:.3f}\n", layout.stages(),
+                        layout.grid_size(), steps, res.seconds);
+    if (slice_seconds > 0) info += fmt::format("seconds_per_episode_slice: {:.3f}\n", slice_seconds);
+    write_atomic(so.out_dir / "dp.yaml", info);
+  }
+
   DpOptions options_;
 };
 

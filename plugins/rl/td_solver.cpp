@@ -25,6 +25,29 @@ TdSolver::TdSolver(const Problem& p, const ConfigNode& n, TdAlgorithm algorithm)
   fingerprint_ = algo_ == TdAlgorithm::sarsa ? config : fnv1a(algorithm_name(algo_), config);
 }
 
+namespace {
+
+/// The learner at the solver's settings, exploring at its initial rate (mdp bench's learning step).
+class TdLearningLoop final : public LearningLoop {
+ public:
+  TdLearningLoop(const Problem& p, const LearningConfig& cfg, TdAlgorithm a)
+      : learner_(p, cfg.coder(p), cfg.settings, a, cfg.features), epsilon_(cfg.epsilon_at(0)) {}
+  double run_episode(Episode& ep, std::span<const double> x0, Rng& explore) override {
+    return learner_.run_episode(ep, x0, epsilon_, explore);
+  }
+  long steps() const override { return learner_.stats().steps; }
+
+ private:
+  TdLearner learner_;
+  double epsilon_;
+};
+
+}  // namespace
+
+std::unique_ptr<LearningLoop> TdSolver::learning_loop(const Problem& p) const {
+  return std::make_unique<TdLearningLoop>(p, cfg_, algo_);
+}
+
 SolveResult TdSolver::solve(const Problem& p, const SolveOptions& o, const SolveHooks& hooks) {
   TdLearner learner(p, cfg_.coder(p), cfg_.settings, algo_, cfg_.features);
   const TrainingSpec spec{std::string(algorithm_name(algo_)), &cfg_, fingerprint_, describe()};

@@ -100,12 +100,6 @@ Checkpoint parse_checkpoint(std::string_view bytes, const std::string& file, std
 
 namespace {
 
-std::string curve_header(const Problem& p) {
-  std::string h = "episode,epsilon,train_return";
-  for (const auto& f : figure_names(p)) h += fmt::format(",{}_mean,{}_ci95", f, f);
-  return h + "\n";
-}
-
 /// The training plants of solver.plant_variation (none without it). Trainings run side by side
 /// (compare's pool) and Problem::with_overrides is one build at a time, so the builds take turns.
 std::vector<std::shared_ptr<const Problem>> randomised_plants(const Problem& p, const LearningConfig& cfg,
@@ -116,7 +110,6 @@ std::vector<std::shared_ptr<const Problem>> randomised_plants(const Problem& p, 
   return perturbed_plants(p, cfg.plant_level, static_cast<std::size_t>(cfg.plant_count), seed);
 }
 
-constexpr const char* timing_header = "episode,env_steps,cpu_seconds,wall_seconds\n";
 constexpr const char* memory_header = "episode,env_steps,group,memory,rows,stored,lookups,collisions\n";
 
 // The rows of tile_memory.csv for the learner's `memory:` groups at this point of the run.
@@ -165,13 +158,16 @@ SolveResult train_learner(const Problem& p, const SolveOptions& o, const SolveHo
                           : cfg.eval_every > 0 ? cfg.eval_every
                                                : std::max(1L, total / 50);
   const bool write = !o.out_dir.empty();
-  const auto ckpt_file = o.out_dir / "checkpoint.bin", curve_file = o.out_dir / "learning_curve.csv",
-             timing_file = o.out_dir / "timing.csv", memory_file = o.out_dir / "tile_memory.csv";
+  // (tile_memory.csv: the learner's own diagnostics of its index tables, beside its checkpoint)
+  const auto ckpt_file = o.out_dir / "checkpoint.bin", memory_file = o.out_dir / "tile_memory.csv";
 
   long done = 0;
   double ret_sum = 0.0;
   long ret_count = 0;
-  std::string curve = curve_header(p), timing = timing_header, memory_csv = memory_header;
+  // The curve and timings are data (SolveResult::log, reported through hooks.on_evaluation): the
+  // front ends write their files. The checkpoint keeps them in their CSV form.
+  TrainingLog log{LearningCurve({"epsilon", "train_return"}, p), {}};
+  std::string memory_csv = memory_header;
   double cpu_before = 0.0, wall_before = 0.0;  // recorded by the resumed checkpoint
   std::error_code ec;
   if (o.resume && write && std::filesystem::exists(ckpt_file, ec)) {
@@ -202,8 +198,9 @@ SolveResult train_learner(const Problem& p, const SolveOptions& o, const SolveHo
     done = c.episodes;
     ret_sum = c.return_sum;
     ret_count = c.return_count;
-    curve = c.curve;
-    if (!c.timing.empty()) timing = c.timing;  // a version-1 checkpoint: the earlier rows are unknown
+    log.curve = LearningCurve::parse(c.curve, ckpt_file.string() + " (its learning curve)");
+    if (!c.timing.empty())  // a version-1 checkpoint: the earlier rows are unknown
+      log.timing = parse_timing_csv(c.timing, ckpt_file.string() + " (its timings)");
     cpu_before = c.cpu_seconds;
     wall_before = c.wall_seconds;
   }
@@ -222,8 +219,8 @@ SolveResult train_learner(const Problem& p, const SolveOptions& o, const SolveHo
     c.rngs = {starts.state(), explore.state(), ep.rng.state()};
     c.return_sum = ret_sum;
     c.return_count = ret_count;
-    c.curve = curve;
-    c.timing = timing;
+    c.curve = log.curve.csv();
+    c.timing = timing_csv(log.timing);
     c.cpu_seconds = cpu_now();
     c.wall_seconds = wall_now();
     c.weights = learner.weights();
@@ -260,22 +257,20 @@ SolveResult train_learner(const Problem& p, const SolveOptions& o, const SolveHo
     if (done % eval_every == 0 || done == total) {
       GreedyPolicy pol(snapshot());
       const auto s = evaluate(p, pol, spec.name, o.eval_scenarios ? *o.eval_scenarios : p.test_scenarios(), o.threads);
-      std::string row = fmt::format("{},{},{}", done, eps, ret_sum / static_cast<double>(ret_count));
-      for (const auto& a : s.aggregates) row += fmt::format(",{},{}", a.mean, a.ci95);
-      curve += row + "\n";
+      const double own[] = {eps, ret_sum / static_cast<double>(ret_count)};
+      log.curve.add(done, own, s);
       ret_sum = 0.0;
       ret_count = 0;
       // The time of a row includes its evaluation (on this thread with threads = 1).
-      timing += fmt::format("{},{},{:.6f},{:.6f}\n", done, learner.stats().steps, cpu_now(), wall_now());
+      log.timing.push_back({done, learner.stats().steps, cpu_now(), wall_now()});
       const auto &mr = s.at("mean_reward"), &rt = s.at("return");
       status = fmt::format("eval@{}: mean_reward {:.4g} ±{:.2g}, return {:.4g} ±{:.2g}", done, mr.mean, mr.ci95,
                            rt.mean, rt.ci95);
-      if (!learner.memory().empty()) memory_csv += memory_rows(done, learner);
-      if (write) {
-        write_atomic(curve_file, curve);
-        write_atomic(timing_file, timing);
-        if (!learner.memory().empty()) write_atomic(memory_file, memory_csv);
+      if (!learner.memory().empty()) {
+        memory_csv += memory_rows(done, learner);
+        if (write) write_atomic(memory_file, memory_csv);
       }
+      if (hooks.on_evaluation) hooks.on_evaluation(log);
     }
     if (o.checkpoint_every > 0 && done % o.checkpoint_every == 0 && done < total) save_checkpoint();
     if (hooks.progress) hooks.progress(done, total, status);
@@ -289,6 +284,7 @@ SolveResult train_learner(const Problem& p, const SolveOptions& o, const SolveHo
     save_policy(result.policy_file, p, *q, spec.description + fmt::format(", seed {}", o.seed));
   }
   result.policy = std::make_unique<GreedyPolicy>(std::move(q));
+  result.log = std::move(log);
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return result;
 }

@@ -25,7 +25,24 @@ SolveResult train_to_dir(const Problem& problem, const std::filesystem::path& di
   SolveHooks hooks;
   hooks.progress = options.progress;
   hooks.stop = options.stop;
-  return solver->solve(problem, o, hooks);
+  hooks.on_evaluation = [&dir](const TrainingLog& log) { write_training_log(dir, log); };
+  auto result = solver->solve(problem, o, hooks);
+  write_training_log(dir, result.log);  // (a solver need not report rows as it goes)
+  return result;
+}
+
+void write_training_log(const std::filesystem::path& dir, const TrainingLog& log) {
+  if (!log.curve.empty()) write_atomic(dir / "learning_curve.csv", log.curve.csv());
+  if (!log.timing.empty()) write_atomic(dir / "timing.csv", timing_csv(log.timing));
+}
+
+TrainingLog read_training_log(const std::filesystem::path& dir) {
+  TrainingLog log;
+  std::error_code ec;
+  const auto curve = dir / "learning_curve.csv", timing = dir / "timing.csv";
+  if (std::filesystem::exists(curve, ec)) log.curve = LearningCurve::parse(read_file(curve), curve.string());
+  if (std::filesystem::exists(timing, ec)) log.timing = parse_timing_csv(read_file(timing), timing.string());
+  return log;
 }
 
 }  // namespace mdp::runs

@@ -12,22 +12,30 @@
 namespace mdp::apptest {
 namespace {
 
-TEST(Layering, AppIncludesNoPluginHeaderButTheTwoNotYetMoved) {
-  const std::set<std::string> plugin_modules{"cabin", "classic", "controllers", "dp", "mpc", "rl"};
-  // Still to move (issue 25): compare's oracle options and policy (a generic solver call instead),
-  // the benchmark's learning loop (a bench of the rl module). The test fails when one goes, so the
-  // list shrinks with the code.
-  const std::set<std::string> not_yet{"compare_stages.hpp: mdp/dp/oracle.hpp", "cmd_bench.cpp: mdp/rl/td_solver.hpp"};
-  const std::regex include(R"(^\s*#\s*include\s*"mdp/([a-z_]+)/([^"]+)\")");
+TEST(Layering, AppIncludesNoPluginHeader) {
+  // Every module under plugins/ (each folder with an include/mdp/<module>/ of its own): app/ reaches
+  // them through the registry and the core's interfaces (Solver::learning_loop, SolveResult's log,
+  // evaluation and estimates), never their headers.
+  std::set<std::string> plugin_modules;
+  for (const auto& e : std::filesystem::directory_iterator(source_dir() / "plugins"))
+    if (std::filesystem::is_directory(e.path() / "include" / "mdp" / e.path().filename()))
+      plugin_modules.insert(e.path().filename().string());
+  ASSERT_TRUE(plugin_modules.count("rl") && plugin_modules.count("dp")) << "the plugin modules are not where they were";
+  const std::regex include(R"(^\s*#\s*include\s*[<"]mdp/([a-z_]+)/([^">]+)[">])");
   std::set<std::string> found;
-  for (const auto& e : std::filesystem::directory_iterator(source_dir() / "app")) {
+  std::size_t files = 0;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(source_dir() / "app")) {
+    if (!e.is_regular_file()) continue;
+    ++files;
     for (const auto& line : lines_of(slurp(e.path()))) {
       std::smatch m;
       if (std::regex_search(line, m, include) && plugin_modules.count(m[1]))
-        found.insert(e.path().filename().string() + ": mdp/" + m[1].str() + "/" + m[2].str());
+        found.insert(std::filesystem::relative(e.path(), source_dir()).string() + ": mdp/" + m[1].str() + "/" +
+                     m[2].str());
     }
   }
-  EXPECT_EQ(found, not_yet);
+  EXPECT_GT(files, 40u);
+  EXPECT_EQ(found, std::set<std::string>{});
 }
 
 TEST(Layering, PythonPackageCompilesNothingFromApp) {

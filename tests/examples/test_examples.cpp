@@ -26,15 +26,21 @@ std::vector<fs::path> example_problems() {
 
 bool fan_noise_built() { return std::string(MDP_FAN_NOISE) == (source_dir() / "build/libmdp_fan_noise.so").string(); }
 
+/// The example plugins sit beside the `mdp` of the README's build (build/), where the example
+/// problems name them; this tree may be another: then its own, by --set.
+std::string plugin_override(const fs::path& problem) {
+  const std::map<std::string, std::string> built{{"fan-noise.yaml", MDP_FAN_NOISE},
+                                                 {"hill-climb.yaml", MDP_HILL_CLIMB}};
+  const auto it = built.find(problem.filename().string());
+  if (it == built.end() || it->second == (source_dir() / "build" / fs::path(it->second).filename()).string()) return {};
+  return fmt::format(" --set 'plugins=[{}]'", it->second);
+}
+
 TEST(Examples, EveryProblemFileValidates) {
   const auto files = example_problems();
   ASSERT_GE(files.size(), 4u);  // paper, two-zone, fan-noise, mountaincar
   for (const auto& f : files) {
-    std::string extra;
-    // The example plugin sits beside the `mdp` of the README's build (build/); this tree may be another.
-    if (f.filename() == "fan-noise.yaml" && !fan_noise_built())
-      extra = fmt::format(" --set 'plugins=[{}]'", MDP_FAN_NOISE);
-    const auto r = run_mdp("validate " + quote(f) + extra);
+    const auto r = run_mdp("validate " + quote(f) + plugin_override(f));
     EXPECT_EQ(r.status, 0) << f << ":\n" << r.output;
   }
 }

@@ -238,24 +238,11 @@ TEST(LearnerTune, SolversMeasureThemselvesWhereTheyAreTold) {
   so.eval_every = 20;
   so.eval_scenarios = &two;
   auto res = p->make_solver()->solve(*p, so, SolveHooks{});
-  std::istringstream csv(read_file(tmp / "learning_curve.csv"));
-  std::string header, line, last;
-  std::getline(csv, header);
-  while (std::getline(csv, line))
-    if (!line.empty()) last = line;
-  const auto col = [&](const std::string& name) {
-    std::istringstream h(header);
-    int i = 0;
-    for (std::string c; std::getline(h, c, ','); ++i)
-      if (c == name) return i;
-    return -1;
-  };
-  std::istringstream cells(last);
-  std::vector<std::string> v;
-  for (std::string c; std::getline(cells, c, ',');) v.push_back(c);
-  const int k = col("return_mean");
-  ASSERT_GE(k, 0) << header;
-  const double curve_return = std::stod(v.at(static_cast<std::size_t>(k)));
+  const auto& curve = res.log.curve;  // (the solver returns its curve; it writes no curve file)
+  ASSERT_FALSE(curve.empty());
+  const int k = curve.column("return_mean");
+  ASSERT_GE(k, 0);
+  const double curve_return = curve.value(curve.size() - 1, static_cast<std::size_t>(k));
   EXPECT_DOUBLE_EQ(curve_return, evaluate(*p, *res.policy, "x", two, 1).at("return").mean);
   EXPECT_NE(evaluate(*p, *res.policy, "x", p->test_scenarios(), 1).at("return").mean, curve_return)
       << "(the test set happens to give the same figure: pick other scenarios)";

@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <memory>
 #include <span>
 #include <string>
@@ -14,11 +15,13 @@
 #include "mdp/rng.hpp"
 #include "mdp/space.hpp"
 #include "mdp/stop.hpp"
+#include "mdp/training_log.hpp"
 
 namespace mdp {
 
 class Problem;
 struct EvalSummary;
+struct Episode;
 
 /// Drives a transition through a logged run (`mdp fit`): inputs held over intervals of any length,
 /// with values that need not be in the action set (a logger records what the car did, not what a
@@ -129,6 +132,8 @@ class Controller {
 struct SolveHooks {
   std::function<void(long done, long total, const std::string& status)> progress;
   StopCondition stop;  ///< Ctrl-C and/or a deadline: checkpoint and return with its status
+  /// After each learning-curve row, the log so far (the front ends write it to files as it grows).
+  std::function<void(const TrainingLog& log)> on_evaluation;
 };
 
 struct SolveOptions {
@@ -157,12 +162,32 @@ struct SolveResult {
   long env_steps = 0;
   double seconds = 0.0;
   std::filesystem::path policy_file;  ///< written policy, loadable as a controller spec
+  TrainingLog log;                    ///< the learning curve and timings it measured (empty: none)
+  /// Its final rollout of the policy on SolveOptions::eval_scenarios, when it made one there (a
+  /// planner whose rollout is its costly part: the front ends use it instead of evaluating again).
+  std::shared_ptr<const EvalSummary> evaluation;
+  /// What it estimates of itself, by name (the dynamic-programming solver: `grid_estimate`, the grid's
+  /// value of the mean reward over those scenarios).
+  std::map<std::string, double> estimates;
+};
+
+/// A learning solver's inner loop alone, for benchmarks (`mdp bench`): whole learning episodes at
+/// the solver's settings and initial exploration, nothing evaluated, nothing written.
+class LearningLoop {
+ public:
+  virtual ~LearningLoop() = default;
+  /// Learns through one episode from x0 (Problem::sample_start's layout); returns its return.
+  virtual double run_episode(Episode& ep, std::span<const double> x0, Rng& explore) = 0;
+  /// Environment steps learned from so far.
+  virtual long steps() const = 0;
 };
 
 /// A solver: builds a policy for a problem. OMPL-style parameter set with ranges.
 class Solver {
  public:
   virtual ~Solver() = default;
+  /// Its learning loop alone, for `mdp bench` (nullptr: nothing to time step by step, e.g. a planner).
+  virtual std::unique_ptr<LearningLoop> learning_loop(const Problem& /*p*/) const { return nullptr; }
   virtual ParameterSet parameters() const { return {}; }
   /// The schedule events a solve with these settings passes through (empty: none).
   virtual std::vector<ScheduleEvent> schedule() const { return {}; }

@@ -30,12 +30,17 @@ struct TrainOptions {
   std::function<void(long done, long total, const std::string& status)> progress;
 };
 
-/// Writes DIR/resolved.yaml, DIR/learning_curve.csv, DIR/timing.csv (episode, env_steps, cpu_seconds,
-/// wall_seconds per curve row: training-thread CPU and wall time summed over resumed segments),
-/// DIR/policy.bin (unless stopped) and DIR/checkpoint.bin (every checkpoint_every episodes and when
-/// stopped), as the tile-coded learning solvers (sarsa-lambda, q-lambda, expected-sarsa,
-/// true-online-sarsa; mdp/rl/training.hpp) write them; any other solver writes what it writes.
+/// Writes DIR/resolved.yaml; DIR/learning_curve.csv and DIR/timing.csv from the solver's log
+/// (SolveResult::log: mdp/training_log.hpp) after each curve row it reports and when it returns,
+/// whatever plugin the solver comes from (no curve: no files; no timings: no timing.csv); and what the
+/// solver writes itself (the tile-coded learners: DIR/policy.bin unless stopped, DIR/checkpoint.bin
+/// every checkpoint_every episodes and when stopped).
 /// Throws mdp::Error on bad input, mdp::NumericError when learning diverges.
 SolveResult train_to_dir(const Problem& problem, const std::filesystem::path& dir, const TrainOptions& options);
+
+/// Writes DIR/learning_curve.csv and DIR/timing.csv (each only when the log has rows for it), atomically.
+void write_training_log(const std::filesystem::path& dir, const TrainingLog& log);
+/// Reads them back (a missing file reads as no rows; a malformed one is an mdp::Error naming it).
+TrainingLog read_training_log(const std::filesystem::path& dir);
 
 }  // namespace mdp::runs

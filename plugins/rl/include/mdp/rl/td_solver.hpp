@@ -23,6 +23,7 @@ class TdSolver final : public Solver {
   ParameterSet parameters() const override { return cfg_.parameters(); }
   std::vector<ScheduleEvent> schedule() const override { return cfg_.schedule(); }
   SolveResult solve(const Problem& p, const SolveOptions& o, const SolveHooks& hooks) override;
+  std::unique_ptr<LearningLoop> learning_loop(const Problem& p) const override;
   const LearningConfig& config() const { return cfg_; }
   TdAlgorithm algorithm() const { return algo_; }
   std::string describe() const { return cfg_.describe(algorithm_name(algo_)); }

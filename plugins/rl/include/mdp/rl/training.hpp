@@ -1,11 +1,12 @@
 #pragma once
 // The training loop shared by every tile-coded learning solver (sarsa-lambda, q-lambda,
-// expected-sarsa, true-online-sarsa): epsilon schedule, learning curve and timing files,
-// checkpoints and resume, progress, stop condition, the policy file.
+// expected-sarsa, true-online-sarsa): epsilon schedule, learning curve and timings, checkpoints and
+// resume, progress, stop condition, the policy file.
 //
-// Files in SolveOptions::out_dir: learning_curve.csv (deterministic), timing.csv
-// (episode,env_steps,cpu_seconds,wall_seconds: the training thread's CPU time and the wall time,
-// summed over run segments, at each curve row), checkpoint.bin, policy.bin.
+// The learning curve (episode,epsilon,train_return,FIGURE_mean,FIGURE_ci95...) and the timings (the
+// training thread's CPU time and the wall time, summed over run segments, at each curve row) are
+// data: SolveResult::log, and SolveHooks::on_evaluation after each row (mdp/training_log.hpp).
+// Files in SolveOptions::out_dir: checkpoint.bin, policy.bin.
 #include <cstdint>
 #include <span>
 #include <string>
