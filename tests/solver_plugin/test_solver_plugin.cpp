@@ -40,7 +40,7 @@ std::vector<std::vector<double>> dat_rows(const fs::path& file) {
 TEST(SolverPlugin, FilelessSolverGetsItsLearningCurveInCompare) {
   if (sanitized()) GTEST_SKIP() << "an end-to-end compare: Release only";
   mdp::test::TempDir tmp("solver-plugin");
-  const auto problem = source_dir() / "examples/mountaincar/hill-climb.yaml";
+  const auto problem = source_dir() / "tests/solver_plugin/hill-climb.yaml";
   const std::string plugins = fmt::format("plugins=[{}]", MDP_HILL_CLIMB), tests = "scenarios.test.count=10";
   const auto out = tmp / "out";
   const auto r =

@@ -1,6 +1,6 @@
 # An out-of-tree learning solver (stochastic hill climbing over a controller's parameters) that
 # writes no files: it returns its learning curve and timings as data. Built with the libmdp tree
-# (into the build folder, where examples/mountaincar/hill-climb.yaml finds it), or alone against the
+# (into the build folder, where tests/solver_plugin/hill-climb.yaml finds it), or alone against the
 # installed libmdp package:
 #   cmake -S examples/plugins/hill_climb -B build-hill-climb -DCMAKE_PREFIX_PATH=<libmdp prefix>
 #   cmake --build build-hill-climb

@@ -1,10 +1,10 @@
-# Mountain Car (mountaincar.yaml's problem) learned by a solver from outside the tree:
+# Mountain Car (examples/mountaincar/mountaincar.yaml) learned by a solver from outside the tree:
 # examples/plugins/hill_climb, stochastic hill climbing over the energy-pumping law's gain. The
 # plugin writes no files; `mdp train` and `mdp compare` write its learning curve and timings from
 # what it returns (learning_curve.csv, timing.csv, plots/learning_curve). Built with the tree
 # (build/libmdp_hill_climb.so); against an installed libmdp:
 #   cmake -S examples/plugins/hill_climb -B B -DCMAKE_PREFIX_PATH=<prefix>, then --set plugins=[B/libmdp_hill_climb.so]
-#   build/mdp compare examples/mountaincar/hill-climb.yaml --out DIR --quick --no-optimal --no-alpha
+#   build/mdp compare tests/solver_plugin/hill-climb.yaml --out DIR --quick --no-optimal --no-alpha
 plugins: [../../build/libmdp_hill_climb.so]
 name: mountain-car-hill-climb
 description: Mountain Car, its pumping law's gain learned by an out-of-tree hill-climbing solver.
