@@ -184,6 +184,12 @@ controllers:
     family: fuzzy
     controller: {type: fuzzy, sensor: et, rules: fuzzy.fll}
     rules: *defog
+  # The references (model-predictive control on the problem's own model, docs/mpc.md): one held action
+  # per plan (240 actions: two decisions would be 57,840 held blocks per step), a 60-step tail, pruned
+  # with the rewards' bound 0 (every term is a penalty). `mpc` is given the scenario's future speed (a
+  # clairvoyant reference, not a bound); `mpc-causal` holds the speed now over the plan.
+  mpc: {type: mpc, horizon: 20, block: 20, terminal: {hold: 60}, step_reward_bound: 0, forecast: perfect}
+  mpc-causal: {type: mpc, horizon: 20, block: 20, terminal: {hold: 60}, step_reward_bound: 0, forecast: hold}
 
 # The learner: Sarsa(lambda) with 30 tilings over the nine inputs (the state's eight and the speed
 # signal) and three sensors. A dense table over all of them would need ~10^11 weights, so the first

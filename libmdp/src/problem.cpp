@@ -539,6 +539,16 @@ void Problem::reset(Episode& ep, std::span<const double> x0_in) const {
   ep.terminated = transition_->is_terminal(ep.x);
 }
 
+void Problem::reset_at(Episode& ep, std::span<const double> x0, int t) const {
+  if (t < 0 || t > horizon_) throw Error(fmt::format("reset at step {}: outside the episode [0, {}]", t, horizon_));
+  reset(ep, x0);
+  ep.t = t;
+  if (!signals_.empty()) {
+    signals_.sample(ep.draws, dt_ * t, ep.signals);
+    ep.step_signals = ep.signals;  // same size: no allocation
+  }
+}
+
 void Problem::non_finite(const Episode& ep, const char* what, const std::string& name, double v) const {
   std::string act;
   for (std::size_t d = 0; d < actions_.dim_count(); ++d)
@@ -601,7 +611,10 @@ StepOutcome Problem::step(Episode& ep, std::size_t a) const {
   }
   ++ep.t;
   if (!signals_.empty()) {
-    signals_.sample(ep.draws, dt_ * ep.t, ep.signals);
+    if (ep.hold_signals)
+      std::copy(ep.step_signals.begin(), ep.step_signals.end(), ep.signals.begin());
+    else
+      signals_.sample(ep.draws, dt_ * ep.t, ep.signals);
   }
   ep.reward = out.reward;
   out.terminated = !ep.absorbed && transition_->is_terminal(ep.x);
@@ -618,7 +631,7 @@ Observation Problem::observe(Episode& ep) const {
       throw NumericError(fmt::format("step {}: sensor '{}' read {} — non-finite values are never used", ep.t,
                                      sensor_names_[i], ep.sensors[i]));
   }
-  return Observation{ep.x, ep.sensors, ep.action, ep.t, ep.signals};
+  return Observation{ep.x, ep.sensors, ep.action, ep.t, ep.signals, ep.draws};
 }
 
 double Problem::signal(const Episode& ep, const MetricSpec& m) const {

@@ -39,5 +39,19 @@ TEST(MpcHotPath, ActAtTheEpisodesEndAllocatesNothing) {
   EXPECT_EQ(allocations_over_episode(*p, *c, p->horizon()), 0);
 }
 
+TEST(MpcHotPath, ActWithSignalsAllocatesNothing) {
+  // The EV cabin's drive-cycle speed: the root restarted at the observed step with the scenario's
+  // draws (perfect forecast) or with the signals now held.
+  Registry reg;
+  register_all_plugins(reg);
+  const auto p = Problem::load(testing::example("cabin/ev.yaml"), reg,
+                               {parse_override("controllers={perfect: {type: mpc, horizon: 3, block: 3}, held: {type: "
+                                               "mpc, horizon: 3, block: 3, forecast: hold}}")});
+  for (const char* name : {"perfect", "held"}) {
+    auto c = p->make_named_controller(name);
+    EXPECT_EQ(allocations_over_episode(*p, *c, 20), 0) << name;
+  }
+}
+
 }  // namespace
 }  // namespace mdp::mpc

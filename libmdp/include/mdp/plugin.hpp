@@ -112,6 +112,9 @@ struct Observation {
   std::span<const double> last_action;  ///< the problem's initial_action at step 0
   int step = 0;
   std::span<const double> signals = {};  ///< exogenous signals now (held over the next step)
+  /// The scenario's signal draws (what fixes the signals' whole trajectory): for planners given a
+  /// perfect forecast (mpc `forecast: perfect`); empty where the observer does not provide them.
+  std::span<const double> draws = {};
 };
 
 /// A policy: maps observations to action indices. Stateful controllers keep episode state and

@@ -52,6 +52,10 @@ struct Episode {
   int t = 0;
   bool absorbed = false;
   bool terminated = false;
+  /// A planner's rollout that assumes the signals stay as they are now (no forecast): step() then
+  /// holds every signal at its value instead of sampling the scenario's. Set by the rollout's owner
+  /// after reset (which leaves it alone).
+  bool hold_signals = false;
   Rng rng;
 };
 
@@ -188,6 +192,9 @@ class Problem {
   /// (scenario_size() values) or a bare start state, which then takes the signals' default draws
   /// (SignalSet::default_draws).
   void reset(Episode& ep, std::span<const double> x0) const;
+  /// The same at step t of the episode (0 <= t <= horizon): the signals sampled at t, so a planner
+  /// rolling out from an observed state meets the scenario's signals from then on.
+  void reset_at(Episode& ep, std::span<const double> x0, int t) const;
   /// Applies action index `a`. Checks the action and catches non-finite states and rewards at the
   /// step where they appear. Allocation-free.
   StepOutcome step(Episode& ep, std::size_t a) const;

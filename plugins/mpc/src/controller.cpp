@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "mdp/error.hpp"
+
 namespace mdp::mpc {
 
 MpcController::MpcController(const Problem& problem, const MpcOptions& options)
@@ -11,7 +13,9 @@ MpcController::MpcController(const Problem& problem, const MpcOptions& options)
               options.fused_step),
       relaxation_(problem, options.algorithm, options.max_evaluations, decision_count(options.horizon, options.block)),
       root_(problem.make_episode(problem.solver_seed())),
+      start_(problem.scenario_size(), 0.0),
       last_(problem.initial_action_index()) {
+  root_.hold_signals = options_.forecast == MpcOptions::Forecast::hold;
   if (options_.reachable_bound) {
     step_bounds_.resize(static_cast<std::size_t>(kMaxHorizon + options_.terminal_hold));
     bound_work_.resize(4 * problem.state_space().dims().size());
@@ -52,13 +56,30 @@ std::size_t MpcController::split(int steps) {
   return n;
 }
 
+// The root of the plans: the observed state at the observed step, with the signals as the forecast has them.
+void MpcController::start_root(const Observation& obs) {
+  const Problem& p = *problem_;
+  if (p.signals().empty()) return p.reset(root_, obs.state);
+  if (options_.forecast == MpcOptions::Forecast::hold) {
+    p.reset_at(root_, obs.state, obs.step);  // (the default draws: replaced by the values now)
+    std::copy(obs.signals.begin(), obs.signals.end(), root_.signals.begin());
+    std::copy(obs.signals.begin(), obs.signals.end(), root_.step_signals.begin());
+    return;
+  }
+  if (obs.draws.size() != p.signals().draw_count())
+    throw Error("mpc (forecast: perfect): the observation carries no signal draws to forecast the signals from");
+  std::copy(obs.state.begin(), obs.state.end(), start_.begin());
+  std::copy(obs.draws.begin(), obs.draws.end(), start_.begin() + static_cast<std::ptrdiff_t>(obs.state.size()));
+  p.reset_at(root_, start_, obs.step);
+}
+
 std::size_t MpcController::act(const Observation& obs) {
   const Problem& p = *problem_;
   const int left = p.horizon() - obs.step;
   const int steps = std::min(options_.horizon, left);
   // Past the horizon, or in an absorbed (illegal) state, every action is worth the same: keep the last.
   if (steps <= 0 || !p.state_space().contains(obs.state)) return last_;
-  p.reset(root_, obs.state);
+  start_root(obs);
   if (root_.terminated) return last_;
   root_.rng.reseed(p.solver_seed());  // the same plan for the same state, whatever came before
   const std::size_t n = split(steps);

@@ -26,6 +26,12 @@ MpcOptions read_options(const Problem& problem, const ConfigNode& node) {
               "network and the comfort-energy reward can)");
   const auto method = node.choice("method", {"exact", "relaxation"}, std::string("exact"));
   o.method = method == "relaxation" ? MpcOptions::Method::relaxation : MpcOptions::Method::exact;
+  if (node.has("forecast") || !problem.signals().empty())
+    o.forecast = node.choice("forecast", {"perfect", "hold"}, std::string("perfect")) == "hold"
+                     ? MpcOptions::Forecast::hold
+                     : MpcOptions::Forecast::perfect;
+  if (o.method == MpcOptions::Method::relaxation && !problem.signals().empty())
+    node.fail("method", "method: relaxation steps the transition without the problem's signals; use method: exact");
   if (o.method == MpcOptions::Method::relaxation) {
     const auto r = node.optional_child("relaxation");
     o.algorithm = r.choice("algorithm", {"sbplx", "neldermead", "bobyqa", "cobyla", "praxis"}, o.algorithm);

@@ -1,7 +1,8 @@
 #pragma once
 // The `mpc` controller: receding-horizon optimisation on the problem's own model and reward. Each
 // step it plans ceil(H / B) held actions over the next H steps (clipped to the episode's end),
-// applies the first and re-plans at the next step. docs/mpc.md.
+// applies the first and re-plans at the next step. On a problem with exogenous signals the plans
+// meet the scenario's future signals (`forecast: perfect`) or today's held (`forecast: hold`). docs/mpc.md.
 #include <cstddef>
 #include <memory>
 #include <vector>
@@ -40,6 +41,7 @@ class MpcController final : public Controller {
   void apply_parameters();
   /// Fills blocks_ for `steps` steps of look-ahead; returns the number of decisions.
   std::size_t split(int steps);
+  void start_root(const Observation& obs);
 
   const Problem* problem_;
   MpcOptions options_;
@@ -47,6 +49,7 @@ class MpcController final : public Controller {
   TreeSearch search_;
   Relaxation relaxation_;
   Episode root_;
+  std::vector<double> start_;  ///< the root's start: the observed state, then the scenario's draws (perfect forecast)
   std::vector<int> blocks_;
   std::vector<std::size_t> plan_, hint_;
   std::vector<double> step_bounds_, bound_work_;  ///< reachable_bound: per planned step; scratch

@@ -30,6 +30,11 @@ struct MpcOptions {
   /// fused planning step (the same numbers, slower; for cross-checking a plugin's fused step).
   bool fused_step = true;
   Method method = Method::exact;
+  /// What plans assume of the problem's exogenous signals (`forecast:`): `perfect`, the scenario's own
+  /// future (a clairvoyant reference, from the observation's draws); `hold`, the values now held over
+  /// the whole plan (causal). Problems without signals ignore it.
+  enum class Forecast { perfect, hold };
+  Forecast forecast = Forecast::perfect;
   std::string algorithm = "sbplx";  ///< relaxation: NLopt derivative-free algorithm
   int max_evaluations = 300;        ///< relaxation: objective evaluations per decision
 };
