@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 
 #include "common.hpp"
 #include "mdp/rl/td_learner.hpp"
@@ -199,6 +200,35 @@ INSTANTIATE_TEST_SUITE_P(Algorithms, LazyTdVsNaive,
                                            Case{T, 0.0, 0.1, 0.5, false, 5000}, Case{T, 1.0, 0.0, 0.2, false, 400},
                                            Case{T, 0.95, 0.05, 1.0, false, 150}));
 
+/// Every learner (both trace kinds where it has them) over 8 seeded Mountain Car episodes: the lazy
+/// learner takes the textbook one's paths and ends with its weights; `after` checks more per run.
+void expect_every_learner_is_the_textbook_one(const Problem& p, const TileCoder& coder,
+                                              const std::function<void(const TdLearner&)>& after = {}) {
+  for (auto algo : {Q, E, T, TdAlgorithm::sarsa})
+    for (bool acc : {false, true}) {
+      if (acc && algo == T) continue;
+      TdSettings s;
+      s.alpha = 0.1 / 8;
+      s.gamma = 1.0;
+      s.lambda = 0.9;
+      s.accumulating = acc;
+      TdLearner lazy(p, coder, s, algo);
+      NaiveTd naive(p, coder, s, algo);
+      Rng starts(7), r1(8), r2(8);
+      Episode e1 = p.make_episode(9), e2 = p.make_episode(9);
+      std::vector<double> x0(2);
+      for (int k = 0; k < 8; ++k) {
+        p.sample_start(starts, x0);
+        ASSERT_EQ(lazy.run_episode(e1, x0, 0.1, r1), naive.run_episode(e2, x0, 0.1, r2))
+            << algorithm_name(algo) << " episode " << k;
+      }
+      if (after) after(lazy);
+      const double worst = max_diff(lazy.weights(), naive.w), scale = max_abs(naive.w);
+      EXPECT_GT(scale, 1.0);
+      EXPECT_LE(worst, 1e-12 * scale) << algorithm_name(algo) << (acc ? " accumulating" : " replacing");
+    }
+}
+
 TEST(LazyTdVsNaiveHashed, CollidingCellsWithinOneStep) {
   // A group hashed into 61 cells: the 8 tilings' features of one (state, action) often collide, so a
   // cell appears twice in x (x_i = 2); every learner must treat it as the textbook does.
@@ -230,28 +260,7 @@ TEST(LazyTdVsNaiveHashed, CollidingCellsWithinOneStep) {
     }
     EXPECT_GT(with_duplicates, 10);
   }
-  for (auto algo : {Q, E, T, TdAlgorithm::sarsa})
-    for (bool acc : {false, true}) {
-      if (acc && algo == T) continue;
-      TdSettings s;
-      s.alpha = 0.1 / 8;
-      s.gamma = 1.0;
-      s.lambda = 0.9;
-      s.accumulating = acc;
-      TdLearner lazy(*p, coder, s, algo);
-      NaiveTd naive(*p, coder, s, algo);
-      Rng starts(7), r1(8), r2(8);
-      Episode e1 = p->make_episode(9), e2 = p->make_episode(9);
-      std::vector<double> x0(2);
-      for (int k = 0; k < 8; ++k) {
-        p->sample_start(starts, x0);
-        ASSERT_EQ(lazy.run_episode(e1, x0, 0.1, r1), naive.run_episode(e2, x0, 0.1, r2))
-            << algorithm_name(algo) << " episode " << k;
-      }
-      const double worst = max_diff(lazy.weights(), naive.w), scale = max_abs(naive.w);
-      EXPECT_GT(scale, 1.0);
-      EXPECT_LE(worst, 1e-12 * scale) << algorithm_name(algo) << (acc ? " accumulating" : " replacing");
-    }
+  expect_every_learner_is_the_textbook_one(*p, coder);
 }
 
 TEST(LazyTdVsNaiveMemory, FullIndexTable) {
@@ -264,29 +273,8 @@ TEST(LazyTdVsNaiveMemory, FullIndexTable) {
   const auto& cfg = dynamic_cast<const TdSolver&>(*solver).config();
   TileCoder coder(cfg.tiles, p->state_space(), p->actions());
   ASSERT_EQ(coder.memory_layout().size(), 1u);
-  for (auto algo : {Q, E, T, TdAlgorithm::sarsa})
-    for (bool acc : {false, true}) {
-      if (acc && algo == T) continue;
-      TdSettings s;
-      s.alpha = 0.1 / 8;
-      s.gamma = 1.0;
-      s.lambda = 0.9;
-      s.accumulating = acc;
-      TdLearner lazy(*p, coder, s, algo);
-      NaiveTd naive(*p, coder, s, algo);
-      Rng starts(7), r1(8), r2(8);
-      Episode e1 = p->make_episode(9), e2 = p->make_episode(9);
-      std::vector<double> x0(2);
-      for (int k = 0; k < 8; ++k) {
-        p->sample_start(starts, x0);
-        ASSERT_EQ(lazy.run_episode(e1, x0, 0.1, r1), naive.run_episode(e2, x0, 0.1, r2))
-            << algorithm_name(algo) << " episode " << k;
-      }
-      EXPECT_GT(lazy.memory().counts()[0].collisions, 1000u);
-      const double worst = max_diff(lazy.weights(), naive.w), scale = max_abs(naive.w);
-      EXPECT_GT(scale, 1.0);
-      EXPECT_LE(worst, 1e-12 * scale) << algorithm_name(algo) << (acc ? " accumulating" : " replacing");
-    }
+  expect_every_learner_is_the_textbook_one(
+      *p, coder, [](const TdLearner& lazy) { EXPECT_GT(lazy.memory().counts()[0].collisions, 1000u); });
 }
 
 // Runs `a` and Sarsa(lambda) side by side; returns max |dw| / max |w|.
