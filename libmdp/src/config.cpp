@@ -593,7 +593,7 @@ std::vector<double> ConfigNode::numbers(std::string_view key, Range range) const
   if (!l.node.IsSequence()) fail_at(l, key, fmt::format("expected a list of numbers, got {}", scalar_text(l.node)));
   std::vector<double> out;
   for (std::size_t i = 0; i < l.node.size(); ++i) {
-    Lookup e{l.node[i], l.override_, true};
+    Lookup e{std::as_const(l.node)[i], l.override_, true};  // const access: never writes the shared tree
     out.push_back(to_number(e, fmt::format("{}.{}", key, i), range));
   }
   record(key, l.node);
@@ -606,10 +606,11 @@ std::vector<std::string> ConfigNode::strings(std::string_view key) const {
   if (!l.node.IsSequence()) fail_at(l, key, fmt::format("expected a list of names, got {}", scalar_text(l.node)));
   std::vector<std::string> out;
   for (std::size_t i = 0; i < l.node.size(); ++i) {
-    if (!l.node[i].IsScalar())
-      fail_at(Lookup{l.node[i], l.override_, true}, fmt::format("{}.{}", key, i),
-              fmt::format("expected a name, got {}", scalar_text(l.node[i])));
-    out.push_back(l.node[i].Scalar());
+    const YAML::Node item = std::as_const(l.node)[i];  // const access: never writes the shared tree
+    if (!item.IsScalar())
+      fail_at(Lookup{item, l.override_, true}, fmt::format("{}.{}", key, i),
+              fmt::format("expected a name, got {}", scalar_text(item)));
+    out.push_back(item.Scalar());
   }
   record(key, l.node);
   return out;
