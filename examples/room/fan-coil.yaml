@@ -14,7 +14,8 @@ actions:
   # (about 7.5 l/s per m² of floor).
   - {name: fan, values: [0, 50, 100, 150], unit: l/s}
   # Coil outlet (supply) air temperature: 12 degC with chilled water at 6/12 degC, 36 degC with low-
-  # temperature hot water, 24 degC the coil off (neutral air); five settings of the valves.
+  # temperature hot water, 24 degC about neutral air; five settings of the valves. (The unit is off
+  # when its fan is: no flow, no coil power.)
   - {name: T_sup, linspace: [12, 36, 5], unit: degC}  # 12, 18, 24, 30, 36
   # Outdoor-air damper, as recirculation: 1 recirculates the room air only, 0.8 takes 20 % outdoor air.
   - {name: damper, values: [0.8, 1]}
