@@ -17,6 +17,12 @@ row sb3-AGENT@tuned in DIR/results.json + scenarios.csv, which `mdp compare --in
 The same arguments give the same rows (seeded sampler and agents, one torch thread, deterministic
 C++ environments); the CPU seconds differ from run to run.
 
+A rerun of the same command in the same DIR resumes: the search is skipped when DIR/search.json
+(its result and cost) exists, a final seed when its DIR/final/seed<k>/run.json does; DIR/args.json
+refuses a rerun with other arguments. --only-seed K trains final seed K alone and stops, so the
+seeds can train in parallel processes once the search is done; the command without it then
+scores them all.
+
 Needs Optuna (Debian python3-optuna), Stable-Baselines3 and torch; --help works without them.
 """
 
@@ -91,7 +97,11 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
     ap.add_argument("--seed", type=int, default=0, help="seed of the sampler and the agents, default 0")
     ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                     help="override a key of the problem file (repeatable), as mdp --set")
+    ap.add_argument("--only-seed", type=int, metavar="K",
+                    help="train final seed K (0..seeds-1) only, after the search (run or resumed), and stop")
     a = ap.parse_args(argv)
+    if a.only_seed is not None and not 0 <= a.only_seed < a.seeds:
+        ap.error(f"--only-seed must be in 0..{a.seeds - 1}")
     for name in ("trials", "steps", "rungs", "eta", "score_scenarios", "seeds", "final_steps", "envs"):
         if getattr(a, name) < 1:
             ap.error(f"--{name.replace('_', '-')} must be at least 1")
@@ -112,6 +122,33 @@ def write_json(path: str, doc: Any) -> None:
         json.dump(doc, f, indent=2)
         f.write("\n")
     os.replace(tmp, path)
+
+
+def read_json(path: str) -> Any | None:
+    """The document at path, or None when there is none."""
+    if not os.path.exists(path):
+        return None
+    with open(path) as f:
+        return json.load(f)
+
+
+def defining_args(a: argparse.Namespace) -> dict[str, Any]:
+    """The arguments that determine the rows (everything but where they go and which seed runs now)."""
+    doc = {k: v for k, v in vars(a).items() if k not in ("out", "only_seed")}
+    doc["problem"] = os.path.abspath(a.problem)
+    return doc
+
+
+def claim_folder(a: argparse.Namespace) -> None:
+    """DIR/args.json: a rerun resumes only what the same arguments started."""
+    path, mine = os.path.join(a.out, "args.json"), defining_args(a)
+    held = read_json(path)
+    if held is None:
+        write_json(path, mine)
+    elif held != mine:
+        diff = ", ".join(f"{k}: {held.get(k)!r} there, {mine.get(k)!r} here"
+                         for k in sorted(set(held) | set(mine)) if held.get(k) != mine.get(k))
+        raise SystemExit(f"{path}: {a.out} holds a run with other arguments ({diff}); use another --out")
 
 
 def suggest(trial, space: dict[str, tuple]) -> dict[str, Any]:
@@ -232,65 +269,98 @@ def search(run: Runner, a: argparse.Namespace) -> dict[str, Any]:
     return {"best_trial": best.number, "best_value": best.value, "best_params": best.params, "trials": trials}
 
 
-def final(run: Runner, a: argparse.Namespace, params: dict[str, Any]) -> tuple[list, list[dict[str, Any]]]:
-    """The chosen setting on fresh seeds: trained, saved with VecNormalize, loaded back from the files."""
+def train_seed(run: Runner, a: argparse.Namespace, params: dict[str, Any], k: int) -> dict[str, Any]:
+    """Final seed k trained and saved with its VecNormalize statistics; its record in run.json."""
+    seed = a.seed + 1_000_000 + k  # never a search seed
+    folder = os.path.join(a.out, "final", f"seed{k}")
+    done = read_json(os.path.join(folder, "run.json"))
+    if done is not None:
+        print(f"final seed {seed}: done before ({folder}/run.json)", flush=True)
+        return done
+    os.makedirs(folder, exist_ok=True)
+    cpu0, wall0 = cpu_seconds(), time.perf_counter()
+    norm = run.venv(params, seed)
+    model = run.model(params, norm, seed)
+    run.learn(model, a.final_steps)
+    model.save(os.path.join(folder, "model.zip"))
+    norm.save(os.path.join(folder, "vecnormalize.pkl"))
+    record = {"seed": seed, "env_steps": int(model.num_timesteps), "cpu_seconds": cpu_seconds() - cpu0,
+              "wall_seconds": time.perf_counter() - wall0, "folder": os.path.relpath(folder, a.out)}
+    write_json(os.path.join(folder, "run.json"), record)  # last: the seed counts as done once its files are
+    print(f"final seed {seed}: {record['env_steps']} steps, {record['cpu_seconds']:.1f} s CPU", flush=True)
+    return record
+
+
+def load_policy(run: Runner, a: argparse.Namespace, folder: str):
+    """What is scored is what was saved: the model and its statistics, read back."""
     import stable_baselines3 as sb3
     from stable_baselines3.common.vec_env import VecNormalize
 
     from .sb3 import MdpSb3VecEnv
 
     cls = {"ppo": sb3.PPO, "dqn": sb3.DQN, "a2c": sb3.A2C}[a.agent]
-    policies, runs = [], []
-    for k in range(a.seeds):
-        seed = a.seed + 1_000_000 + k  # never a search seed
-        folder = os.path.join(a.out, "final", f"seed{k}")
-        os.makedirs(folder, exist_ok=True)
-        steps0, cpu0, wall0 = run.env_steps, cpu_seconds(), time.perf_counter()
-        norm = run.venv(params, seed)
-        model = run.model(params, norm, seed)
-        run.learn(model, a.final_steps)
-        model.save(os.path.join(folder, "model.zip"))
-        norm.save(os.path.join(folder, "vecnormalize.pkl"))
-        # What is scored is what was saved: the model and its statistics, read back.
-        env = MdpSb3VecEnv(run.problem, 1, threads=1, overrides=run.overrides, scenarios="test")
-        stats = VecNormalize.load(os.path.join(folder, "vecnormalize.pkl"), env)
-        stats.training, stats.norm_reward = False, False
-        loaded = cls.load(os.path.join(folder, "model.zip"), device="cpu")
-        policies.append(run.policy(loaded, stats))
-        runs.append({"seed": seed, "env_steps": int(model.num_timesteps), "cpu_seconds": cpu_seconds() - cpu0,
-                     "wall_seconds": time.perf_counter() - wall0, "folder": os.path.relpath(folder, a.out)})
-        print(f"final seed {seed}: {model.num_timesteps} steps, {runs[-1]['cpu_seconds']:.1f} s CPU", flush=True)
+    env = MdpSb3VecEnv(run.problem, 1, threads=1, overrides=run.overrides, scenarios="test")
+    stats = VecNormalize.load(os.path.join(folder, "vecnormalize.pkl"), env)
+    stats.training, stats.norm_reward = False, False
+    loaded = cls.load(os.path.join(folder, "model.zip"), device="cpu")
+    return run.policy(loaded, stats)
+
+
+def final(run: Runner, a: argparse.Namespace, params: dict[str, Any]) -> tuple[list, list[dict[str, Any]]]:
+    """The chosen setting on fresh seeds (each trained here or resumed), loaded back from the files."""
+    runs = [train_seed(run, a, params, k) for k in range(a.seeds)]
+    policies = [load_policy(run, a, os.path.join(a.out, r["folder"])) for r in runs]
     return policies, runs
+
+
+def searched(run: Runner, a: argparse.Namespace) -> tuple[dict[str, Any], dict[str, Any]]:
+    """The search's result and cost: from DIR/search.json when a run of the same arguments wrote it."""
+    path = os.path.join(a.out, "search.json")
+    done = read_json(path)
+    if done is not None:
+        print(f"search: done before ({path})", flush=True)
+        return done["result"], done["cost"]
+    cpu0, wall0 = cpu_seconds(), time.perf_counter()
+    found = search(run, a)
+    cost = {"env_steps": run.env_steps, "trainings": a.trials, "cpu_seconds": cpu_seconds() - cpu0,
+            "wall_seconds": time.perf_counter() - wall0}
+    result = {k: found[k] for k in ("best_trial", "best_value", "best_params")}
+    write_json(path, {"result": result, "cost": cost})
+    return result, cost
 
 
 def main(argv: list[str] | None = None) -> int:
     a = parse_args(argv)
     run = Runner(a)
     os.makedirs(a.out, exist_ok=True)
+    claim_folder(a)
     write_json(os.path.join(a.out, "space.json"), {"agent": a.agent, "space": SPACES[a.agent],
                                                     "rungs": rung_steps(a), "eta": a.eta})
-    cpu0, wall0 = cpu_seconds(), time.perf_counter()
-    found = search(run, a)
-    search_cost = {"env_steps": run.env_steps, "trainings": a.trials, "cpu_seconds": cpu_seconds() - cpu0,
-                   "wall_seconds": time.perf_counter() - wall0}
+    found, search_cost = searched(run, a)
     print(f"search: best trial {found['best_trial']} (mean training return {found['best_value']:.4f}); "
           f"{search_cost['env_steps']} env steps, {search_cost['cpu_seconds']:.1f} s CPU", flush=True)
-    params = {**{k: v for k, v in found["best_params"].items()}}
+    params = dict(found["best_params"])
     write_json(os.path.join(a.out, "best.json"), {"agent": a.agent, "params": params, "trial": found["best_trial"],
                                                    "mean_training_return": found["best_value"]})
-    steps1, cpu1, wall1 = run.env_steps, cpu_seconds(), time.perf_counter()
+    if a.only_seed is not None:
+        train_seed(run, a, params, a.only_seed)
+        return 0
     policies, runs = final(run, a, params)
     name = f"sb3-{a.agent}@tuned"
     from ._evaluate import evaluate
 
+    cpu1, wall1 = cpu_seconds(), time.perf_counter()
     res = evaluate(run.problem, policies, scenarios="test", overrides=run.overrides, name=name)
-    final_cost = {"env_steps": run.env_steps - steps1, "trainings": a.seeds, "cpu_seconds": cpu_seconds() - cpu1,
-                  "wall_seconds": time.perf_counter() - wall1}
+    # The seeds' own training costs (whichever process trained them) plus this test-set evaluation.
+    final_cost = {"env_steps": sum(r["env_steps"] for r in runs), "trainings": a.seeds,
+                  "cpu_seconds": sum(r["cpu_seconds"] for r in runs) + cpu_seconds() - cpu1,
+                  "wall_seconds": sum(r["wall_seconds"] for r in runs) + time.perf_counter() - wall1}
     cost = {"agent": a.agent, "search": search_cost, "final": final_cost,
             "env_steps": search_cost["env_steps"] + final_cost["env_steps"],
             "cpu_seconds": search_cost["cpu_seconds"] + final_cost["cpu_seconds"],
             "note": "search env_steps: training steps plus scoring rollouts, counted exactly; final env_steps: the "
-                    "trainings; final cpu_seconds include the test-set evaluation"}
+                    "trainings; final cpu_seconds: the trainings' plus the test-set evaluation's; final "
+                    "wall_seconds: their sum (seeds trained in parallel with --only-seed overlap)"}
     write_json(os.path.join(a.out, "cost.json"), cost)
     res["tuning"] = {"agent": a.agent, "params": params, "seeds": runs, "cost": cost}
     path = res.write(a.out)

@@ -16,11 +16,19 @@ from libmdp import tune
 TINY = ["--set", "horizon=40", "--set", "scenarios.test.count=4", "--set", "scenarios.train.count=6"]
 
 
-def run(out, agent="ppo"):
-    assert tune.main([CABIN, "--agent", agent, "--trials", "3", "--steps", "192", "--rungs", "2", "--envs", "4",
-                      "--score-scenarios", "3", "--seeds", "2", "--final-steps", "128", "--out", str(out), *TINY]) == 0
+def args(out, *extra):
+    return [CABIN, "--agent", "ppo", "--trials", "3", "--steps", "192", "--rungs", "2", "--envs", "4",
+            "--score-scenarios", "3", "--seeds", "2", "--final-steps", "128", "--out", str(out), *TINY, *extra]
+
+
+def run(out, *extra):
+    assert tune.main(args(out, *extra)) == 0
     with open(out / "results.json") as f:
         return json.load(f)
+
+
+def figures(doc):  # the rows without their timings
+    return [{k: v for k, v in c.items() if not k.endswith("_seconds")} for c in doc["controllers"]]
 
 
 def test_help_needs_neither_optuna_nor_sb3(tmp_path):
@@ -71,11 +79,37 @@ def test_search_final_rows_and_rerun(tmp_path):
     np.testing.assert_allclose(returns, [float(r["return"]) for r in rows], rtol=1e-12, atol=0)
 
     second = run(tmp_path / "b")
-    def figures(doc):  # the rows without their timings
-        return [{k: v for k, v in c.items() if not k.endswith("_seconds")} for c in doc["controllers"]]
-
     assert figures(second) == figures(first)  # same seeds, same rows
     assert (tmp_path / "a" / "scenarios.csv").read_text() == (tmp_path / "b" / "scenarios.csv").read_text()
+
+
+def test_seeds_in_separate_runs_then_resumed_give_the_same_rows(tmp_path):
+    whole = run(tmp_path / "whole")
+    out = tmp_path / "split"
+    assert tune.main(args(out, "--only-seed", "1")) == 0  # the search, then seed 1 alone
+    assert not (out / "results.json").exists() and not (out / "final" / "seed0").exists()
+    assert (out / "final" / "seed1" / "run.json").exists()
+    trials = (out / "trials.json").read_text()
+    seed1 = (out / "final" / "seed1" / "model.zip").read_bytes()
+    assert tune.main(args(out, "--only-seed", "0")) == 0  # the search resumed, seed 0 trained
+    resumed = run(out)  # nothing left to train: the rows are scored from the saved files
+    assert (out / "trials.json").read_text() == trials and (out / "final" / "seed1" / "model.zip").read_bytes() == seed1
+    assert figures(resumed) == figures(whole)
+    assert (out / "scenarios.csv").read_text() == (tmp_path / "whole" / "scenarios.csv").read_text()
+    cost, whole_cost = (json.loads((d / "cost.json").read_text()) for d in (out, tmp_path / "whole"))
+    assert cost["search"]["env_steps"] == whole_cost["search"]["env_steps"]
+    seeds = [json.loads((out / "final" / f"seed{k}" / "run.json").read_text()) for k in (0, 1)]
+    assert all(s["env_steps"] >= 128 for s in seeds)  # whole rollouts: at least --final-steps
+    assert cost["final"]["env_steps"] == whole_cost["final"]["env_steps"] == sum(s["env_steps"] for s in seeds)
+
+
+def test_a_folder_of_other_arguments_is_refused(tmp_path):
+    import pytest
+
+    run(tmp_path)
+    with pytest.raises(SystemExit) as e:
+        tune.main(args(tmp_path, "--seed", "5"))
+    assert "holds a run with other arguments" in str(e.value) and "seed: 0 there, 5 here" in str(e.value)
 
 
 def test_bad_arguments_exit_with_a_message(capsys):
