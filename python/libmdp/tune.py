@@ -116,8 +116,8 @@ def cpu_seconds() -> float:
 
 
 def write_json(path: str, doc: Any) -> None:
-    """Atomically: a reader never sees half a file."""
-    tmp = path + ".tmp"
+    """Atomically: a reader never sees half a file (nor do parallel --only-seed runs share a temporary)."""
+    tmp = f"{path}.{os.getpid()}.tmp"
     with open(tmp, "w") as f:
         json.dump(doc, f, indent=2)
         f.write("\n")
