@@ -98,7 +98,7 @@ if(MDP_BUILD_TESTS)
 if [ \"$MDP_REQUIRE_PYTHON\" = 1 ]; then echo 'MDP_REQUIRE_PYTHON=1: the Python tests must run'; exit 1; fi; exit 77")
     set_tests_properties(${name} PROPERTIES SKIP_RETURN_CODE 77 LABELS python)
   endfunction()
-  set(MDP_PY_TESTS env vector evaluate checker errors pickle registration sb3 observation install tune)
+  set(MDP_PY_TESTS env vector evaluate checker errors pickle registration sb3 observation install tune no_packages)
   if(MDP_PY_MISSING_CORE)
     mdp_python_skipped(python_skipped "Python tests skipped: ${Python3_EXECUTABLE} cannot import \
 ${MDP_PY_MISSING_CORE}; install them (pip install gymnasium==1.0.0 stable-baselines3==2.4.1; apt install \
