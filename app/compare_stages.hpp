@@ -7,7 +7,11 @@
 // The problem's KPIs, plots and start states come from its report spec and the figure it is optimised
 // and ranked by from its objective (Problem::objective). Plugins are reached through the registry and
 // the core's interfaces only: the trainings' curves, timings and policies are what their solvers
-// return (TrainedRun), the oracle is a solver section built by type (OracleSpec).
+// return (TrainedRun), the oracle is a solver section built by type (OracleSpec). Not yet every name
+// comes from the problem: compare_plan.cpp names the reference's solver type and builds its grid and
+// hold itself, and the randomised learner's solver key; compare_studies.cpp sweeps a solver key over
+// fixed values; a few help texts and comments name one problem's keys (issue 24's declared experiment
+// moves them into the problem file).
 #include <filesystem>
 #include <map>
 #include <memory>
