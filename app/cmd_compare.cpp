@@ -1,6 +1,6 @@
-// mdp compare: the paper's experiment end to end. Trains RL (several seeds in parallel), tunes
-// every hand-coded controller on the training scenarios, optionally solves the DP oracle, evaluates
-// everything on the test scenarios, and writes the results table, JSON, per-scenario CSV and plots.
+// mdp compare: the problem's declared experiment end to end (docs/experiment.md): trains the learners
+// (several seeds in parallel), tunes the named controllers on the training scenarios, solves the
+// references, evaluates everything on the test scenarios, and writes the tables, JSON, CSV and plots.
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -18,8 +18,9 @@ namespace mdp::app {
 
 void add_compare_command(CLI::App& app, Context& ctx) {
   auto o = std::make_shared<CompareOptions>();
-  auto* cmd =
-      app.add_subcommand("compare", "the paper's experiment: train RL, tune the baselines, evaluate, tables and plots");
+  auto* cmd = app.add_subcommand("compare",
+                                 "the problem's declared experiment: train the learners, tune the controllers, "
+                                 "evaluate, tables and plots (docs/experiment.md)");
   cmd->add_option("problem", o->problem_file, "problem file (YAML)")->required();
   cmd->add_option("--out", o->out, "output folder")->required();
   cmd->add_flag("--front", o->front, "also train RL for log10 w = 3 ... 4.5 and plot the energy-comfort front");
@@ -45,16 +46,16 @@ void add_compare_command(CLI::App& app, Context& ctx) {
                   "reproducible) or cpu (its CPU seconds; differs between runs and machines)")
       ->check(CLI::IsMember({"steps", "cpu"}));
   cmd->add_flag("!--no-tune", o->tune, "skip tuning the hand-coded controllers and the learner (rl@tuned)");
-  cmd->add_flag("!--no-alpha", o->alpha, "skip the learning-rate sensitivity runs");
-  cmd->add_flag("!--no-optimal", o->optimal, "skip the dynamic-programming oracle row");
+  cmd->add_flag("!--no-alpha", o->alpha, "skip the experiment's studies (e.g. the learning-rate study)");
+  cmd->add_flag("!--no-optimal", o->optimal, "skip the experiment's references (the `optimal` row and reference rows)");
   cmd->add_option("--solvers", o->solvers,
-                  "solver benchmark: comma-separated solver types to train and compare (e.g. sarsa-lambda,q-lambda), "
+                  "solver benchmark: comma-separated solver types to train and compare (`mdp list` names them), "
                   "or NAME=TYPE (a named variant: give its settings with --solver-set NAME:key=value), plus nlopt-tune "
                   "(the tuned baselines) and dynamic-programming (the oracle); writes solvers.md")
       ->delimiter(',');
   cmd->add_option("--solver-set", o->solver_sets,
                   "an override for one --solvers entry only: SOLVER:key.path=value (repeatable), "
-                  "e.g. true-online-sarsa:solver.traces=dutch");
+                  "e.g. TYPE:solver.traces=dutch");
   cmd->add_option("--include", o->includes,
                   "rows of another run: RESULTS.json[:ROW,ROW...] (its scenarios.csv beside it; the same problem and "
                   "test scenarios), added to the tables (repeatable)");
@@ -70,7 +71,9 @@ void add_compare_command(CLI::App& app, Context& ctx) {
                   "20:10,30:15,40:20,60:30,30:30; --quick 20:20,30:30,40:40)")
       ->delimiter(',');
   cmd->add_option("--set", o->sets, "override a configuration value: key.path=value (repeatable)");
-  cmd->callback([&ctx, o] {
+  cmd->callback([&ctx, o, cmd] {
+    for (const auto* opt : cmd->get_options())
+      if (opt->count() > 0) o->given.insert(opt->get_name());
     install_stop_handler(ctx);
     run_compare(ctx, *o);
   });

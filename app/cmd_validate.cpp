@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include "app.hpp"
+#include "mdp/experiment.hpp"
 
 namespace mdp::app {
 
@@ -14,6 +15,7 @@ void add_validate_command(CLI::App& app, Context& ctx) {
   cmd->callback([&ctx, opts] {
     auto p = load_problem(ctx, *opts);
     check_overrides(*p);
+    (void)load_experiment(opts->file, {});  // its keys and values (mdp compare checks it against the problem)
     fmt::print("problem   {} ({})\n", p->name(), opts->file);
     fmt::print("state     {} dimensions\n", p->state_space().size());
     for (const auto& d : p->state_space().dims())

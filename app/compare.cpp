@@ -15,7 +15,7 @@ void run_compare(Context& ctx, const CompareOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
   const auto plan = make_plan(ctx, options);
   fmt::print(stderr, "compare: {} ({} test scenarios), {} RL seeds, {} controllers, {} threads\n", plan.problem->name(),
-             plan.problem->test_scenarios().size(), options.seeds, plan.controllers.size(), plan.threads);
+             plan.problem->test_scenarios().size(), plan.options.seeds, plan.controllers.size(), plan.threads);
   const auto run = run_plan(ctx, plan);
   const auto results = evaluate_plan(plan, run);
   const auto& nominal = results.front();
@@ -23,8 +23,8 @@ void run_compare(Context& ctx, const CompareOptions& options) {
   const auto md = write_tables(plan, run, nominal, st);
   write_plots(plan, run, nominal, st);
   write_mismatch(plan, run, results, st);
-  if (options.alpha) run_alpha_study(ctx, plan);
-  if (options.front) run_front(ctx, plan, nominal);
+  run_studies(ctx, plan);
+  if (plan.options.front) run_front(ctx, plan, nominal);
   write_compare_report(ctx, plan);  // run.json and report.html, from the folder's files
 
   fmt::print("{}", md);

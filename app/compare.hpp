@@ -2,6 +2,7 @@
 // The experiment behind `mdp compare` (and `make demo`).
 #include <cstdint>
 #include <filesystem>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -49,6 +50,10 @@ struct CompareOptions {
   std::vector<double> mismatch;
   /// --mpc-grid: the (horizon, block) pairs an mpc@tuned tuning tries, "H:B,H:B,...".
   std::vector<std::string> mpc_grid;
+  /// The flags given on the command line (e.g. "--seeds"): they override the problem's declared
+  /// experiment (mdp/experiment.hpp); the others take its values.
+  std::set<std::string> given;
+  bool was_given(const std::string& flag) const { return given.count(flag) != 0; }
 };
 
 void run_compare(Context& ctx, const CompareOptions& options);

@@ -140,8 +140,8 @@ CompareResults evaluate_rows(const ComparePlan& plan, const RunOutputs& run, con
   const auto& P = *plan.problem;
   const RowEvaluator ev{plan, plant};
   CompareResults out;
-  add_learner(ev, run, plan.learners.front(), P, nullptr, out);
-  std::vector<EvalSummary> rl_seeds(out.rows.begin() + 1, out.rows.end());
+  if (!plan.learners.empty()) add_learner(ev, run, plan.learners.front(), P, nullptr, out);
+  std::vector<EvalSummary> rl_seeds(out.rows.begin() + (out.rows.empty() ? 0 : 1), out.rows.end());
   for (std::size_t i = 1; i < plan.learners.size(); ++i) {
     const auto& l = plan.learners[i];
     const Problem& lp = l.source == LearnerEntry::Source::tuned ? *run.tuned_learner : *l.problem;
@@ -153,6 +153,7 @@ CompareResults evaluate_rows(const ComparePlan& plan, const RunOutputs& run, con
     auto s = ev.run(P, spec, name, info);
     out.add(std::move(s), info);
   };
+  for (const auto& n : plan.reference_controllers) add(n, {}, RowKind::reference, n);
   for (const auto& n : plan.controllers) add(n, {}, RowKind::controller, n);
   for (const auto& t : plan.tunings) add(t.controller + "@" + t.file.string(), {}, RowKind::tuned, t.controller);
   for (const auto& p : run.parity)

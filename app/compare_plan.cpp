@@ -20,44 +20,14 @@ bool has_set(const std::vector<std::string>& sets, const std::string& key) {
   return false;
 }
 
-/// Loads the problem with `sets` and checks every override named a key the problem read.
-std::shared_ptr<const Problem> load_checked(Context& ctx, const std::string& file,
-                                            const std::vector<std::string>& sets) {
-  std::vector<Override> ov;
-  for (const auto& s : sets) ov.push_back(parse_override(s));
-  auto p = Problem::load(file, ctx.registry, std::move(ov));
-  if (p->solver_type().empty()) throw Error(fmt::format("{}: compare needs a 'solver' section to train RL", file));
-  check_overrides(*p);
-  return p;
-}
-
 /// The episodes the problem's solver section asks for (-1 when it does not say), read through a
 /// const view of the resolved configuration (a non-const YAML::Node lookup would write into it).
 long solver_episodes(const Problem& p) {
   const YAML::Node& resolved = p.config().resolved;
   const YAML::Node solver = resolved["solver"];
-  if (!solver.IsMap()) return -1;
+  if (!solver.IsDefined() || !solver.IsMap()) return -1;
   const YAML::Node episodes = solver["episodes"];  // (undefined for a solver without that key)
   return episodes.IsDefined() && episodes.IsScalar() ? episodes.as<long>() : -1;
-}
-
-/// State variables that move under a constant action (the ones a DP grid must cover); the rest
-/// (e.g. ambient temperature) are constant over an episode.
-std::vector<std::string> moving_variables(const Problem& p) {
-  auto ep = p.make_episode();
-  const auto& x0 = p.test_scenarios().front();
-  p.reset(ep, x0);
-  const std::size_t n = p.state_space().size();  // a scenario may carry signal draws after the state
-  std::vector<bool> moved(n, false);
-  for (int t = 0; t < std::min(p.horizon(), 50) && !ep.terminated; ++t) {
-    p.step(ep, p.initial_action_index());
-    for (std::size_t i = 0; i < n; ++i)
-      if (ep.x[i] != x0[i]) moved[i] = true;
-  }
-  std::vector<std::string> out;
-  for (std::size_t i = 0; i < n; ++i)
-    if (moved[i]) out.push_back(p.state_space()[i].name);
-  return out;
 }
 
 /// --solver-set NAME:key=value, grouped by solver.
@@ -188,11 +158,10 @@ void plan_learner_tuning(ComparePlan& plan) {
   so.seed = 1;
   so.threads = std::max(1, plan.threads / 2);  // (in the pool, beside its other jobs)
   const long episodes = solver_episodes(*plan.problem);
-  if (o.quick) {
-    so.first_rung = 9;
-    so.rungs = 3;
-    so.train_scenarios = 20;
-  }
+  const auto& declared = plan.experiment.learners;
+  so.first_rung = o.quick ? declared.quick_first_rung : declared.first_rung;
+  so.rungs = o.quick ? declared.quick_rungs : declared.rungs;
+  if (o.quick) so.train_scenarios = 20;
   so.max_episodes = o.tune_episodes > 0 ? o.tune_episodes : (o.quick || episodes < 4 ? episodes : episodes / 4);
   if (so.max_episodes <= 0)
     throw Error(fmt::format("{}: solver.episodes is needed to size the learner's tuning", o.problem_file));
@@ -211,7 +180,7 @@ void plan_learner_tuning(ComparePlan& plan) {
 }
 
 /// --mpc-grid's "H:B" pairs as tuning points. The default keeps one or two decisions per look-ahead:
-/// an exact search visits (actions)^(H/B) sequences, 3,600 for the cabin's 60 actions at two.
+/// an exact search visits (actions)^(H/B) sequences, 3,600 for 60 actions at two.
 std::vector<optim::GridPoint> mpc_grid(const CompareOptions& o) {
   const std::vector<std::string> fallback = o.quick
                                                 ? std::vector<std::string>{"20:20", "30:30", "40:40"}
@@ -285,56 +254,92 @@ void plan_randomised_learner(Context& ctx, ComparePlan& plan) {
   plan.learners.push_back(make_learner("rl@randomised", std::move(p), dir, o.seeds));
 }
 
-/// The named controllers that are rows (an `mpc` one only with --mpc), and their tunings.
+/// The controller rows: the experiment's declared rows, else every named controller that is not
+/// model-predictive; with --mpc the model-predictive ones too; then the reference controllers.
+void plan_controller_rows(ComparePlan& plan) {
+  const auto& P = *plan.problem;
+  const auto& c = plan.experiment.controllers;
+  const auto names = P.controller_names();
+  const auto known = [&](const std::string& n) { return std::find(names.begin(), names.end(), n) != names.end(); };
+  const auto fail = [&](const std::string& where, const std::string& n, const char* what) {
+    throw ConfigError(
+        fmt::format("{}: '{}' {} (this problem's controllers: {})", where, n, what, fmt::join(names, ", ")));
+  };
+  for (const auto& n : c.rows.value_or(std::vector<std::string>{})) {
+    if (!known(n)) fail(c.rows_where, n, "is not a named controller");
+    if (std::count(c.rows->begin(), c.rows->end(), n) > 1) fail(c.rows_where, n, "is listed twice");
+  }
+  for (const auto& n : names) {
+    const bool listed =
+        c.rows ? std::count(c.rows->begin(), c.rows->end(), n) > 0 : !P.controller_traits(n).model_predictive;
+    if (listed || (plan.mpc && P.controller_traits(n).model_predictive)) plan.controllers.push_back(n);
+  }
+  for (const auto& r : plan.experiment.references.value_or(std::vector<ExperimentReference>{})) {
+    if (r.controller.empty()) continue;
+    if (!known(r.controller)) fail(r.where, r.controller, "is not a named controller");
+    if (std::count(plan.controllers.begin(), plan.controllers.end(), r.controller) > 0 ||
+        std::count(plan.reference_controllers.begin(), plan.reference_controllers.end(), r.controller) > 0)
+      fail(r.where, r.controller, "is a row already (a reference row is not also a controller row)");
+    plan.reference_controllers.push_back(r.controller);
+  }
+}
+
+/// Whether the experiment tunes `name` (a row with parameters): all, none or the listed ones.
+bool declared_tuned(const ComparePlan& plan, const std::string& name) {
+  const auto& c = plan.experiment.controllers;
+  if (c.tune == ExperimentControllers::Tune::none) return false;
+  if (c.tune == ExperimentControllers::Tune::all) return true;
+  return std::count(c.tune_listed.begin(), c.tune_listed.end(), name) > 0;
+}
+
+/// A tuning's grid: --mpc-grid for a model-predictive controller, else the experiment's declared
+/// grid for it, else (model-predictive) the default horizon:block pairs; empty: NLopt.
+std::vector<optim::GridPoint> tuning_grid(const ComparePlan& plan, const std::string& name) {
+  const bool mp = plan.problem->controller_traits(name).model_predictive;
+  if (mp && !plan.options.mpc_grid.empty()) return mpc_grid(plan.options);
+  for (const auto& g : plan.experiment.controllers.grids)
+    if (g.controller == name) return plan.options.quick && !g.quick_points.empty() ? g.quick_points : g.points;
+  return mp ? mpc_grid(plan.options) : std::vector<optim::GridPoint>{};
+}
+
+/// The named controllers that are rows and their tunings (those with parameters the experiment tunes).
 void plan_controllers(ComparePlan& plan) {
   const auto& P = *plan.problem;
   const auto& o = plan.options;
-  for (const auto& n : P.controller_names())
-    if (plan.mpc || !P.controller_traits(n).model_predictive) plan.controllers.push_back(n);
+  plan_controller_rows(plan);
+  const auto& c = plan.experiment.controllers;
+  for (const auto& n : c.tune_listed)
+    if (std::count(plan.controllers.begin(), plan.controllers.end(), n) == 0 ||
+        P.make_named_controller(n)->parameters().empty())
+      throw ConfigError(fmt::format("{}: '{}' is not a row with parameters to tune (rows: {})", c.tune_where, n,
+                                    fmt::join(plan.controllers, ", ")));
+  const auto names = P.controller_names();
+  for (const auto& g : c.grids)
+    if (std::count(names.begin(), names.end(), g.controller) == 0)
+      throw ConfigError(
+          fmt::format("{}: '{}' is not a named controller ({})", g.where, g.controller, fmt::join(names, ", ")));
   if (!o.tune) return;
-  const auto grid = plan.mpc ? mpc_grid(o) : std::vector<optim::GridPoint>{};
   for (const auto& n : plan.controllers)
-    if (!P.make_named_controller(n)->parameters().empty()) {  // (nothing to tune otherwise)
+    if (declared_tuned(plan, n) && !P.make_named_controller(n)->parameters().empty()) {  // (nothing to tune otherwise)
       plan.tunings.push_back({n, o.out / "tuned" / (n + ".yaml"), o.out / "tuned" / (n + ".cost.json"), {}});
-      if (P.controller_traits(n).model_predictive) plan.tunings.back().grid = grid;
+      plan.tunings.back().grid = tuning_grid(plan, n);
+      for (const auto& g : c.grids)
+        if (g.controller == n) plan.tunings.back().grid_scenarios = g.train_scenarios;
     }
   std::sort(plan.tunings.begin(), plan.tunings.end(),  // the @tuned rows in name order, as they always were
             [](const TuneEntry& a, const TuneEntry& b) { return a.controller < b.controller; });
 }
 
-/// The DP oracle on every moving variable (26 points each with --quick, else 51), unless its grid
-/// times the actions is past what a compare should spend on a reference: then a stated reason.
-void plan_oracle(ComparePlan& plan) {
-  const auto& P = *plan.problem;
-  const auto& o = plan.options;
-  if (!o.optimal) return;
-  if (!P.registry().has_solver("dynamic-programming")) {
-    plan.no_oracle = "no dynamic-programming solver is registered";
-    return;
-  }
-  const int points = o.quick ? 26 : 51;
-  double cells = static_cast<double>(P.actions().size());
-  std::vector<std::string> axes, grid;
-  for (const auto& v : moving_variables(P)) {
-    grid.push_back(fmt::format("{}: {}", v, points));
-    cells *= static_cast<double>(points);
-    axes.push_back(fmt::format("{}×{}", v, points));
-  }
-  const double budget = o.quick ? 2e5 : 2e6;  // the paper cabin's: 4.1e4 quick, 1.6e5 full
-  if (cells > budget) {
-    plan.no_oracle = fmt::format(
-        "the dynamic-programming oracle's grid ({}, × {} actions = {:.3g} point-actions per stage) is past compare's "
-        "budget for a reference ({:.0e}{})",
-        fmt::join(axes, " × "), P.actions().size(), cells, budget, o.quick ? " with --quick" : "");
-    fmt::print(stderr, "compare: no optimal row: {}\n", plan.no_oracle);
-    return;
-  }
-  plan.oracle = OracleSpec{fmt::format("{{type: dynamic-programming, hold: 10, grid: {{{}}}}}", fmt::join(grid, ", ")),
-                           fmt::format("{}", fmt::join(axes, ", "))};
-  (void)P.registry().make_solver(P, plan.oracle->node());  // its options checked now, before any training
-}
-
 }  // namespace
+
+std::shared_ptr<const Problem> load_checked(Context& ctx, const std::string& file,
+                                            const std::vector<std::string>& sets) {
+  std::vector<Override> ov;
+  for (const auto& s : sets) ov.push_back(parse_override(s));
+  auto p = Problem::load(file, ctx.registry, std::move(ov));
+  check_overrides(*p);
+  return p;
+}
 
 std::shared_ptr<const Problem> load_tuned_learner(Context& ctx, const ComparePlan& plan) {
   auto ov = optim::read_tuned_solver(plan.learner_tuning->file);  // (the first override of a key wins)
@@ -358,6 +363,8 @@ std::string_view to_string(RowKind kind) {
       return "oracle";
     case RowKind::imported:
       return "imported";
+    case RowKind::reference:
+      return "reference";
   }
   return "?";
 }
@@ -378,7 +385,12 @@ ComparePlan make_plan(Context& ctx, const CompareOptions& o) {
   std::filesystem::create_directories(o.out);
   ComparePlan plan;
   plan.options = o;
-  plan.sets = o.sets;
+  plan.experiment = load_experiment(o.problem_file, o.sets);
+  auto& sets = plan.options.sets;  // (experiment.* overrides are the experiment's, read above)
+  sets.erase(std::remove_if(sets.begin(), sets.end(), [](const auto& s) { return s.rfind("experiment.", 0) == 0; }),
+             sets.end());
+  apply_experiment(plan);
+  plan.sets = sets;
   plan.problem = load_checked(ctx, o.problem_file, plan.sets);
   const long episodes = solver_episodes(*plan.problem);
   // Small budgets: at most 3000 episodes (the file's when fewer); a solver that reads no `episodes`
@@ -391,21 +403,26 @@ ComparePlan make_plan(Context& ctx, const CompareOptions& o) {
   const auto& P = *plan.problem;
   write_atomic(o.out / "resolved.yaml", P.resolved_yaml());
   plan.threads = o.threads > 0 ? o.threads : hardware_threads();
-  plan.tune_evals = o.tune_evals > 0 ? o.tune_evals : (o.quick ? 12 : 120);
-  plan.learners.push_back(make_learner("rl", plan.problem, o.out / "rl", o.seeds));
+  plan.tune_evals = plan.options.tune_evals;
+  if (!P.solver_type().empty())
+    plan.learners.push_back(make_learner("rl", plan.problem, o.out / "rl", plan.options.seeds));
+  if (P.solver_type().empty() && (!o.solvers.empty() || !plan.experiment.studies.empty()))
+    throw Error(fmt::format("{}: --solvers and experiment.studies need a 'solver' section", o.problem_file));
   plan_bench(ctx, plan);
-  if (o.tune && !P.solver_search_space().empty()) plan_learner_tuning(plan);
-  if (o.tune && P.solver_search_space().empty())
+  const bool tune_learner = o.tune && plan.experiment.learners.tune;
+  if (tune_learner && !P.solver_search_space().empty()) plan_learner_tuning(plan);
+  if (tune_learner && P.solver_search_space().empty())
     fmt::print(stderr, "compare: {} declares no solver.tune space: no rl@tuned rows (docs/tuning.md)\n",
                o.problem_file);
-  plan.mpc = o.mpc || !o.mismatch.empty();
+  plan.mpc = o.mpc || !plan.options.mismatch.empty();
   if (!o.mpc_grid.empty() && !plan.mpc) throw Error("--mpc-grid: needs --mpc (or --mismatch)");
   plan_controllers(plan);
   plan_plants(plan);
   plan_randomised_learner(ctx, plan);
-  plan_oracle(plan);
+  plan_references(plan);
+  check_studies(ctx, plan);
   plan.imports = plan_imports(o);
-  if (o.front && !P.report().front)
+  if (plan.options.front && !P.report().front)
     throw Error(fmt::format("--front: {} has no report.front section (the key to sweep and the two figures to plot)",
                             o.problem_file));
   return plan;

@@ -48,6 +48,7 @@ std::vector<const LearningCurve*> curves_of(const LearnerEntry& l, const RunOutp
 /// The problem's solver's curve (its seeds, mean and band), rl@tuned's mean beside. A solver that
 /// reports no curve (its log is empty) gets no plot, said on the terminal.
 void learning_curve(const ComparePlan& plan, const RunOutputs& run, const std::filesystem::path& plots) {
+  if (plan.learners.empty()) return;  // (a problem without a solver: controllers only)
   const auto& rl = plan.learners.front();
   const auto& panels = plan.problem->report().learning_curve;
   const auto curves = curves_of(rl, run);
@@ -163,14 +164,16 @@ struct PlottedRow {
 std::vector<PlottedRow> plotted_rows(const ComparePlan& plan, const CompareResults& res) {
   const auto& objective = plan.problem->objective();
   const auto& by = objective.figure;
-  const auto& rl = plan.learners.front();
-  std::size_t best_seed = 0;
-  for (std::size_t k = 1; k < rl.dirs.size(); ++k)
-    if (objective.better(res.find(fmt::format("rl-seed{}", k + 1))->at(by).mean,
-                         res.find(fmt::format("rl-seed{}", best_seed + 1))->at(by).mean))
-      best_seed = k;
   std::vector<PlottedRow> who;
-  who.push_back({fmt::format("rl (seed {})", best_seed + 1), {}, rl.dirs[best_seed]});
+  if (!plan.learners.empty()) {
+    const auto& rl = plan.learners.front();
+    std::size_t best_seed = 0;
+    for (std::size_t k = 1; k < rl.dirs.size(); ++k)
+      if (objective.better(res.find(fmt::format("rl-seed{}", k + 1))->at(by).mean,
+                           res.find(fmt::format("rl-seed{}", best_seed + 1))->at(by).mean))
+        best_seed = k;
+    who.push_back({fmt::format("rl (seed {})", best_seed + 1), {}, rl.dirs[best_seed]});
+  }
   for (const auto& b : family_bests(plan, res)) {
     const EvalSummary* e = b.untuned;
     if (b.tuned && (!e || objective.better(b.tuned->at(by).mean, e->at(by).mean))) e = b.tuned;
@@ -232,7 +235,8 @@ std::vector<std::size_t> profiled_rows(const ComparePlan& plan, const CompareRes
   std::vector<std::size_t> rows;
   for (std::size_t i = 0; i < res.rows.size(); ++i) {
     const auto k = res.info[i].kind;
-    if (k == RowKind::learned_mean || k == RowKind::oracle || k == RowKind::imported) rows.push_back(i);
+    if (k == RowKind::learned_mean || k == RowKind::oracle || k == RowKind::reference || k == RowKind::imported)
+      rows.push_back(i);
   }
   const auto& objective = plan.problem->objective();
   const auto& by = objective.figure;

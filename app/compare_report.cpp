@@ -29,6 +29,7 @@ std::string table_cell(const EvalSummary& row, const ReportFigure& column) {
 
 /// The relative improvement of RL over each family's best rows: a markdown table and its JSON.
 std::pair<std::string, nlohmann::json> improvement(const ComparePlan& plan, const CompareResults& res) {
+  if (plan.learners.empty()) return {"", nlohmann::json::object()};  // (no learner: nothing to compare)
   const auto& objective = plan.problem->objective();
   const auto& by = objective.figure;
   const double r_rl = res.rows.front().at(by).mean;
@@ -128,9 +129,11 @@ std::string table_md(const ComparePlan& plan, const RunOutputs& run, const Compa
       md += "\n";
     }
   }
-  md += "\nRelative improvement of RL over the best controller of each family, `(R_rl − R_b)/|R_b|`";
-  if (P.objective().figure != kMeanReward) md += fmt::format(" (R: {})", P.objective().figure);
-  md += ":\n\n" + improvement(plan, res).first;
+  if (!plan.learners.empty()) {
+    md += "\nRelative improvement of RL over the best controller of each family, `(R_rl − R_b)/|R_b|`";
+    if (P.objective().figure != kMeanReward) md += fmt::format(" (R: {})", P.objective().figure);
+    md += ":\n\n" + improvement(plan, res).first;
+  }
   if (run.oracle && plan.plant_level) {
     md += fmt::format(
         "\nEvery row ran on perturbed plants ({}, one per test scenario); `optimal` is the dynamic-programming "
@@ -302,8 +305,8 @@ std::vector<BenchEntry> bench_entries(const ComparePlan& plan, const RunOutputs&
       e = tuning_entry(plan, res);
     } else {
       e.row = "optimal";
-      e.summary = score.optimal;
-      e.reward = score.optimal->at(plan.problem->objective().figure);
+      e.summary = res.find("optimal");  // (the oracle's row, not another reference)
+      e.reward = e.summary->at(plan.problem->objective().figure);
       e.cost.wall_seconds = run.oracle->wall_seconds;
       e.cost.cpu_seconds = run.oracle->cpu_seconds;
       e.total = e.cost;
@@ -405,8 +408,12 @@ std::string tuning_costs_md(const std::vector<TuningCost>& costs) {
 Score score_of(const Problem& p, const CompareResults& res) {
   Score s;
   s.worst = p.reward().worst();
-  for (std::size_t i = 0; i < res.rows.size(); ++i)
-    if (res.info[i].kind == RowKind::oracle) s.optimal = &res.rows[i];
+  for (std::size_t i = 0; i < res.rows.size(); ++i) {  // the best reference row by the mean reward
+    const auto kind = res.info[i].kind;
+    if ((kind == RowKind::oracle || kind == RowKind::reference) &&
+        (!s.optimal || res.rows[i].at(kMeanReward).mean > s.optimal->at(kMeanReward).mean))
+      s.optimal = &res.rows[i];
+  }
   if (s.optimal && p.objective().normalisable()) {
     const double d = s.optimal->at(kMeanReward).mean - s.worst;
     s.defined = std::isfinite(d) && d != 0;

@@ -89,7 +89,7 @@ Job tuning(Context& ctx, const ComparePlan& plan, const TuneEntry& e, long evals
             if (!e.grid.empty()) {
               t.grid = e.grid;
               t.max_evals = static_cast<long>(e.grid.size()) + 1;
-              t.train_scenarios = 20;
+              t.train_scenarios = e.grid_scenarios;
             }
             const long total = t.max_evals;
             t.progress = [progress, total](long evals, long, double) { progress(evals, total); };

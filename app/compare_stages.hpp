@@ -26,6 +26,7 @@
 #include "mdp/config.hpp"
 #include "mdp/controller_spec.hpp"
 #include "mdp/evaluate.hpp"
+#include "mdp/experiment.hpp"
 #include "mdp/optim/learner_tune.hpp"
 #include "mdp/optim/tune.hpp"
 #include "mdp/plugin.hpp"
@@ -45,6 +46,7 @@ enum class RowKind {
   parity,        ///< re-tuned with the learner's tuning CPU budget (NAME@parity)
   oracle,        ///< the dynamic-programming oracle's rollout (`optimal`)
   imported,      ///< read from another run's results.json and scenarios.csv (--include)
+  reference,     ///< a named controller the experiment declares a reference (e.g. a model-predictive one)
 };
 std::string_view to_string(RowKind kind);
 
@@ -70,6 +72,7 @@ struct TuneEntry {
   /// Not empty: a grid search over these points (an mpc controller's horizon and block), on 20
   /// training scenarios; such a tuning takes no part in budget parity.
   std::vector<optim::GridPoint> grid;
+  long grid_scenarios = 20;  ///< the training scenarios a grid search evaluates each point on
 };
 
 /// The search over the problem's `solver.tune` space before `rl@tuned` trains (`mdp tune --solver`
@@ -113,15 +116,17 @@ struct BenchItem {
 std::string_view to_string(BenchItem::Kind kind);
 
 struct ComparePlan {
-  CompareOptions options;
+  CompareOptions options;         ///< the flags, with the declared experiment's values where a flag is not given
+  ExperimentSpec experiment;      ///< the problem's `experiment:` (or the default)
   std::vector<std::string> sets;  ///< --set, with --quick's defaults
   std::shared_ptr<const Problem> problem;
   int threads = 1;
   long tune_evals = 0;
-  std::vector<LearnerEntry> learners;           ///< [0] is `rl`
-  std::vector<std::string> controllers;         ///< the problem's named controllers, in file order
-  std::vector<TuneEntry> tunings;               ///< those with parameters, when tuning
-  std::optional<LearnerTuning> learner_tuning;  ///< when tuning and the solver declares solver.tune
+  std::vector<LearnerEntry> learners;              ///< [0] is `rl`
+  std::vector<std::string> controllers;            ///< the problem's named controllers, in file order
+  std::vector<std::string> reference_controllers;  ///< named controllers as reference rows
+  std::vector<TuneEntry> tunings;                  ///< those with parameters, when tuning
+  std::optional<LearnerTuning> learner_tuning;     ///< when tuning and the solver declares solver.tune
   int parity = 0;                    ///< re-tune this many best tuned controllers at the learner tuning's budget
   std::optional<OracleSpec> oracle;  ///< the oracle's solver, when it runs
   std::string no_oracle;             ///< why there is no oracle row (empty: there is, or --no-optimal)
@@ -131,6 +136,16 @@ struct ComparePlan {
   std::optional<double> plant_level;             ///< set on a copy that reports one perturbed level
   std::vector<BenchItem> bench;
 };
+
+/// The declared experiment into the plan: each flag not given takes its value (plan.options).
+void apply_experiment(ComparePlan& plan);
+/// The references' solver section (plan.oracle) from the experiment, checked against the problem.
+void plan_references(ComparePlan& plan);
+/// Each study's key is read by the problem's solver (loaded with it set), or an error at the key.
+void check_studies(Context& ctx, const ComparePlan& plan);
+/// The problem with `sets`, every override checked against the keys it read.
+std::shared_ptr<const Problem> load_checked(Context& ctx, const std::string& file,
+                                            const std::vector<std::string>& sets);
 
 /// Loads the problem (and one per benchmarked learner), checks every option and override, and
 /// writes OUT/resolved.yaml. Throws mdp::Error before anything runs.
@@ -188,7 +203,7 @@ RunOutputs run_plan(Context& ctx, const ComparePlan& plan);
 
 struct RowInfo {
   RowKind kind = RowKind::controller;
-  std::string family;       ///< controllers: Problem::controller_family (bang-bang-air -> bang-bang)
+  std::string family;       ///< controllers: Problem::controller_family (LAW-SENSOR -> LAW)
   std::string source;       ///< imported: the results file it came from
   double eval_seconds = 0;  ///< wall time of its evaluation (controllers with their own costs, e.g. MPC)
   /// Model-predictive rows: the controller's own compute time per decision (CPU-thread seconds
@@ -252,8 +267,8 @@ void write_plots(const ComparePlan& plan, const RunOutputs& run, const CompareRe
 /// (mismatch.md, mismatch.json, plots/mismatch): results[0] is the nominal model's.
 void write_mismatch(const ComparePlan& plan, const RunOutputs& run, const std::vector<CompareResults>& results,
                     const CompareStatistics& nominal_statistics);
-/// The learning-rate study (alpha.json, plots/alpha) and, with --front, the front (plots/front).
-void run_alpha_study(Context& ctx, const ComparePlan& plan);
+/// The declared studies (NAME.json, plots/NAME) and, with --front, the front (plots/front).
+void run_studies(Context& ctx, const ComparePlan& plan);
 void run_front(Context& ctx, const ComparePlan& plan, const CompareResults& results);
 
 /// The oracle's row, and whether the normalised score (R − R_worst)/(R_optimal − R_worst) of the

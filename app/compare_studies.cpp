@@ -1,6 +1,6 @@
 // Stage 4 of `mdp compare`, its studies: sweeps that train more learners beside the main run.
-// The learning-rate study (alpha.json, plots/alpha) and the front the report spec declares
-// (--front: learners along one configuration key, two figures against each other).
+// The experiment's studies (one key swept at short trainings: NAME.json, plots/NAME) and the front
+// (--front or experiment.front: learners along one configuration key, two figures against each other).
 #include <cmath>
 #include <map>
 
@@ -15,21 +15,23 @@
 
 namespace mdp::app {
 
-// Mean test figure (the objective's) over episodes [E/2, E] of short runs, against α.
-void run_alpha_study(Context& ctx, const ComparePlan& plan) {
+namespace {
+
+// Mean test figure (the objective's) over episodes [E/2, E] of short runs, against the study's values.
+void run_study(Context& ctx, const ComparePlan& plan, const ExperimentStudy& study) {
   const auto& o = plan.options;
   const auto& by = plan.problem->objective().figure;
-  const long E = o.quick ? 400 : 2000, every = 100;
+  const long E = o.quick ? study.quick_episodes : study.episodes, every = 100;
   SweepSpec s;
   s.problem_file = o.problem_file;
   s.sets = o.sets;
   put_set(s.sets, fmt::format("solver.episodes={}", E));
-  s.grid.push_back(parse_grid("solver.alpha=0.001,0.002,0.005,0.01,0.02,0.05,0.1"));
+  s.grid.push_back(parse_grid(fmt::format("{}={}", study.key, fmt::join(study.values, ","))));
   s.seeds = o.quick ? 2 : o.seeds;
   s.eval_every = every;
   s.threads = plan.threads;
-  s.out = o.out / "alpha";
-  std::map<std::string, std::vector<double>> per_alpha;
+  s.out = o.out / study.name;
+  std::map<std::string, std::vector<double>> per_value;
   for (const auto& r : run_sweep(ctx, s)) {
     if (r.diverged) continue;
     const auto c = runs::read_training_log(r.dir).curve;  // (what the core wrote from the solver's log)
@@ -38,37 +40,47 @@ void run_alpha_study(Context& ctx, const ComparePlan& plan) {
     std::vector<double> v;
     for (std::size_t i = 0; i < c.size(); ++i)
       if (c.episode(i) >= E / 2 && c.episode(i) <= E) v.push_back(c.value(i, static_cast<std::size_t>(col)));
-    per_alpha[r.settings.at("solver.alpha")].push_back(aggregate(v).mean);
+    per_value[r.settings.at(study.key)].push_back(aggregate(v).mean);
   }
-  std::string dat = "# alpha mean ci95\n";
+  std::string dat = fmt::format("# {} mean ci95\n", study.name);
   nlohmann::json aj = nlohmann::json::array();
   for (const auto& a : s.grid.front().values) {
-    if (per_alpha[a].empty()) {  // every seed diverged at this rate
-      aj.push_back({{"alpha", std::stod(a)}, {"diverged", true}});
+    if (per_value[a].empty()) {  // every seed diverged at this value
+      aj.push_back({{study.name, std::stod(a)}, {"diverged", true}});
       continue;
     }
-    const auto g = aggregate(per_alpha[a]);
+    const auto g = aggregate(per_value[a]);
     dat += fmt::format("{} {} {}\n", a, g.mean, g.ci95);
-    aj.push_back({{"alpha", std::stod(a)}, {by, g.mean}, {"ci95", g.ci95}, {"seeds", per_alpha[a].size()}});
+    aj.push_back({{study.name, std::stod(a)}, {by, g.mean}, {"ci95", g.ci95}, {"seeds", per_value[a].size()}});
   }
   const auto plots = o.out / "plots";
   std::filesystem::create_directories(plots);
-  write_atomic(plots / "alpha.dat", dat);
-  write_json((o.out / "alpha.json").string(), aj);
-  std::string ylabel = by == "mean_reward" ? "mean reward per step" : by;
+  write_atomic(plots / (study.name + ".dat"), dat);
+  write_json((o.out / (study.name + ".json")).string(), aj);
+  std::string ylabel = by == kMeanReward ? "mean reward per step" : by;
   for (const auto& f : plan.problem->report().learning_curve)
     if (f.figure == by) ylabel = f.label;
-  render_plot(
-      plots, "alpha",
-      fmt::format("set title 'Learning-rate sensitivity: mean test {} over episodes {}–{} ({} seeds, 95 % CI)'\n"
-                  "set logscale x\nset offsets graph 0.05, graph 0.05, 0, 0\nset xlabel 'learning rate α'\n"
-                  "set ylabel {}\nset key off\n"
-                  "plot 'alpha.dat' using 1:2:3 with yerrorlines lw 2 pt 7 lc rgb '#08519c'\n",
-                  by == "mean_reward" ? "reward" : by, E / 2, E, s.seeds, gp_quote(ylabel)));
+  render_plot(plots, study.name,
+              fmt::format("set title {}\n{}set offsets graph 0.05, graph 0.05, 0, 0\nset xlabel {}\n"
+                          "set ylabel {}\nset key off\n"
+                          "plot '{}.dat' using 1:2:3 with yerrorlines lw 2 pt 7 lc rgb '#08519c'\n",
+                          gp_quote(fmt::format("{}: mean test {} over episodes {}–{} ({} seeds, 95 % CI)", study.title,
+                                               by == kMeanReward ? "reward" : by, E / 2, E, s.seeds)),
+                          study.log_x ? "set logscale x\n" : "", gp_quote(study.label), gp_quote(ylabel), study.name));
+}
+
+}  // namespace
+
+void run_studies(Context& ctx, const ComparePlan& plan) {
+  for (const auto& s : plan.experiment.studies) run_study(ctx, plan, s);
 }
 
 void run_front(Context& ctx, const ComparePlan& plan, const CompareResults& results) {
-  const auto& f = *plan.problem->report().front;
+  auto f = *plan.problem->report().front;
+  if (const auto& declared = plan.experiment.front) {  // the experiment's key and values
+    f.key = declared->key;
+    f.values = declared->values;
+  }
   SweepSpec s;
   s.problem_file = plan.options.problem_file;
   s.sets = plan.sets;

@@ -10,6 +10,7 @@
 
 #include "mdp/error.hpp"
 #include "mdp/io.hpp"
+#include "mdp/objective.hpp"
 #include "report_html.hpp"
 
 namespace mdp::app {
@@ -44,7 +45,7 @@ std::map<std::string, int> kind_groups(const json& rows) {
 
 std::string results_table(const json& res) {
   const auto& rows = res["controllers"];
-  const auto rank_by = res.value("rank_by", std::string("mean_reward"));
+  const auto rank_by = res.value("rank_by", std::string(kMeanReward));
   const bool score = !rows.empty() && rows[0].contains("normalised_score");
   std::string out = fmt::format(
       "<p>Mean <span class=\"ci\">± 95 % confidence half-width</span> over the {} test scenarios (learners: the "

@@ -9,6 +9,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "mdp/io.hpp"
+#include "mdp/objective.hpp"
 #include "numeric_csv.hpp"
 #include "report_html.hpp"
 
@@ -92,7 +93,7 @@ std::string options(const std::vector<std::string>& labels, std::size_t selected
 std::string per_scenario_section(const std::filesystem::path& dir, const json& res, json& data) {
   std::string out = "<h2 id=\"per-scenario\">Per scenario</h2>\n";
   const auto& rows = res["controllers"];
-  const auto rank_by = res.value("rank_by", std::string("mean_reward"));
+  const auto rank_by = res.value("rank_by", std::string(kMeanReward));
   if (!std::filesystem::exists(dir / "scenarios.csv")) return out + "<p class=\"note\">No scenarios.csv.</p>\n";
   std::vector<std::string> figures;
   data["rows"] = json::array();

@@ -9,6 +9,7 @@
 
 #include "mdp/error.hpp"
 #include "mdp/io.hpp"
+#include "mdp/objective.hpp"
 #include "report_html.hpp"
 
 namespace mdp::app {
@@ -136,8 +137,8 @@ std::string sweep_page(const std::filesystem::path& dir) {
   if (!sweep.is_object() || !sweep.contains("grid") || !sweep.contains("points"))
     throw Error(fmt::format("{}: no grid or points: not a sweep's", (dir / "sweep.json").string()));
   const auto figures = figure_names(sweep["points"]);
-  const auto main_figure = std::find(figures.begin(), figures.end(), "mean_reward") != figures.end()
-                               ? std::string("mean_reward")
+  const auto main_figure = std::find(figures.begin(), figures.end(), kMeanReward) != figures.end()
+                               ? std::string(kMeanReward)
                            : figures.empty() ? std::string()
                                              : figures.front();
   html::Page page;

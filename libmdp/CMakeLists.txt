@@ -1,7 +1,7 @@
 add_library(mdp_core SHARED
   src/config.cpp src/space.cpp src/registry.cpp src/core_plugins.cpp src/problem.cpp src/evaluate.cpp
   src/controller_spec.cpp src/io.cpp src/parallel.cpp src/progress.cpp src/stop.cpp src/report_spec.cpp
-  src/objective.cpp src/stats.cpp src/search_space.cpp src/plant_variation.cpp src/reward_bounds.cpp
+  src/objective.cpp src/experiment.cpp src/stats.cpp src/search_space.cpp src/plant_variation.cpp src/reward_bounds.cpp
   src/planning_step.cpp src/signals.cpp src/fit_spec.cpp src/run_log.cpp src/observation.cpp src/fitted_plants.cpp
   src/training_log.cpp)
 add_library(libmdp::core ALIAS mdp_core)

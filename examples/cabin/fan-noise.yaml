@@ -85,6 +85,19 @@ metrics:
 # The one figure tuning, the learner's search, rankings and statistics optimise (docs/configuration.md).
 objective: {figure: mean_reward, direction: max}
 
+# What `mdp compare` runs (docs/experiment.md): the paper cabin's experiment (every controller
+# tuned, the learner with 3 seeds, the dynamic-programming reference, the learning-rate study).
+experiment:
+  references:
+    - type: dynamic-programming
+      hold: 10
+      grid: {T_c: 51, T_m: 51}
+      quick_grid: {T_c: 26, T_m: 26}
+      constant: [T_amb]
+  studies:
+    - {name: alpha, key: solver.alpha, values: [0.001, 0.002, 0.005, 0.01, 0.02, 0.05, 0.1], episodes: 2000,
+       quick_episodes: 400, label: learning rate α, title: Learning-rate sensitivity, log_x: true}
+
 # What `mdp compare` reports for this problem (docs: REPRODUCTION.md, "What compare writes"): the
 # paper's table columns, the learning-curve panels, the cool-down and warm-up trajectories of the
 # equivalent temperature with the comfort band shaded, and the energy-comfort front (--front).

@@ -170,6 +170,41 @@ solver:
 # The one figure tuning, the learner's search, rankings and statistics optimise (docs/configuration.md).
 objective: {figure: mean_reward, direction: max}
 
+# What `mdp compare` runs for this problem (docs/experiment.md); flags override (--seeds, --no-tune, ...) and
+# --quick runs the quick_ budgets.
+experiment:
+  controllers:
+    # rows: every named controller that is not model-predictive (mpc joins with --mpc)
+    tune: all                   # NAME@tuned for every row with parameters
+    evaluations: 120            # NLopt evaluations per tuning
+    quick_evaluations: 12
+    grids:                      # mpc@tuned: a grid over (horizon, block), one or two decisions per look-ahead
+      mpc:
+        points: [{horizon: 20, block: 10}, {horizon: 30, block: 15}, {horizon: 40, block: 20},
+                 {horizon: 60, block: 30}, {horizon: 30, block: 30}]
+        quick_points: [{horizon: 20, block: 20}, {horizon: 30, block: 30}, {horizon: 40, block: 40}]
+        train_scenarios: 20
+  learners:
+    seeds: 3
+    tuning: {rungs: 4, first_rung: 27, quick_rungs: 3, quick_first_rung: 9}   # rl@tuned (solver.tune)
+  parity: {rows: 3, budget: steps}
+  references:
+    - type: dynamic-programming  # the `optimal` row
+      hold: 10
+      grid: {T_c: 51, T_m: 51}
+      quick_grid: {T_c: 26, T_m: 26}
+      constant: [T_amb]          # held constant over an episode
+      limit: {point_actions: 2.0e6, quick_point_actions: 2.0e5}
+  studies:
+    - name: alpha
+      key: solver.alpha
+      values: [0.001, 0.002, 0.005, 0.01, 0.02, 0.05, 0.1]
+      episodes: 2000
+      quick_episodes: 400
+      label: learning rate α
+      title: Learning-rate sensitivity
+      log_x: true
+
 # What `mdp compare` reports for this problem (docs: REPRODUCTION.md, "What compare writes"): the
 # paper's table columns, the learning-curve panels, the cool-down and warm-up trajectories of the
 # equivalent temperature with the comfort band shaded, and the energy-comfort front (--front).

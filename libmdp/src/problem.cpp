@@ -248,6 +248,8 @@ std::shared_ptr<const Problem> Problem::build(ConfigNode root, Registry& registr
     p->fit_ = read_fit_spec(root.child("fit"), p->state_, p->sensor_names_);
     p->check_fit_keys();
   }
+  // `experiment:` is mdp compare's (mdp/experiment.hpp, read from the file by read_experiment).
+  if (root.has("experiment")) (void)root.child("experiment");
   root.finish();
   p->root_ = root;
   p->solver_type_requested_ = solver_type;

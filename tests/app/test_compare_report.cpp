@@ -19,11 +19,13 @@ using nlohmann::json;
 
 std::filesystem::path mountain_car() { return source_dir() / "examples/mountaincar/mountaincar.yaml"; }
 
+/// Every stage mountaincar.yaml's experiment declares (its learning-rate study included; only the
+/// sanitizer builds leave the study out).
 std::string mc_args(const std::filesystem::path& out) {
   return fmt::format(
-      "compare {} --out {} --quick --seeds 1 --threads 2 --no-alpha --set solver.episodes={} "
+      "compare {} --out {} --quick --seeds 1 --threads 2{} --set solver.episodes={} "
       "--set scenarios.test.count=5",
-      quote(mountain_car()), quote(out), sanitized() ? 20 : 100);
+      quote(mountain_car()), quote(out), sanitized() ? " --no-alpha" : "", sanitized() ? 20 : 100);
 }
 
 std::map<std::string, json> rows_of(const json& j) {
@@ -53,6 +55,13 @@ TEST(CompareReport, MountainCarReportsItsOwnFigures) {
   auto rows = rows_of(j);
   for (const char* n : {"rl", "rl-seed1", "coast", "full-throttle"}) EXPECT_TRUE(rows.count(n)) << n;
   EXPECT_EQ(rows["coast"]["kind"], "controller");
+  // Its declared study runs at its own scale (alpha per tiling, 0.1 ... 1.0).
+  if (!sanitized()) {
+    const auto alpha = json::parse(slurp(out / "alpha.json"));
+    ASSERT_EQ(alpha.size(), 6u);
+    EXPECT_EQ(alpha.front()["alpha"], 0.1);
+    EXPECT_EQ(alpha.back()["alpha"], 1.0);
+  }
   // Its objective is the return (a mean reward of -1 a step could never move a tuning): the
   // energy-pumping law's tuned gain shortens the climb on the test starts too.
   EXPECT_EQ(j["objective"]["figure"], "return");

@@ -1,9 +1,13 @@
 // The front ends' layering (issue 25): app/ reaches plugins through the registry and the core's
 // interfaces, not their headers; the Python package compiles nothing from app/ (both link the
 // runs library for what they share).
+#include <algorithm>
+#include <cctype>
 #include <filesystem>
 #include <regex>
 #include <set>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -35,6 +39,33 @@ TEST(Layering, AppIncludesNoPluginHeader) {
     }
   }
   EXPECT_GT(files, 40u);
+  EXPECT_EQ(found, std::set<std::string>{});
+}
+
+TEST(Layering, AppAndOptimNameNoProblemFigureOrFamily) {
+  // The program and the optimiser know no problem, figure, controller family or learner by name,
+  // not even in comments: those come from the problem file (its objective, report and experiment)
+  // or from the core's defaults in libmdp/ (e.g. kMeanReward, the default reference's type).
+  // (Still named in app/, not yet listed: the solver benchmark's `nlopt-tune` and
+  // `dynamic-programming` entries, the MPC grid's horizon/block defaults, cmd_bench's sarsa-learn.)
+  const std::vector<std::string> names = {
+      "mean_reward",  "comfort_fraction", "mean_hvac_power_kw", "bang-bang",    "fuzzy",
+      "proportional", "commercial",       "mountain",           "cabin",        "energy-pumping",
+      "q-lambda",     "expected-sarsa",   "true-online",        "solver.alpha", "tiles3",
+      "two-zone"};
+  std::set<std::string> found;
+  std::size_t files = 0;
+  for (const char* dir : {"app", "optim"})
+    for (const auto& e : std::filesystem::recursive_directory_iterator(source_dir() / dir)) {
+      if (!e.is_regular_file()) continue;
+      ++files;
+      auto text = slurp(e.path());
+      std::transform(text.begin(), text.end(), text.begin(), [](unsigned char c) { return std::tolower(c); });
+      for (const auto& n : names)
+        if (text.find(n) != std::string::npos)
+          found.insert(std::filesystem::relative(e.path(), source_dir()).string() + ": " + n);
+    }
+  EXPECT_GT(files, 50u);
   EXPECT_EQ(found, std::set<std::string>{});
 }
 
