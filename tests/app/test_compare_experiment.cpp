@@ -152,6 +152,35 @@ TEST(CompareExperiment, AProblemWithoutExperimentOrSolverComparesItsControllers)
   EXPECT_TRUE(std::filesystem::exists(out / "report.html"));
 }
 
+TEST(CompareExperiment, DeclaredRowsAndAReferenceControllerAreTheRows) {
+  if (sanitized()) GTEST_SKIP() << "an end-to-end compare: Release only";
+  TempDir tmp("exp-reference");
+  auto text = replaced(slurp(mountain_car()), "controllers: {tune: [pump],",
+                       "controllers: {rows: [coast, pump], tune: [pump],");
+  text = replaced(text, "  references:\n", "  references:\n    - {controller: full-throttle}\n");
+  const auto f = tmp / "reference.yaml";
+  std::ofstream(f) << text;
+  const auto out = tmp / "out";
+  const auto r =
+      run_mdp(fmt::format("compare {} --out {} --quick --seeds 1 --threads 2 --no-alpha "
+                          "--set solver.episodes=50 --set scenarios.test.count=5",
+                          quote(f), quote(out)));
+  ASSERT_EQ(r.status, 0) << r.output;
+  std::map<std::string, std::string> kinds;
+  const auto j = json::parse(slurp(out / "results.json"));  // (named: iterating a temporary's member dangles)
+  for (const auto& c : j["controllers"]) kinds[c["name"].get<std::string>()] = c["kind"].get<std::string>();
+  const std::map<std::string, std::string> expected{
+      {"rl", "learned_mean"},  {"rl-seed1", "learned"}, {"optimal", "oracle"},  {"full-throttle", "reference"},
+      {"coast", "controller"}, {"pump", "controller"},  {"pump@tuned", "tuned"}};
+  EXPECT_EQ(kinds, expected) << r.output;
+  // A reference is not also a row.
+  const auto both = tmp / "both.yaml";
+  std::ofstream(both) << replaced(text, "rows: [coast, pump]", "rows: [coast, pump, full-throttle]");
+  const auto b = run_mdp(fmt::format("compare {} --out {} --quick", quote(both), quote(tmp / "both")));
+  EXPECT_NE(b.status, 0) << b.output;
+  EXPECT_NE(b.output.find("'full-throttle' is a row already"), std::string::npos) << b.output;
+}
+
 TEST(CompareExperiment, MountainCarRunsItsDeclaredStudyAtItsOwnScale) {
   if (sanitized()) GTEST_SKIP() << "an end-to-end compare: Release only";
   TempDir tmp("exp-mc");
