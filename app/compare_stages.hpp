@@ -7,11 +7,12 @@
 // The problem's KPIs, plots and start states come from its report spec and the figure it is optimised
 // and ranked by from its objective (Problem::objective). Plugins are reached through the registry and
 // the core's interfaces only: the trainings' curves, timings and policies are what their solvers
-// return (TrainedRun), the oracle is a solver section built by type (OracleSpec). Not yet every name
-// comes from the problem: compare_plan.cpp names the reference's solver type and builds its grid and
-// hold itself, and the randomised learner's solver key; compare_studies.cpp sweeps a solver key over
-// fixed values; a few help texts and comments name one problem's keys (issue 24's declared experiment
-// moves them into the problem file).
+// return (TrainedRun), the oracle is a solver section built by type (OracleSpec). What runs is the
+// problem's declared experiment (mdp/experiment.hpp: rows, tunings, references, studies; the default
+// one, its reference type included, from libmdp/). Not yet every name comes from the problem: the
+// solver benchmark's `--solvers` entries for the tuner and the reference solver, the model-predictive
+// rows' default grid and quick block (compare_plan.cpp), the randomised learner's solver key, and the
+// studies' `solver.episodes` (a solver reading another budget key keeps its own).
 #include <filesystem>
 #include <map>
 #include <memory>
