@@ -11,8 +11,9 @@
 // problem's declared experiment (mdp/experiment.hpp: rows, tunings, references, studies; the default
 // one, its reference type included, from libmdp/). Not yet every name comes from the problem: the
 // solver benchmark's `--solvers` entries for the tuner and the reference solver, the model-predictive
-// rows' default grid and quick block (compare_plan.cpp), the randomised learner's solver key, and the
-// studies' `solver.episodes` (a solver reading another budget key keeps its own).
+// rows' default grid and quick block (compare_plan.cpp), the randomised learner's solver key, the
+// studies' `solver.episodes` (a solver reading another budget key keeps its own), the default
+// reference's grid and hold (compare_experiment.cpp) and --front's help text.
 #include <filesystem>
 #include <map>
 #include <memory>

@@ -167,6 +167,30 @@ solver:
 # The figure tuning, the learner's search, the rankings and the statistics optimise.
 objective: {figure: mean_reward, direction: max}
 
+# The experiment `mdp compare` runs (docs/experiment.md): every named controller a row and tuned, the
+# learner's 3 seeds and its search, the 3 best tuned rows re-tuned with the search's budget in
+# environment steps, the DP reference on the two temperatures that move (outdoors is constant over a
+# morning: each scenario's slice solved exactly), and a learning-rate study around the file's alpha.
+experiment:
+  controllers: {tune: all, evaluations: 120, quick_evaluations: 12}
+  learners: {seeds: 3}
+  parity: {rows: 3, budget: steps}
+  references:
+    - type: dynamic-programming   # the `optimal` row
+      hold: 10                    # steps per decision of the DP policy
+      grid: {T_a: 51, T_s: 51}
+      quick_grid: {T_a: 26, T_s: 26}
+      constant: [T_out]
+  studies:
+    - name: alpha
+      key: solver.alpha
+      values: [0.002, 0.005, 0.01, 0.02, 0.05]
+      episodes: 2000
+      quick_episodes: 400
+      label: learning rate α
+      title: Learning-rate sensitivity
+      log_x: true
+
 # What compare reports: the table's columns, the learning-curve panels, two mornings' trajectories.
 report:
   table:

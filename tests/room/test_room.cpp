@@ -2,7 +2,7 @@
 // as the page runs it, checked against what the run's rows must satisfy whatever the numbers: every
 // kind of row is there, each tuning is no worse than its defaults on the scenarios it tuned on
 // (re-measured here with `mdp evaluate`), the dynamic-programming reference is the best row, and
-// the learner beats every untuned controller.
+// the learner beats every untuned controller; the declared study runs one point per value.
 #include <gtest/gtest.h>
 
 #include <map>
@@ -81,9 +81,13 @@ TEST(RoomFanCoil, QuickCompareRunsEveryStageAndItsRowsAreConsistent) {
   }
   EXPECT_TRUE(j.contains("optimal_grid_estimate"));
 
-  // And the report the page shows: the table, the learning curve, both declared mornings.
-  for (const char* f : {"table.md", "report.html", "plots/learning_curve.gp", "plots/winter.gp", "plots/summer.gp"})
+  // And the report the page shows: the table, the learning curve, both declared mornings and the
+  // declared study, one point per value.
+  for (const char* f :
+       {"table.md", "report.html", "plots/learning_curve.gp", "plots/winter.gp", "plots/summer.gp", "plots/alpha.gp"})
     EXPECT_TRUE(fs::exists(out / f)) << f;
+  const auto alpha = json::parse(slurp(out / "alpha.json"));
+  EXPECT_EQ(alpha.size(), 5u) << alpha.dump();
 }
 
 }  // namespace
