@@ -55,24 +55,6 @@ solver:
 # tuning optimises and rows are ranked by is the return (minus the steps to the goal).
 objective: {figure: return, direction: max}
 
-# What `mdp compare` runs (docs/experiment.md): the three controllers, the pump's gain tuned, the
-# learner with 3 seeds, the dynamic-programming reference on both state variables, and the
-# learning-rate study at this solver's scale (alpha is per tiling here: S&B's 0.5 sits mid-range).
-experiment:
-  controllers: {tune: [pump], evaluations: 120, quick_evaluations: 12}
-  learners: {seeds: 3}
-  references:
-    - {type: dynamic-programming, hold: 10, grid: {position: 51, velocity: 51}, quick_grid: {position: 26, velocity: 26}}
-  studies:
-    - name: alpha
-      key: solver.alpha
-      values: [0.1, 0.2, 0.3, 0.5, 0.7, 1.0]
-      episodes: 200
-      quick_episodes: 100
-      label: learning rate α (per tiling)
-      title: Learning-rate sensitivity
-      log_x: true
-
 # What `mdp compare` reports.
 report:
   table:
@@ -90,3 +72,21 @@ report:
       label: position
       time: steps
       steps: 400              # the learned and optimal policies reach the goal in about 100
+
+# What `mdp compare` runs (docs/experiment.md): the three controllers, the pump's gain tuned, the
+# learner with 3 seeds, the dynamic-programming reference on both state variables, and the
+# learning-rate study at this solver's scale (alpha is per tiling here: S&B's 0.5 sits mid-range).
+experiment:
+  controllers: {tune: [pump], evaluations: 120, quick_evaluations: 12}
+  learners: {seeds: 3}
+  references:
+    - {type: dynamic-programming, hold: 10, grid: {position: 51, velocity: 51}, quick_grid: {position: 26, velocity: 26}}
+  studies:
+    - name: alpha
+      key: solver.alpha
+      values: [0.1, 0.2, 0.3, 0.5, 0.7, 1.0]
+      episodes: 200
+      quick_episodes: 100
+      label: learning rate α (per tiling)
+      title: Learning-rate sensitivity
+      log_x: true

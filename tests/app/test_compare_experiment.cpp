@@ -117,11 +117,11 @@ TEST(CompareExperiment, AnUnknownKeyInTheSectionIsAnErrorWithItsPosition) {
 std::string controllers_only() {
   auto text = slurp(mountain_car());
   const auto cut = [&](const std::string& from, const std::string& to) {
-    const auto a = text.find(from), b = text.find(to, a);
+    const auto a = text.find(from), b = to.empty() ? text.size() : text.find(to, a);
     EXPECT_TRUE(a != std::string::npos && b != std::string::npos) << from;
     text.erase(a, b - a);
   };
-  cut("\nexperiment:", "\n# What `mdp compare` reports.");
+  cut("\nexperiment:", "");  // (the file's last section)
   cut("\nsolver:", "\n# Every step costs");
   return text;
 }
