@@ -1,4 +1,6 @@
-// `mdp compare`: the four stages (compare_stages.hpp) in order, then the summary on stdout.
+// `mdp compare`: the four stages (compare_stages.hpp) in order, then the summary on stdout. Under
+// mpirun every rank plans (the plan is deterministic) and shares the run stage's jobs and the
+// studies' trainings; rank 0 alone evaluates and writes the outputs.
 #include "compare.hpp"
 
 #include <chrono>
@@ -7,6 +9,7 @@
 
 #include "compare_stages.hpp"
 #include "mdp/io.hpp"
+#include "mpi_runner.hpp"
 #include "report_inputs.hpp"
 
 namespace mdp::app {
@@ -14,9 +17,18 @@ namespace mdp::app {
 void run_compare(Context& ctx, const CompareOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
   const auto plan = make_plan(ctx, options);
-  fmt::print(stderr, "compare: {} ({} test scenarios), {} RL seeds, {} controllers, {} threads\n", plan.problem->name(),
-             plan.problem->test_scenarios().size(), plan.options.seeds, plan.controllers.size(), plan.threads);
+  const bool lead = mpi::rank() == 0;
+  if (lead)
+    fmt::print(stderr, "compare: {} ({} test scenarios), {} RL seeds, {} controllers, {} threads\n",
+               plan.problem->name(), plan.problem->test_scenarios().size(), plan.options.seeds, plan.controllers.size(),
+               plan.threads);
   const auto run = run_plan(ctx, plan);
+  if (!lead) {  // the studies' sweeps train over every rank; their files are rank 0's
+    run_studies(ctx, plan);
+    if (plan.options.front) run_front(ctx, plan, {});
+    mpi::wait_for_all();
+    return;
+  }
   const auto results = evaluate_plan(plan, run);
   const auto& nominal = results.front();
   const auto st = compute_statistics(plan, nominal);
@@ -34,6 +46,7 @@ void run_compare(Context& ctx, const CompareOptions& options) {
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   fmt::print("\nwrote {}: report.html, results.json, scenarios.csv, table.md, {}resolved.yaml, plots/ ({:.0f} s)\n",
              options.out.string(), solvers_md ? "solvers.md, " : "", seconds);
+  mpi::wait_for_all();
 }
 
 }  // namespace mdp::app

@@ -1,5 +1,6 @@
 // Stage 2 of `mdp compare`: every training and tuning in one parallel pool (a job whose output is
-// on disk is skipped, so rerunning the command resumes), then the oracle's solve.
+// on disk is skipped, so rerunning the command resumes), then the oracle's solve. Under mpirun the
+// pool's jobs are shared over the ranks first (docs/mpi.md).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -22,6 +23,7 @@
 #include "mdp/progress.hpp"
 #include "mdp/registry.hpp"
 #include "mdp/runs/train.hpp"
+#include "mpi_runner.hpp"
 
 namespace mdp::app {
 namespace {
@@ -38,20 +40,36 @@ struct Job {
 
 [[noreturn]] void interrupted() { throw Error("interrupted: rerun the same command to resume"); }
 
+/// Under mpirun a job that does its work (one not found done on disk) says so with its rank: the
+/// MPI test counts these lines to check that no job ran twice.
+void say_running(const std::string& label) {
+  if (mpi::distributed()) fmt::print(stderr, "compare: rank {} runs {}\n", mpi::rank(), label);
+}
+
+/// rl@tuned's problem where the learner tuning ran on another rank: read from its file.
+std::shared_ptr<const Problem> tuned_problem(Context& ctx, const ComparePlan& plan) {
+  static std::mutex mu;  // (loading may load plugin libraries into the shared registry)
+  std::lock_guard lock(mu);
+  return load_tuned_learner(ctx, plan);
+}
+
 /// Seed k's training of `l` (on `problem`) into its folder (skipped when done); what it cost goes
 /// to DIR/train_cost.json (this thread's CPU time: the training and its evaluations run on it).
-/// `problem` is read when the job runs (rl@tuned's is loaded by the learner tuning job it waits for).
+/// `problem` is read when the job runs (rl@tuned's is loaded by the learner tuning job it waits for;
+/// under mpirun that job may have run on another rank, and then its file is read here).
 /// What it gives goes to `out` (the job's own slot of RunOutputs::trainings). A finished training
 /// is read back when its solver wrote its policy file; one whose policy lived only in memory (a
 /// solver that writes no files) trains again, to the same result.
 Job training(Context& ctx, const ComparePlan& plan, const LearnerEntry& l,
              const std::shared_ptr<const Problem>& problem, int k, TrainedRun& out) {
   const auto dir = l.dirs[static_cast<std::size_t>(k)];
-  return {fmt::format("{}-seed{}", l.name, k + 1), [&ctx, &plan, &problem, dir, k, &out](ProgressFn progress) {
+  const auto label = fmt::format("{}-seed{}", l.name, k + 1);
+  return {label, [&ctx, &plan, &problem, dir, k, &out, label](ProgressFn progress) {
             if (std::filesystem::exists(dir / "done") && std::filesystem::exists(dir / "policy.bin")) {
               out.log = runs::read_training_log(dir);
               return;
             }
+            say_running(label);
             runs::TrainOptions t;
             t.seed = static_cast<std::uint64_t>(k + 1);
             t.resume = true;
@@ -61,7 +79,8 @@ Job training(Context& ctx, const ComparePlan& plan, const LearnerEntry& l,
             t.stop = StopCondition(&ctx.stop);
             t.progress = [progress](long d, long n, const std::string&) { progress(d, n); };
             const double cpu0 = thread_cpu_seconds();
-            auto r = runs::train_to_dir(*problem, dir, t);
+            const auto p = problem ? problem : tuned_problem(ctx, plan);
+            auto r = runs::train_to_dir(*p, dir, t);
             if (is_interrupted(r.status)) interrupted();
             out.log = std::move(r.log);
             out.policy = std::move(r.policy);
@@ -78,8 +97,9 @@ Job training(Context& ctx, const ComparePlan& plan, const LearnerEntry& l,
 /// The tuning of one named controller on the training scenarios with `evals` evaluations (skipped
 /// when its file exists).
 Job tuning(Context& ctx, const ComparePlan& plan, const TuneEntry& e, long evals, const std::string& label) {
-  return {label, [&ctx, &plan, e, evals](ProgressFn progress) {
+  return {label, [&ctx, &plan, e, evals, label](ProgressFn progress) {
             if (std::filesystem::exists(e.file)) return;
+            say_running(label);
             optim::TuneOptions t;
             t.max_evals = evals;
             t.seed = 1;
@@ -140,7 +160,10 @@ void check_disjoint_seeds(const ComparePlan& plan) {
 /// search done), then the problem with its settings into `tuned`, for the rl@tuned trainings.
 Job learner_tuning(Context& ctx, const ComparePlan& plan, std::shared_ptr<const Problem>& tuned) {
   return {"rl@tune", [&ctx, &plan, &tuned](ProgressFn progress) {
-            if (!std::filesystem::exists(plan.learner_tuning->file)) search_learner(ctx, plan, progress);
+            if (!std::filesystem::exists(plan.learner_tuning->file)) {
+              say_running("rl@tune");
+              search_learner(ctx, plan, progress);
+            }
             tuned = load_tuned_learner(ctx, plan);
             check_disjoint_seeds(plan);
           }};
@@ -238,6 +261,21 @@ void run_pool(std::vector<Job>& jobs, int threads, Clock::time_point t0, const s
   bar.finish(fmt::format("{:.0f} s", seconds_since(t0)));
 }
 
+/// Under mpirun: every job once, on the first rank to ask for it (rank 0 hands them out in list
+/// order as their `after` jobs finish; each rank runs `threads` at a time), its outputs in the
+/// shared output folder. What a job keeps in memory stays on the rank that ran it, so rank 0 then
+/// runs the pool itself: every job finds its output on disk and reads it back, as a resumed run does.
+void run_over_ranks(std::vector<Job>& jobs, int threads) {
+  mpi::TaskGraph graph;
+  graph.lanes = threads;
+  for (const auto& j : jobs) graph.after.push_back(j.after);
+  const mpi::Task task = [&jobs](std::size_t i) {
+    jobs[i].run([](long, long) {});
+    return std::string();
+  };
+  mpi::run_task_graph(jobs.size(), task, graph, {"train+tune", "tasks"});
+}
+
 /// The oracle's solver, through the registry, told to measure itself on the test scenarios: its
 /// rollout there is the `optimal` row (evaluated here when the solver made none).
 OracleRun solve_oracle(const ComparePlan& plan) {
@@ -322,6 +360,11 @@ RunOutputs run_plan(Context& ctx, const ComparePlan& plan) {
     if (l.trains && l.source == LearnerEntry::Source::trained)
       for (int k = 0; k < plan.options.seeds; ++k)
         jobs.push_back(training(ctx, plan, l, l.problem, k, out.trainings[l.dirs[static_cast<std::size_t>(k)]]));
+  if (mpi::rank() == 0) fmt::print(stderr, "compare: {} tasks over {} ranks\n", jobs.size(), mpi::size());
+  if (mpi::distributed()) {
+    run_over_ranks(jobs, plan.threads);
+    if (mpi::rank() != 0) return out;  // (rank 0 alone reads the outputs back, evaluates and reports)
+  }
   run_pool(jobs, plan.threads, t0, "train+tune");
   out.train_seconds = seconds_since(t0);
   if (plan.oracle) out.oracle = solve_oracle(plan);

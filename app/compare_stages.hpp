@@ -198,7 +198,8 @@ struct RunOutputs {
 
 /// Tunes the learner and the controllers and trains every learner's seeds; then trains
 /// rl@tuned and re-tunes the best controllers at budget parity (finished ones are skipped, so a
-/// rerun resumes), then solves the oracle. Ctrl-C: an mdp::Error saying how to resume.
+/// rerun resumes), then solves the oracle. Ctrl-C: an mdp::Error saying how to resume. Under mpirun
+/// the jobs run over the ranks and rank 0 alone returns the outputs (the others: empty ones).
 RunOutputs run_plan(Context& ctx, const ComparePlan& plan);
 
 // --- evaluate ---------------------------------------------------------------------------------

@@ -9,6 +9,7 @@
 #include "compare_stages.hpp"
 #include "mdp/io.hpp"
 #include "mdp/runs/train.hpp"
+#include "mpi_runner.hpp"
 #include "plot.hpp"
 #include "report.hpp"
 #include "sweep.hpp"
@@ -31,8 +32,10 @@ void run_study(Context& ctx, const ComparePlan& plan, const ExperimentStudy& stu
   s.eval_every = every;
   s.threads = plan.threads;
   s.out = o.out / study.name;
+  const auto runs = run_sweep(ctx, s);
+  if (mpi::rank() != 0) return;  // (under mpirun the sweep trains on every rank; rank 0 writes)
   std::map<std::string, std::vector<double>> per_value;
-  for (const auto& r : run_sweep(ctx, s)) {
+  for (const auto& r : runs) {
     if (r.diverged) continue;
     const auto c = runs::read_training_log(r.dir).curve;  // (what the core wrote from the solver's log)
     const int col = c.column(by + "_mean");
@@ -94,8 +97,10 @@ void run_front(Context& ctx, const ComparePlan& plan, const CompareResults& resu
     double x, y;
     std::string label;
   };
+  const auto runs = run_sweep(ctx, s);
+  if (mpi::rank() != 0) return;  // (as in the α study)
   std::vector<Pt> learned;
-  for (const auto& p : summarise(run_sweep(ctx, s))) {
+  for (const auto& p : summarise(runs)) {
     if (!p.figures.count(f.x.figure) || !p.figures.count(f.y.figure)) continue;  // every seed diverged
     const double v = std::stod(p.settings.at(f.key));
     learned.push_back({f.x.scale * p.figures.at(f.x.figure).mean, f.y.scale * p.figures.at(f.y.figure).mean,

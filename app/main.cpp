@@ -27,15 +27,15 @@ int main(int argc, char** argv) {
                      &add_train_command, &add_tune_command, &add_compare_command, &add_sweep_command,
                      &add_bench_command, &add_report_command, &add_fit_command})
       add(app, ctx);
-    // Only sweep and tune (--solver) know how to share their work between ranks; anything else
-    // would run N times over the same files. (`mdp compare` under MPI: docs/mpi.md.)
+    // Only sweep, tune (--solver) and compare know how to share their work between ranks; anything
+    // else would run N times over the same files (docs/mpi.md).
     for (auto* sub : app.get_subcommands([](CLI::App*) { return true; }))
-      if (sub->get_name() != "sweep" && sub->get_name() != "tune")
+      if (sub->get_name() != "sweep" && sub->get_name() != "tune" && sub->get_name() != "compare")
         sub->preparse_callback([name = sub->get_name()](std::size_t) {
           if (mdp::app::mpi::distributed())
             throw mdp::Error(
-                fmt::format("mdp {} runs in one process; under mpirun only `mdp sweep` and `mdp tune --solver` are "
-                            "distributed (run it with -np 1 or without mpirun; see docs/mpi.md)",
+                fmt::format("mdp {} runs in one process; under mpirun only `mdp sweep`, `mdp tune --solver` and "
+                            "`mdp compare` are distributed (run it with -np 1 or without mpirun; see docs/mpi.md)",
                             name));
         });
     app.parse(argc, argv);

@@ -1,11 +1,16 @@
-// MPI task distribution (sweeps, the learner tuning's trials): a request/answer protocol on
-// MPI_COMM_WORLD. Worker -> 0 (TAG_ASK): int64 finished task index (-1 on the first ask), one
+// MPI task distribution (sweeps, the learner tuning's trials, compare's pool): a request/answer
+// protocol on MPI_COMM_WORLD. Each rank runs one or more lanes, each asking for one task at a time.
+// Worker -> 0 (TAG_ASK): int64 finished task index (-1: none), int32 the rank's lane count, one
 // status byte (0 ok, 1 error), then the finished task's result text (or the error message).
-// 0 -> worker (TAG_GIVE): int64 next job index, or -1: stop. Rank 0 answers from its main
-// thread (the only thread that calls MPI: MPI_THREAD_FUNNELED) and runs jobs in a helper thread.
+// 0 -> worker (TAG_GIVE): int64 next task index, -1: stop (the lane ends), or -2: wait (every task
+// left waits for a running one; ask again). Rank 0 answers from its main thread and each worker
+// rank talks from its main thread (the only threads that call MPI: MPI_THREAD_FUNNELED); the
+// lanes are helper threads.
 #include "mpi_runner.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <condition_variable>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -17,6 +22,7 @@
 
 #include "mdp/io.hpp"
 #include "mdp/progress.hpp"
+#include "sweep.hpp"
 
 #ifdef MDP_HAVE_MPI
 // The C API only: without these mpi.h pulls in OpenMPI's (removed from MPI-3) C++ bindings.
@@ -60,6 +66,7 @@ JobResult result_from_done(const Job& job, const std::string& text) {
   r.figures = j["figures"];
   r.train_seconds = j.value("train_seconds", 0.0);
   r.env_steps = j.value("env_steps", 0L);
+  r.diverged = j.value("diverged", false);  // (as run_job reads it back: a diverged job has no figures)
   return r;
 }
 
@@ -72,53 +79,193 @@ std::pair<bool, std::string> run_here(const Task& task, std::size_t i) {
   }
 }
 
-void worker(std::size_t count, const Task& task) {
-  std::int64_t finished = -1;
-  std::pair<bool, std::string> outcome{true, {}};
-  for (;;) {
-    std::string msg(sizeof(std::int64_t) + 1, '\0');
-    std::memcpy(msg.data(), &finished, sizeof finished);
-    msg[sizeof finished] = outcome.first ? 0 : 1;
-    msg += outcome.second;
-    MPI_Send(msg.data(), static_cast<int>(msg.size()), MPI_BYTE, 0, TAG_ASK, MPI_COMM_WORLD);
-    std::int64_t next = -1;
-    MPI_Recv(&next, 1, MPI_INT64_T, 0, TAG_GIVE, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
-    if (next < 0 || next >= static_cast<std::int64_t>(count)) return;
-    outcome = run_here(task, static_cast<std::size_t>(next));
-    finished = next;
+// Rank 0's answers besides a task index.
+constexpr std::int64_t STOP = -1;  // nothing left to hand out: the asking lane ends
+constexpr std::int64_t WAIT = -2;  // tasks remain but wait for others: ask again soon
+
+// Waits for a message without spinning a core (a blocking receive busy-polls in OpenMPI, and a
+// rank may wait long: while rank 0 evaluates, or for a task's dependencies).
+void gentle_wait(MPI_Request& request) {
+  for (int done = 0;;) {
+    MPI_Test(&request, &done, MPI_STATUS_IGNORE);
+    if (done) return;
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
 }
 
-std::vector<std::string> coordinator(std::size_t count, const Task& task, const TaskProgress& p) {
-  std::vector<std::string> results(count);
-  std::mutex mu;  // guards next, finished, error and the bar
-  std::size_t next = 0, finished = 0;
-  std::string error;
-  Progress bar(p.title, static_cast<long>(count), p.show);
-  const std::string status = fmt::format("{} {} on {} ranks", count, p.unit, size());
-  auto take = [&]() -> std::int64_t {
-    std::lock_guard lock(mu);
-    if (!error.empty() || next >= count) return -1;
-    return static_cast<std::int64_t>(next++);
-  };
-  auto record = [&](std::size_t i, bool ok, const std::string& text, int from) {
-    std::lock_guard lock(mu);
-    if (ok)
-      results[i] = text;
-    else if (error.empty())
-      error = fmt::format("rank {}: {}", from, text);
-    bar.update(static_cast<long>(++finished), status);
-  };
-  // Rank 0 works too: one task at a time, like every other rank.
-  std::thread local([&] {
-    for (std::int64_t i; (i = take()) >= 0;) {
-      auto [ok, text] = run_here(task, static_cast<std::size_t>(i));
-      record(static_cast<std::size_t>(i), ok, text, 0);
+// Every rank's MPI_Barrier, waited for gently.
+void barrier() {
+  MPI_Request request;
+  MPI_Ibarrier(MPI_COMM_WORLD, &request);
+  gentle_wait(request);
+}
+
+// A worker rank's lanes share its one MPI thread (MPI_THREAD_FUNNELED): each lane hands its ask to
+// the main thread, which sends it and passes the answer back; one ask in flight at a time.
+class Pump {
+ public:
+  explicit Pump(int lanes) : alive_(lanes) {}
+  std::int64_t exchange(std::string ask) {  // (a lane)
+    std::lock_guard turn(turn_);
+    std::unique_lock lock(mu_);
+    ask_ = std::move(ask);
+    asked_ = true;
+    cv_.notify_all();
+    cv_.wait(lock, [&] { return answered_; });
+    answered_ = false;
+    return answer_;
+  }
+  void lane_done() {
+    std::lock_guard lock(mu_);
+    --alive_;
+    cv_.notify_all();
+  }
+  void serve() {  // (the main thread) until every lane has ended
+    for (std::unique_lock lock(mu_);;) {
+      cv_.wait(lock, [&] { return asked_ || alive_ == 0; });
+      if (!asked_) return;
+      asked_ = false;
+      const std::string ask = std::move(ask_);
+      lock.unlock();
+      MPI_Send(ask.data(), static_cast<int>(ask.size()), MPI_BYTE, 0, TAG_ASK, MPI_COMM_WORLD);
+      std::int64_t give = STOP;
+      MPI_Request request;
+      MPI_Irecv(&give, 1, MPI_INT64_T, 0, TAG_GIVE, MPI_COMM_WORLD, &request);
+      gentle_wait(request);
+      lock.lock();
+      answer_ = give;
+      answered_ = true;
+      cv_.notify_all();
     }
-  });
-  int active = size() - 1;
+  }
+
+ private:
+  std::mutex turn_, mu_;
+  std::condition_variable cv_;
+  std::string ask_;
+  std::int64_t answer_ = STOP;
+  bool asked_ = false, answered_ = false;
+  int alive_;
+};
+
+// An ask: the finished task's index (-1: none), this rank's lane count, its status byte, its text.
+std::string ask_message(std::int64_t finished, std::int32_t lanes, const std::pair<bool, std::string>& outcome) {
+  std::string msg(sizeof finished + sizeof lanes + 1, '\0');
+  std::memcpy(msg.data(), &finished, sizeof finished);
+  std::memcpy(msg.data() + sizeof finished, &lanes, sizeof lanes);
+  msg[sizeof finished + sizeof lanes] = outcome.first ? 0 : 1;
+  return msg += outcome.second;
+}
+
+void worker(std::size_t count, const Task& task, int lanes) {
+  Pump pump(lanes);
+  const auto lane = [&] {
+    std::int64_t finished = -1;
+    std::pair<bool, std::string> outcome{true, {}};
+    for (;;) {
+      const std::int64_t next = pump.exchange(ask_message(finished, lanes, outcome));
+      finished = -1;
+      outcome = {true, {}};
+      if (next == WAIT) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+        continue;
+      }
+      if (next < 0 || next >= static_cast<std::int64_t>(count)) break;
+      outcome = run_here(task, static_cast<std::size_t>(next));
+      finished = next;
+    }
+    pump.lane_done();
+  };
+  std::vector<std::thread> threads;
+  for (int k = 0; k < lanes; ++k) threads.emplace_back(lane);
+  pump.serve();
+  for (auto& t : threads) t.join();
+}
+
+// Rank 0's book of the tasks: which have started and finished, the results, the first error.
+class Ledger {
+ public:
+  Ledger(std::size_t count, const TaskGraph& graph, const TaskProgress& p)
+      : graph_(graph),
+        started_(count, 0),
+        finished_(count, 0),
+        results_(count),
+        bar_(p.title, static_cast<long>(count), p.show),
+        status_(fmt::format("{} {} on {} ranks", count, p.unit, size())) {}
+  /// The first task, in index order, whose dependencies have finished: its index, or WAIT or STOP.
+  std::int64_t take() {
+    std::lock_guard lock(mu_);
+    return take_locked();
+  }
+  /// take(), but waiting here while the answer would be WAIT (rank 0's own lanes).
+  std::int64_t take_waiting() {
+    std::unique_lock lock(mu_);
+    std::int64_t i;
+    while ((i = take_locked()) == WAIT) changed_.wait(lock);
+    return i;
+  }
+  void record(std::size_t i, bool ok, const std::string& text, int from) {
+    std::lock_guard lock(mu_);
+    if (ok)
+      results_[i] = text;
+    else if (error_.empty())
+      error_ = fmt::format("rank {}: {}", from, text);
+    finished_[i] = 1;
+    bar_.update(static_cast<long>(++done_), status_);
+    changed_.notify_all();
+  }
+  std::vector<std::string> finish() {
+    bar_.finish();
+    if (!error_.empty()) throw Error(error_);
+    return std::move(results_);
+  }
+
+ private:
+  std::int64_t take_locked() {
+    if (!error_.empty()) return STOP;
+    bool pending = false;
+    for (std::size_t i = 0; i < started_.size(); ++i) {
+      if (started_[i]) continue;
+      pending = true;
+      if (ready(i)) return started_[i] = 1, static_cast<std::int64_t>(i);
+    }
+    return pending ? WAIT : STOP;
+  }
+  bool ready(std::size_t i) const {
+    if (i >= graph_.after.size()) return true;
+    for (std::size_t d : graph_.after[i])
+      if (!finished_[d]) return false;
+    return true;
+  }
+  const TaskGraph& graph_;
+  std::mutex mu_;
+  std::condition_variable changed_;
+  std::vector<char> started_, finished_;
+  std::vector<std::string> results_;
+  std::string error_;
+  std::size_t done_ = 0;
+  Progress bar_;
+  std::string status_;
+};
+
+std::vector<std::string> coordinator(std::size_t count, const Task& task, const TaskGraph& graph,
+                                     const TaskProgress& p) {
+  Ledger book(count, graph, p);
+  // Rank 0 works too: its lanes, like every other rank's.
+  std::vector<std::thread> local;
+  for (int k = 0; k < std::max(1, graph.lanes); ++k)
+    local.emplace_back([&] {
+      for (std::int64_t i; (i = book.take_waiting()) >= 0;) {
+        auto [ok, text] = run_here(task, static_cast<std::size_t>(i));
+        book.record(static_cast<std::size_t>(i), ok, text, 0);
+      }
+    });
+  // Each other rank's lanes still asking (-1: not heard from yet; its asks say how many it runs).
+  std::vector<long> lanes(static_cast<std::size_t>(size()), -1);
+  lanes[0] = 0;
+  const auto asking = [&] { return std::any_of(lanes.begin(), lanes.end(), [](long n) { return n != 0; }); };
   std::string buf;
-  while (active > 0) {
+  while (asking()) {
     int flag = 0;
     MPI_Status st;
     MPI_Iprobe(MPI_ANY_SOURCE, TAG_ASK, MPI_COMM_WORLD, &flag, &st);
@@ -131,19 +278,23 @@ std::vector<std::string> coordinator(std::size_t count, const Task& task, const 
     buf.assign(static_cast<std::size_t>(n), '\0');
     MPI_Recv(buf.data(), n, MPI_BYTE, st.MPI_SOURCE, TAG_ASK, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
     std::int64_t done = -1;
-    if (buf.size() > sizeof done) {
+    std::int32_t its_lanes = 1;
+    constexpr std::size_t head = sizeof done + sizeof its_lanes + 1;
+    if (buf.size() >= head) {
       std::memcpy(&done, buf.data(), sizeof done);
+      std::memcpy(&its_lanes, buf.data() + sizeof done, sizeof its_lanes);
       if (done >= 0 && done < static_cast<std::int64_t>(count))
-        record(static_cast<std::size_t>(done), buf[sizeof done] == 0, buf.substr(sizeof done + 1), st.MPI_SOURCE);
+        book.record(static_cast<std::size_t>(done), buf[head - 1] == 0, buf.substr(head), st.MPI_SOURCE);
     }
-    const std::int64_t give = take();
+    auto& left = lanes[static_cast<std::size_t>(st.MPI_SOURCE)];
+    if (left < 0) left = std::max<std::int32_t>(1, its_lanes);
+    const std::int64_t give = book.take();
     MPI_Send(&give, 1, MPI_INT64_T, st.MPI_SOURCE, TAG_GIVE, MPI_COMM_WORLD);
-    if (give < 0) --active;
+    if (give == STOP && left > 0) --left;
   }
-  local.join();
-  bar.finish();
-  if (!error.empty()) throw Error(error);
-  return results;
+  for (auto& t : local) t.join();
+  barrier();  // (the ranks that stopped first are waiting there: see run_task_graph)
+  return book.finish();
 }
 
 /// Rank 0's texts to every rank, in order (each as its length, then its bytes).
@@ -200,10 +351,22 @@ int size() {
   return n;
 }
 
-std::vector<std::string> run_tasks(std::size_t count, const Task& task, const TaskProgress& progress) {
-  if (rank() == 0) return coordinator(count, task, progress);
-  worker(count, task);
+std::vector<std::string> run_task_graph(std::size_t count, const Task& task, const TaskGraph& graph,
+                                        const TaskProgress& progress) {
+  if (rank() == 0) return coordinator(count, task, graph, progress);
+  worker(count, task, std::max(1, graph.lanes));
+  // A rank whose lanes stopped waits here until rank 0 has heard the last lane of every rank: its
+  // next asks (for the next distributed step) must not reach this step's coordinator.
+  barrier();
   return {};
+}
+
+std::vector<std::string> run_tasks(std::size_t count, const Task& task, const TaskProgress& progress) {
+  return run_task_graph(count, task, {}, progress);
+}
+
+void wait_for_all() {
+  if (mpi_up()) barrier();
 }
 
 std::vector<std::string> run_tasks_everywhere(std::size_t count, const Task& task, const TaskProgress& progress) {
@@ -257,6 +420,10 @@ std::vector<JobResult> run_jobs(Context&, const SweepSpec&, const std::vector<Jo
 std::vector<std::string> run_tasks(std::size_t, const Task&, const TaskProgress&) {
   throw Error("this mdp was built without MPI");
 }
+std::vector<std::string> run_task_graph(std::size_t, const Task&, const TaskGraph&, const TaskProgress&) {
+  throw Error("this mdp was built without MPI");
+}
+void wait_for_all() {}
 std::vector<std::string> run_tasks_everywhere(std::size_t, const Task&, const TaskProgress&) {
   throw Error("this mdp was built without MPI");
 }

@@ -1,13 +1,11 @@
 #pragma once
-// MPI scale-out of sweeps (docs/mpi.md). Under `mpirun -np N` (N > 1) rank 0 hands out job
-// indices on request, every rank (rank 0 too, in a helper thread) runs one job at a time, and
-// rank 0 gathers each job's done.json and writes the sweep's outputs. Without mpirun MPI is never
+// MPI scale-out of sweeps, learner tunings and compares (docs/mpi.md). Under `mpirun -np N` (N > 1)
+// rank 0 hands out task indices on request, every rank (rank 0 too, in helper threads) runs its
+// tasks, and rank 0 gathers their results and writes the outputs. Without mpirun MPI is never
 // initialised. Built without MPI (MDP_MPI off) the same functions exist and report one process.
 #include <functional>
 #include <string>
 #include <vector>
-
-#include "sweep.hpp"
 
 namespace mdp::app::mpi {
 
@@ -31,7 +29,7 @@ class Session {
 /// This process's rank and the number of ranks (0 and 1 when MPI is not initialised).
 int rank();
 int size();
-/// More than one rank: sweeps are distributed, other subcommands refuse to run.
+/// More than one rank: sweeps, learner tunings and compares are distributed, other subcommands refuse to run.
 inline bool distributed() { return size() > 1; }
 
 /// One unit of distributed work: its result as text (thrown errors end every rank's work).
@@ -40,6 +38,17 @@ struct TaskProgress {
   std::string title = "tasks", unit = "tasks";
   bool show = true;  ///< (rank 0 only shows it)
 };
+/// Which tasks wait for which, and how many tasks this rank runs at once (its lanes).
+struct TaskGraph {
+  std::vector<std::vector<std::size_t>> after;  ///< per task, the tasks that must finish first (none: empty)
+  int lanes = 1;
+};
+/// Runs task(i), i in [0, count), over all ranks: each lane (every rank runs graph.lanes, rank 0
+/// too, in helper threads) asks rank 0 for the first task, in index order, whose `after` tasks have
+/// finished. Rank 0 returns the results in index order; other ranks return an empty vector. Every
+/// rank must call it with the same count and `after`. Throws (on rank 0) the first task error.
+std::vector<std::string> run_task_graph(std::size_t count, const Task& task, const TaskGraph& graph,
+                                        const TaskProgress& progress);
 /// Runs task(i), i in [0, count), over all ranks, each rank one task at a time (rank 0 too, in a
 /// helper thread). Rank 0 returns the results in index order; other ranks return an empty vector.
 /// Every rank must call it with the same count. Throws (on rank 0) the first task error.
@@ -47,9 +56,7 @@ std::vector<std::string> run_tasks(std::size_t count, const Task& task, const Ta
 /// The same, then rank 0's results (or its error, thrown everywhere) broadcast to every rank.
 std::vector<std::string> run_tasks_everywhere(std::size_t count, const Task& task, const TaskProgress& progress);
 
-/// Runs the jobs over all ranks. Rank 0 returns every result in job order; other ranks return
-/// an empty vector. Every rank must call it with the same jobs. Throws (on rank 0) the first
-/// job error after all ranks have stopped.
-std::vector<JobResult> run_jobs(Context& ctx, const SweepSpec& spec, const std::vector<Job>& jobs);
+/// Returns once every rank has called it; waits without spinning a core (a no-op without MPI).
+void wait_for_all();
 
 }  // namespace mdp::app::mpi

@@ -88,4 +88,11 @@ std::vector<PointSummary> summarise(const std::vector<JobResult>& results);
 /// Test-set figures of an evaluation as JSON {name: {"mean":..,"ci95":..}}.
 nlohmann::json figures_json(const EvalSummary& s);
 
+namespace mpi {
+/// Runs the jobs over all MPI ranks (mpi_runner.hpp). Rank 0 returns every result in job order;
+/// other ranks return an empty vector. Every rank must call it with the same jobs. Throws (on
+/// rank 0) the first job error after all ranks have stopped.
+std::vector<JobResult> run_jobs(Context& ctx, const SweepSpec& spec, const std::vector<Job>& jobs);
+}  // namespace mpi
+
 }  // namespace mdp::app

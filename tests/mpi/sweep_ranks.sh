@@ -1,7 +1,8 @@
 #!/bin/sh
 # Usage: sweep_ranks.sh MDP SOURCE_DIR WORK_DIR [MPIRUN]
 # Runs a small mountain-car sweep without mpirun and with mpirun -np 1, 2, 3, compares
-# sweep.json, sweep.csv and table.md byte for byte, then checks resuming after a lost job.
+# sweep.json, sweep.csv and table.md byte for byte, then checks resuming after a lost job
+# and that a one-process subcommand (train) refuses several ranks.
 set -u
 MDP=$1 SRC=$2 WORK=$3 MPIRUN=${4:-}
 . "$(dirname "$0")/mpi_env.sh"
@@ -34,10 +35,10 @@ cmp "$keep" "$WORK/keep.json" || fail "resume redid a finished job ($keep)"
 same "$WORK/plain" "$WORK/np2"
 echo "resume: identical"
 # Other subcommands refuse several ranks with a clear message.
-if $MPI -np 2 $MDP compare "$SRC/examples/mountaincar/mountaincar.yaml" --out "$WORK/cmp" >"$WORK/cmp.log" 2>&1; then
-  fail "compare ran under mpirun -np 2"
+if $MPI -np 2 $MDP train "$SRC/examples/mountaincar/mountaincar.yaml" --out "$WORK/train" >"$WORK/train.log" 2>&1; then
+  fail "train ran under mpirun -np 2"
 fi
-grep -q "only \`mdp sweep\` and \`mdp tune --solver\` are distributed" "$WORK/cmp.log" ||
-  { cat "$WORK/cmp.log"; fail "compare: no clear message"; }
-echo "compare: refused"
+grep -q "only \`mdp sweep\`, \`mdp tune --solver\` and \`mdp compare\` are distributed" "$WORK/train.log" ||
+  { cat "$WORK/train.log"; fail "train: no clear message"; }
+echo "train: refused"
 exit 0
