@@ -2,13 +2,14 @@
 # Usage: compare_ranks.sh MDP SOURCE_DIR WORK_DIR [MPIRUN]
 # A small compare of the paper cabin (the learner tuning, 12 controller tunings, parity re-tunes
 # that wait for them, rl and rl@tuned trainings, the oracle, the α study) without mpirun and with
-# mpirun -np 1, 2 and 3: results.json is the same apart from timing_seconds, scenarios.csv,
-# table.md and alpha.json byte for byte; under 2 and 3 ranks every pool task ran exactly once (each says
-# `compare: rank R runs LABEL`), on more than one rank; `compare: N tasks over R ranks` is printed.
+# mpirun -np 1, 2 (--threads 2: two tasks at once on each rank) and 3: results.json is the same
+# apart from timing_seconds, scenarios.csv, table.md and alpha.json byte for byte; under 2 and 3
+# ranks every pool task ran exactly once (each says `compare: rank R runs LABEL`), on more than one
+# rank; `compare: N tasks over R ranks` is printed.
 set -u
 MDP=$1 SRC=$2 WORK=$3 MPIRUN=${4:-}
 . "$(dirname "$0")/mpi_env.sh"
-ARGS="compare $SRC/examples/cabin/paper.yaml --quick --seeds 2 --threads 1 --tune-evals 4 --tune-episodes 40
+ARGS="compare $SRC/examples/cabin/paper.yaml --quick --seeds 2 --tune-evals 4 --tune-episodes 40
   --set solver.episodes=60 --set scenarios.test.count=10 --bootstrap 200"
 # results.json without its timing_seconds records (the one place a run's times live).
 untimed() {
@@ -30,11 +31,13 @@ tasks_line() {  # tasks_line LOG RANKS: N from `compare: N tasks over RANKS rank
   [ "$(printf '%s\n' "$n" | grep -c .)" = 1 ] || { cat "$1"; fail "$1: no single 'compare: N tasks over $2 ranks' line"; }
   echo "$n"
 }
-$MDP $ARGS --out "$WORK/plain" >"$WORK/plain.log" 2>&1 || { cat "$WORK/plain.log"; fail "plain run"; }
+$MDP $ARGS --threads 1 --out "$WORK/plain" >"$WORK/plain.log" 2>&1 || { cat "$WORK/plain.log"; fail "plain run"; }
 N=$(tasks_line "$WORK/plain.log" 1) || exit 1
 [ "$N" -ge 15 ] || fail "only $N tasks (expected the learner tuning, 12 tunings, re-tunes, trainings)"
 for n in 1 2 3; do
-  $MPI -np $n $MDP $ARGS --out "$WORK/np$n" >"$WORK/np$n.log" 2>&1 || { cat "$WORK/np$n.log"; fail "mpirun -np $n"; }
+  threads=1
+  [ "$n" = 2 ] && threads=2  # two lanes a rank: two tasks at once on each
+  $MPI -np $n $MDP $ARGS --threads $threads --out "$WORK/np$n" >"$WORK/np$n.log" 2>&1 || { cat "$WORK/np$n.log"; fail "mpirun -np $n"; }
   [ "$(tasks_line "$WORK/np$n.log" $n)" = "$N" ] || fail "np$n: not $N tasks"
   same "$WORK/plain" "$WORK/np$n"
   wrote=$(grep -c '^wrote ' "$WORK/np$n.log")
