@@ -8,6 +8,7 @@
 
 #include <fmt/format.h>
 
+#include "compare_groups.hpp"
 #include "compare_solvers.hpp"
 #include "compare_stages.hpp"
 #include "mdp/io.hpp"
@@ -461,9 +462,10 @@ std::string write_tables(const ComparePlan& plan, const RunOutputs& run, const C
     solvers_md += tuning_costs_md(costs);
   }
   if (!solvers_md.empty() && !plan.plant_level) write_atomic(out / "solvers.md", solvers_md);
+  if (P.report().groups) j["groups"] = groups_json(P, res.rows);
   write_json((out / "results.json").string(), timings_under_one_key(j));
   write_atomic(out / "scenarios.csv", report_csv(P, res.rows));
-  const auto md = table_md(plan, run, res, score) + statistics_md(plan, res, st);
+  const auto md = table_md(plan, run, res, score) + statistics_md(plan, res, st) + groups_md(P, res.rows);
   write_atomic(out / "table.md", md);
   return md;
 }

@@ -179,6 +179,39 @@ std::string statistics_section(const std::filesystem::path& dir, const json& res
                                  : profiles);
 }
 
+/// results.json's `groups` (the report spec's bins of the test scenarios): one sortable table per bin.
+std::string groups_section(const json& res) {
+  if (!res.contains("groups") || !res["groups"].is_object()) return "";
+  const auto& g = res["groups"];
+  const auto by = g.value("by", std::string());
+  std::string out = fmt::format(
+      "<h2 id=\"groups\">Per group of {0}</h2>\n<p>The test scenarios binned by their {0}; mean <span "
+      "class=\"ci\">± 95 % confidence half-width</span> over the bin's scenarios.{1}</p>\n",
+      escape(by),
+      g.value("outside", 0) > 0 ? fmt::format(" {} scenarios lie outside every bin.", g.value("outside", 0))
+                                : std::string());
+  for (const auto& bin : g["groups"]) {
+    out += fmt::format("<h3>{}: {} in [{}, {}) ({} scenarios)</h3>\n", escape(bin.value("name", std::string())),
+                       escape(by), num(bin["range"][0].get<double>()), num(bin["range"][1].get<double>()),
+                       bin.value("count", 0));
+    if (bin.value("count", 0) == 0) continue;
+    out += "<div class=\"scroll\"><table class=\"sortable\"><thead><tr><th data-type=\"text\">row</th>";
+    for (const auto& f : res["figures"]) out += fmt::format("<th>{}</th>", escape(f["name"].get<std::string>()));
+    out += "</tr></thead><tbody>\n";
+    for (const auto& [row, figures] : bin["rows"].items()) {
+      out += fmt::format("<tr><td>{}</td>", escape(row));
+      for (const auto& f : res["figures"]) {
+        const auto& a = figures.value(f["name"].get<std::string>(), json());
+        const double m = number_or_nan(a, "mean"), ci = number_or_nan(a, "ci95");
+        out += fmt::format("<td data-v=\"{}\">{} <span class=\"ci\">± {}</span></td>", data_v(m), num(m), num(ci, 2));
+      }
+      out += "</tr>\n";
+    }
+    out += "</tbody></table></div>\n";
+  }
+  return out;
+}
+
 }  // namespace
 
 std::string compare_page(const std::filesystem::path& dir) {
@@ -188,14 +221,15 @@ std::string compare_page(const std::filesystem::path& dir) {
   html::Page page;
   page.kind = "compare";
   page.title = fmt::format("{} — mdp compare", res.value("problem", std::string("problem")));
-  page.sections = {{"results", "results"},
-                   {"statistics", "statistics"},
-                   {"per-scenario", "per scenario"},
-                   {"plots", "plots"},
-                   {"tuning", "tuning"},
-                   {"run", "run"},
-                   {"configuration", "configuration"}};
-  page.body = "<h2 id=\"results\">Results</h2>\n" + results_table(res) + statistics_section(dir, res);
+  page.sections = {{"results", "results"}, {"statistics", "statistics"}};
+  if (res.contains("groups")) page.sections.push_back({"groups", "groups"});
+  page.sections.insert(page.sections.end(), {{"per-scenario", "per scenario"},
+                                             {"plots", "plots"},
+                                             {"tuning", "tuning"},
+                                             {"run", "run"},
+                                             {"configuration", "configuration"}});
+  page.body =
+      "<h2 id=\"results\">Results</h2>\n" + results_table(res) + statistics_section(dir, res) + groups_section(res);
   page.body += per_scenario_section(dir, res, page.data);
   page.body += "<h2 id=\"plots\">Plots</h2>\n" + html::plot_figures(dir, {"plots/profiles.svg", "plots/profiles.png"});
   page.body += tuning_section(dir, res);

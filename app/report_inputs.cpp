@@ -14,6 +14,7 @@ namespace {
 std::string start_states_csv(const Problem& p) {
   std::string out = "scenario";
   for (const auto& n : p.state_space().names()) out += "," + n;
+  for (const auto& n : p.signals().draw_names()) out += "," + n;  // a scenario's values end with its draws
   out += "\n";
   const auto& test = p.test_scenarios();
   for (std::size_t i = 0; i < test.size(); ++i) {

@@ -115,6 +115,74 @@ metrics:
   range_lost_km: {type: integral, signal: range_rate, unit: km}
   time_to_comfort_s: {type: first_time, signal: comfort, unit: s}
   mean_speed_mps: {type: mean, signal: v_car, unit: m/s}
+  fogged_once: {type: max, signal: fogged}            # 1 where the glass fogged at all (a total: scenarios)
+  peak_hvac_power_kw: {type: max, signal: P_hvac, scale: 0.001, unit: kW}
+
+# What `mdp compare` reports (docs/ev-benchmark.md): the fog KPIs beside comfort and energy, the
+# learning curve on the three, a winter fogging start and a summer cool-down, and every row's figures
+# per season of the ambient temperature.
+report:
+  note: |-
+    Average reward is the mean per-step reward r_comfort + r_energy + r_fog (each a penalty, so at most 0). Fog
+    time is the fraction of steps with the windscreen below the cabin air's dew point (fog margin M < 0), fog-risk
+    time that with M < 2 K; energy is the electric energy of the heat pump, fan and windscreen heater.
+  table:
+    - {figure: mean_reward, label: average reward}
+    - {figure: comfort_fraction, label: "% time in comfort", scale: 100}
+    - {figure: fog_time, label: "% time fogged", scale: 100}
+    - {figure: fog_risk_time, label: "% time at fog risk (M < 2 K)", scale: 100}
+    - {figure: fogged_once, label: scenarios fogged, total: true}
+    - {figure: min_fog_margin_K, label: min fog margin (K)}
+    - {figure: energy_kwh, label: energy per episode (kWh)}
+    - {figure: mean_hvac_power_kw, label: average HVAC power (kW)}
+    - {figure: range_lost_km, label: range lost (km)}
+    - {figure: time_to_comfort_s, label: time to comfort (s)}
+  learning_curve:
+    - {figure: mean_reward, label: mean reward per step}
+    - {figure: comfort_fraction, label: time in comfort (fraction)}
+    - {figure: fog_time, label: time fogged (fraction)}
+    - {figure: energy_kwh, label: energy per episode (kWh)}
+  trajectories:
+    # Soaked starts (T_c = T_m = T_amb + 0.02 I_sol, T_g = T_amb, W_c = W_amb, as ev-soak draws them).
+    - name: winter-fog
+      title: "Winter start: ambient {T_amb} °C at RH {RH_amb}, {n_occ} occupants (fog risk band shaded)"
+      start: {T_c: -10, T_m: -10, T_g: -10, W_c: 1.59, T_amb: -10, RH_amb: 0.9, I_sol: 0, n_occ: 4}
+      signal: fog_margin
+      label: fog margin T_g − T_dp (K)
+      time: minutes
+      band: [0, 2]
+    - name: winter-cabin
+      title: "Winter start: ambient {T_amb} °C at RH {RH_amb}, {n_occ} occupants (comfort band of T_e shaded)"
+      start: {T_c: -10, T_m: -10, T_g: -10, W_c: 1.59, T_amb: -10, RH_amb: 0.9, I_sol: 0, n_occ: 4}
+      signal: T_c
+      label: cabin air T_c (°C)
+      time: minutes
+      band_from: reward.comfort_band
+    - name: summer-cooldown
+      title: "Summer cool-down: ambient {T_amb} °C, sun {I_sol} W/m², soaked cabin {T_c} °C (comfort band of T_e shaded)"
+      start: {T_c: 51, T_m: 51, T_g: 35, W_c: 14.1, T_amb: 35, RH_amb: 0.4, I_sol: 800, n_occ: 1}
+      signal: T_c
+      label: cabin air T_c (°C)
+      time: minutes
+      band_from: reward.comfort_band
+    - name: summer-fog
+      title: "Summer cool-down: ambient {T_amb} °C, sun {I_sol} W/m² (fog risk band shaded)"
+      start: {T_c: 51, T_m: 51, T_g: 35, W_c: 14.1, T_amb: 35, RH_amb: 0.4, I_sol: 800, n_occ: 1}
+      signal: fog_margin
+      label: fog margin T_g − T_dp (K)
+      time: minutes
+      band: [0, 2]
+  # --front: learners trained along the energy weight (six full trainings: a run of its own).
+  front:
+    key: reward.energy_weight
+    logspace: [3, 4.5, 6]
+    x: {figure: energy_kwh, label: energy per episode (kWh)}
+    y: {figure: comfort_fraction, label: time in comfort (%), scale: 100}
+    title: Energy–comfort trade-off on the test scenarios
+    points: "RL, log_{10} w = 3 … 4.5"
+  groups:
+    by: T_amb
+    bins: {winter: [-20, 5], mild: [5, 25], summer: [25, 40]}
 
 # The baselines (issue 27): the paper's four laws x three comfort sensors drive v_i, T_i and A_r, each
 # under the defog supervisor every production climate controller has: while the fog margin is below

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include <fmt/format.h>
@@ -157,7 +158,39 @@ FrontSpec read_front(const ConfigNode& n, const Problem& p) {
   return f;
 }
 
+/// `groups: {by: NAME, bins: {BIN: [low, high], ...}}`: NAME a state variable or a signal draw.
+ScenarioGroups read_groups(const ConfigNode& n, const Problem& p) {
+  ScenarioGroups g;
+  g.by = n.string("by");
+  auto names = p.state_space().names();
+  for (const auto& d : p.signals().draw_names()) names.push_back(d);
+  const auto at = std::find(names.begin(), names.end(), g.by);
+  if (at == names.end())
+    n.fail("by", fmt::format("'{}' is neither a state variable nor a signal draw{}", g.by, did_you_mean(g.by, names)));
+  g.index = static_cast<std::size_t>(at - names.begin());
+  const auto bins = n.child("bins");
+  for (const auto& name : bins.keys()) {
+    const auto v = bins.numbers(name);
+    if (v.size() != 2 || !(v[0] < v[1])) bins.fail(name, "a bin is two numbers [low, high] with low < high");
+    for (const auto& b : g.bins)
+      if (v[0] < b.high && b.low < v[1]) bins.fail(name, fmt::format("overlaps bin '{}'", b.name));
+    g.bins.push_back({name, v[0], v[1]});
+  }
+  if (g.bins.empty()) n.fail("bins", "at least one bin");
+  bins.finish();
+  n.finish();
+  return g;
+}
+
 }  // namespace
+
+std::size_t ScenarioGroups::bin_of(double value) const {
+  double top = -std::numeric_limits<double>::infinity();
+  for (const auto& b : bins) top = std::max(top, b.high);
+  for (std::size_t i = 0; i < bins.size(); ++i)
+    if (bins[i].low <= value && (value < bins[i].high || (value == top && bins[i].high == top))) return i;
+  return bins.size();
+}
 
 ReportSpec read_report_spec(const ConfigNode& section, const Problem& problem) {
   ReportSpec r;
@@ -183,6 +216,7 @@ ReportSpec read_report_spec(const ConfigNode& section, const Problem& problem) {
     r.trajectories.push_back(std::move(t));
   }
   if (section.has("front")) r.front = read_front(section.child("front"), problem);
+  if (section.has("groups")) r.groups = read_groups(section.child("groups"), problem);
   section.finish();
   return r;
 }

@@ -1,9 +1,11 @@
 #pragma once
 // What a report of a problem (`mdp compare`) shows: the KPI columns of the table, the figure the
 // rows are ranked by, the learning-curve panels, trajectory plots (start states, signal, a shaded
-// band) and a trade-off front. Read from the problem file's optional `report:` section, so the
-// generic program carries no problem's names; without a section the defaults suit any problem.
+// band), a trade-off front and groups of the test scenarios (per-season figures). Read from the
+// problem file's optional `report:` section, so the generic program carries no problem's names;
+// without a section the defaults suit any problem.
 #include <array>
+#include <cstddef>
 #include <optional>
 #include <string>
 #include <vector>
@@ -45,6 +47,20 @@ struct FrontSpec {
   std::string points_title;  ///< legend entry of the learners' points
 };
 
+/// The test scenarios split into named bins of one scenario value (a start-state variable or a
+/// signal draw, e.g. the ambient temperature into seasons): reports give every row's figures per bin.
+struct ScenarioGroups {
+  struct Bin {
+    std::string name;
+    double low = 0, high = 0;  ///< [low, high); the highest bin includes its high end
+  };
+  std::string by;         ///< the scenario value's name
+  std::size_t index = 0;  ///< its position in a scenario (Problem::scenario_size() values)
+  std::vector<Bin> bins;  ///< in file order; their ranges do not overlap
+  /// The bin of a scenario value (bins.size(): outside every bin).
+  std::size_t bin_of(double value) const;
+};
+
 struct ReportSpec {
   /// The objective's figure (Problem::objective(), which reports and rankings read, with its
   /// direction); `report.rank_by` is the name files from before the `objective:` section use.
@@ -58,6 +74,7 @@ struct ReportSpec {
   /// Default: one plot of the first state variable from the first test scenario.
   std::vector<TrajectoryPlot> trajectories;
   std::optional<FrontSpec> front;
+  std::optional<ScenarioGroups> groups;
 };
 
 /// Reads a `report:` section (an empty view when absent: the defaults) strictly: every name is
