@@ -118,6 +118,25 @@ metrics:
   fogged_once: {type: max, signal: fogged}            # 1 where the glass fogged at all (a total: scenarios)
   peak_hvac_power_kw: {type: max, signal: P_hvac, scale: 0.001, unit: kW}
 
+# The benchmark `mdp compare examples/cabin/ev.yaml` runs (docs/experiment.md, docs/ev-benchmark.md): the
+# twelve supervised laws and `off` as rows, the twelve tuned with NLopt on the training scenarios (their
+# defog thresholds included), the three best re-tuned at the learner tuning's budget, `rl` and `rl@tuned`;
+# both MPC rows as references in every run (one held action per plan, quick and full: 1.18 and 1.09 ms
+# per decision, docs/mpc.md). No DP reference (nine moving variables cannot be gridded) and no studies.
+experiment:
+  controllers:
+    # rows: every named controller that is not model-predictive (off and the twelve supervised laws)
+    tune: all
+    evaluations: 120
+    quick_evaluations: 12
+  learners:
+    seeds: 3
+    tuning: {rungs: 4, first_rung: 27, quick_rungs: 3, quick_first_rung: 9}   # rl@tuned (solver.tune)
+  parity: {rows: 3, budget: steps}
+  references:
+    - {controller: mpc}          # clairvoyant: the scenario's future speed
+    - {controller: mpc-causal}   # the speed now, held over the plan
+
 # What `mdp compare` reports (docs/ev-benchmark.md): the fog KPIs beside comfort and energy, the
 # learning curve on the three, a winter fogging start and a summer cool-down, and every row's figures
 # per season of the ambient temperature.
