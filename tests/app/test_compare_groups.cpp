@@ -6,6 +6,7 @@
 #include <fstream>
 #include <numeric>
 #include <set>
+#include <stdexcept>
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
@@ -18,11 +19,14 @@ namespace {
 
 using nlohmann::json;
 
-/// Mountain Car with `groups` appended to its report section (the file's last section).
+/// Mountain Car with `groups` first in its report section.
 std::filesystem::path grouped_mountain_car(const std::filesystem::path& dir, const std::string& groups) {
+  auto text = slurp(source_dir() / "examples/mountaincar/mountaincar.yaml");
+  const auto at = text.find("\nreport:\n");
+  if (at == std::string::npos) throw std::runtime_error("mountaincar.yaml has no report section");
+  text.insert(at + 9, "  groups: " + groups + "\n");
   const auto file = dir / "mc.yaml";
-  std::ofstream(file) << slurp(source_dir() / "examples/mountaincar/mountaincar.yaml") << "  groups: " << groups
-                      << "\n";
+  std::ofstream(file) << text;
   return file;
 }
 
