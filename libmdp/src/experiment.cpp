@@ -105,6 +105,7 @@ ExperimentReference read_reference(const ConfigNode& n) {
   const auto limit = n.optional_child("limit");
   r.point_actions_limit = limit.number("point_actions", 2e6, Range::positive());
   r.quick_point_actions_limit = limit.number("quick_point_actions", r.point_actions_limit / 10, Range::positive());
+  r.memory_gib = limit.number("memory_gib", 0.0, Range{0, 1e6});
   limit.finish();
   n.finish();
   return r;
@@ -149,7 +150,8 @@ std::string ExperimentReference::section(bool quick) const {
     grid_text += fmt::format("{}{}: {}", grid_text.empty() ? "" : ", ", v, n);
   }
   const auto hold_text = hold > 0 ? fmt::format(", hold: {}", hold) : std::string();
-  return fmt::format("{{type: {}{}, grid: {{{}}}}}", type, hold_text, grid_text);
+  const auto memory_text = memory_gib > 0 ? fmt::format(", max_memory_gib: {}", memory_gib) : std::string();
+  return fmt::format("{{type: {}{}{}, grid: {{{}}}}}", type, hold_text, memory_text, grid_text);
 }
 
 double ExperimentReference::point_actions(bool quick, std::size_t actions) const {

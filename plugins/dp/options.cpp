@@ -38,6 +38,7 @@ DpOptions read_options(const Problem& p, const ConfigNode& node) {
     node.fail("hold", fmt::format("{} steps is longer than the horizon ({} steps)", o.hold, p.horizon()));
   o.discounted = node.boolean("discounted", false);
   o.replan = node.boolean("replan", false);
+  o.max_memory_gib = node.number("max_memory_gib", 12.0, Range::positive());
   const auto mode = node.choice("constants", {"episode", "grid"}, std::string("episode"));
   o.constants = mode == "grid" ? DpOptions::Constants::grid : DpOptions::Constants::episode;
   const auto cg = node.optional_child("constant_grid");
@@ -72,6 +73,7 @@ std::string options_yaml(const DpOptions& o) {
   e << YAML::Key << "hold" << YAML::Value << o.hold;
   e << YAML::Key << "discounted" << YAML::Value << o.discounted;
   e << YAML::Key << "replan" << YAML::Value << o.replan;
+  if (o.max_memory_gib != 12.0) e << YAML::Key << "max_memory_gib" << YAML::Value << o.max_memory_gib;
   e << YAML::Key << "constants" << YAML::Value << (o.constants == DpOptions::Constants::grid ? "grid" : "episode");
   if (!o.constant_grid.empty()) {
     e << YAML::Key << "constant_grid" << YAML::Value << YAML::Flow << YAML::BeginMap;

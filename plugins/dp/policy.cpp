@@ -13,21 +13,38 @@
 namespace mdp::dp {
 namespace {
 
-constexpr double kMaxBytes = 12.0 * (1ull << 30);  // refuse tables beyond this (the machine has ~23 GiB)
-
-void check_memory(const Layout& L, std::size_t slices, int workers) {
+void check_memory(const Layout& L, std::size_t slices, int workers, double max_gib) {
   const double G = static_cast<double>(L.grid_size()), A = static_cast<double>(L.problem().actions().size());
   const double values = static_cast<double>(slices) * L.stages() * G * 8.0;
   const double tables = workers * 2.0 * G * A * (4.0 + 8.0 + 4.0 * static_cast<double>(L.axes()));
-  if (values + tables > kMaxBytes)
+  if (values + tables > max_gib * (1ull << 30))
     throw Error(
-        fmt::format("dynamic-programming: the value tables ({:.1f} GiB for {} slice(s) x {} stages x {} grid points) "
-                    "and transition "
-                    "tables ({:.1f} GiB) would not fit; use a coarser grid, a longer hold or constants: episode",
-                    values / (1ull << 30), slices, L.stages(), L.grid_size(), tables / (1ull << 30)));
+        fmt::format("dynamic-programming: the value tables ({:.3g} GiB for {} slice(s) x {} stages x {} grid points) "
+                    "and transition tables ({:.3g} GiB) are past max_memory_gib ({:.3g}); use a coarser grid, a "
+                    "longer hold or constants: episode",
+                    values / (1ull << 30), slices, L.stages(), L.grid_size(), tables / (1ull << 30), max_gib));
+}
+
+/// The slices `constants: grid` solves (one per combination of the constants' points; 1 otherwise).
+std::size_t slice_count(const Layout& L, const Problem& problem, const DpOptions& options) {
+  if (options.constants == DpOptions::Constants::episode) return 1;
+  std::size_t count = 1;
+  for (auto dim : L.constant_dims())
+    for (const auto& a : options.constant_grid)
+      if (a.variable == problem.state_space()[dim].name) count *= static_cast<std::size_t>(std::max(a.points, 1));
+  return count;
 }
 
 }  // namespace
+
+void check_tables_fit(const Problem& problem, const DpOptions& options, int threads) {
+  const Layout L(problem, options);
+  const std::size_t slices = slice_count(L, problem, options);
+  const int workers = threads <= 0 ? hardware_threads() : threads;
+  const bool episode = options.constants == DpOptions::Constants::episode;
+  check_memory(L, slices, episode ? 1 : static_cast<int>(std::min<std::size_t>(workers, slices)),
+               options.max_memory_gib);
+}
 
 std::shared_ptr<const PolicyData> build_policy_data(const Problem& problem, const DpOptions& options, int threads,
                                                     const SolveHooks* hooks) {
@@ -35,7 +52,7 @@ std::shared_ptr<const PolicyData> build_policy_data(const Problem& problem, cons
   const Layout& L = data->layout;
   const int workers = threads <= 0 ? hardware_threads() : threads;
   if (options.constants == DpOptions::Constants::episode) {
-    check_memory(L, 1, 1);
+    check_memory(L, 1, 1, options.max_memory_gib);
     return data;
   }
   const auto& S = problem.state_space();
@@ -59,7 +76,7 @@ std::shared_ptr<const PolicyData> build_policy_data(const Problem& problem, cons
   // Parallel over slices (each solved on one thread) when there are enough of them, else within each.
   const int outer = static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(workers), count));
   const int inner = std::max(1, workers / outer);
-  check_memory(L, count, outer);
+  check_memory(L, count, outer, options.max_memory_gib);
   data->slices.resize(count);
   std::vector<std::unique_ptr<SliceSolver>> solvers;
   for (int w = 0; w < outer; ++w) solvers.push_back(std::make_unique<SliceSolver>(L));

@@ -19,7 +19,7 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 
 class DpSolver final : public Solver {
  public:
-  DpSolver(const Problem& p, DpOptions o) : options_(std::move(o)) { Layout check(p, options_); }
+  DpSolver(const Problem& p, DpOptions o) : options_(std::move(o)) { check_tables_fit(p, options_, 0); }
 
   ParameterSet parameters() const override {
     ParameterSet s;

@@ -64,6 +64,21 @@ TEST(CompareExperiment, AGridPastItsDeclaredLimitIsRefusedBeforeAnyTraining) {
   EXPECT_NE(out.find("4.86e+07"), std::string::npos) << out;
 }
 
+// The quick grid's tables (26 x 26 points, 60 actions: about 1.7 MB) against a declared memory
+// limit of 0.0001 GiB (107 kB): the solver refuses them when it is built, in the plan stage.
+TEST(CompareExperiment, AGridPastItsDeclaredMemoryIsRefusedBeforeAnyTraining) {
+  TempDir tmp("exp-memory");
+  const auto text = replaced(slurp(cabin_file()), "limit: {point_actions: 2.0e6, quick_point_actions: 2.0e5}",
+                             "limit: {point_actions: 2.0e6, quick_point_actions: 2.0e5, memory_gib: 0.0001}");
+  const auto f = write_problem(tmp, "memory.yaml", text);
+  const auto out = refused(f, tmp / "out");
+  EXPECT_NE(out.find("past max_memory_gib (0.0001)"), std::string::npos) << out;
+  // The same file with room for the tables plans: the check is the memory, not the key.
+  const auto roomy = write_problem(tmp, "roomy.yaml", replaced(text, "memory_gib: 0.0001}", "memory_gib: 0.01}"));
+  const auto r = run_mdp(fmt::format("validate {}", quote(roomy)));
+  EXPECT_EQ(r.status, 0) << r.output;
+}
+
 TEST(CompareExperiment, AStateVariableNeitherGriddedNorConstantIsRefused) {
   TempDir tmp("exp-constant");
   const auto f = write_problem(tmp, "constant.yaml", replaced(slurp(cabin_file()), "constant: [T_amb]", ""));

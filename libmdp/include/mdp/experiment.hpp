@@ -62,6 +62,7 @@ struct ExperimentReference {
   std::vector<std::pair<std::string, int>> grid, quick_grid;  ///< quick_grid empty: grid halved up
   std::vector<std::string> constant;  ///< state variables held constant over an episode (declared)
   double point_actions_limit = 2e6, quick_point_actions_limit = 2e5;
+  double memory_gib = 0;  ///< > 0: the solver's own memory limit (its max_memory_gib), checked in the plan
   std::string where, grid_where, quick_grid_where, limit_where;  ///< FILE:LINE:COL
   /// The solver section for `quick` (YAML text, its grid the declared one).
   std::string section(bool quick) const;

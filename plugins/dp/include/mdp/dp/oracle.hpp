@@ -32,6 +32,9 @@ struct DpOptions {
   bool replan = false;      ///< true: re-decide every step (lookahead to the next stage boundary)
   Constants constants = Constants::episode;
   std::vector<Axis> constant_grid;  ///< constants: grid -- points per non-gridded variable
+  /// Value and transition tables past this many GiB are refused when the solver is built, before
+  /// anything solves (an experiment's reference declares it as limit.memory_gib).
+  double max_memory_gib = 12;
 };
 
 /// Reads the solver section (strict; `--set solver.grid.T_c=51` works for every state variable).

@@ -25,6 +25,10 @@ struct PolicyData {
   long model_steps = 0;                              ///< steps taken by the presolve
 };
 
+/// Throws Error when the tables these options need are past options.max_memory_gib (what
+/// build_policy_data would refuse), without building them: the solver checks it when it is built.
+void check_tables_fit(const Problem& problem, const DpOptions& options, int threads);
+
 /// Builds the shared data; with constants: grid solves every slice (progress per slice; a set
 /// `stop` flag returns null). Throws Error when the tables would not fit in memory.
 std::shared_ptr<const PolicyData> build_policy_data(const Problem& problem, const DpOptions& options, int threads,
