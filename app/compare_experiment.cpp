@@ -50,7 +50,7 @@ void plan_default_reference(ComparePlan& plan) {
     return;
   }
   std::vector<std::string> axes;
-  for (const auto& [v, n] : r.grid) axes.push_back(fmt::format("{}×{}", v, quick ? (n + 1) / 2 : n));
+  for (const auto& [v, n] : r.grid_for(quick)) axes.push_back(fmt::format("{}×{}", v, n));
   const double cells = r.point_actions(quick, P.actions().size());
   const double budget = quick ? r.quick_point_actions_limit : r.point_actions_limit;
   if (cells > budget) {
@@ -88,8 +88,7 @@ OracleSpec checked_reference(const Problem& P, const ExperimentReference& r, boo
           fmt::format("{}: '{}' is neither gridded nor declared constant over an episode (grid: or constant: [{}])",
                       r.where, v, v));
   std::vector<std::string> axes;
-  const auto& g = quick && !r.quick_grid.empty() ? r.quick_grid : r.grid;
-  for (const auto& [v, n] : g) axes.push_back(fmt::format("{}×{}", v, quick && r.quick_grid.empty() ? (n + 1) / 2 : n));
+  for (const auto& [v, n] : r.grid_for(quick)) axes.push_back(fmt::format("{}×{}", v, n));
   const double cells = r.point_actions(quick, P.actions().size());
   const double limit = quick ? r.quick_point_actions_limit : r.point_actions_limit;
   if (cells > limit)

@@ -142,13 +142,18 @@ ExperimentFront read_front(const ConfigNode& n) {
 
 }  // namespace
 
+std::vector<std::pair<std::string, int>> ExperimentReference::grid_for(bool quick) const {
+  if (!quick) return grid;
+  if (!quick_grid.empty()) return quick_grid;
+  auto halved = grid;
+  for (auto& axis : halved) axis.second = (axis.second + 1) / 2;
+  return halved;
+}
+
 std::string ExperimentReference::section(bool quick) const {
   std::string grid_text;
-  const auto& g = quick && !quick_grid.empty() ? quick_grid : grid;
-  for (const auto& [v, points] : g) {
-    const int n = quick && quick_grid.empty() ? (points + 1) / 2 : points;
-    grid_text += fmt::format("{}{}: {}", grid_text.empty() ? "" : ", ", v, n);
-  }
+  for (const auto& [v, points] : grid_for(quick))
+    grid_text += fmt::format("{}{}: {}", grid_text.empty() ? "" : ", ", v, points);
   const auto hold_text = hold > 0 ? fmt::format(", hold: {}", hold) : std::string();
   const auto memory_text = memory_gib > 0 ? fmt::format(", max_memory_gib: {}", memory_gib) : std::string();
   return fmt::format("{{type: {}{}{}, grid: {{{}}}}}", type, hold_text, memory_text, grid_text);
@@ -156,8 +161,7 @@ std::string ExperimentReference::section(bool quick) const {
 
 double ExperimentReference::point_actions(bool quick, std::size_t actions) const {
   double cells = static_cast<double>(actions);
-  const auto& g = quick && !quick_grid.empty() ? quick_grid : grid;
-  for (const auto& [v, points] : g) cells *= quick && quick_grid.empty() ? (points + 1) / 2 : points;
+  for (const auto& [v, points] : grid_for(quick)) cells *= points;
   return cells;
 }
 

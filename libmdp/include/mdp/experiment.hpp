@@ -64,6 +64,8 @@ struct ExperimentReference {
   double point_actions_limit = 2e6, quick_point_actions_limit = 2e5;
   double memory_gib = 0;  ///< > 0: the solver's own memory limit (its max_memory_gib), checked in the plan
   std::string where, grid_where, quick_grid_where, limit_where;  ///< FILE:LINE:COL
+  /// The grid at `quick` or full size: quick_grid, or with none each count halved, rounded up.
+  std::vector<std::pair<std::string, int>> grid_for(bool quick) const;
   /// The solver section for `quick` (YAML text, its grid the declared one).
   std::string section(bool quick) const;
   /// The grid's point count times `actions`, at `quick` or full size.
